@@ -8,7 +8,7 @@ PACKAGES=(
   libeigen3-dev           # Eigen 3.4
   libceres-dev            # Ceres 2.1 (built with SuiteSparse)
   libsuitesparse-dev      # CHOLMOD for the chordal initialisation
-  libopenblas0-pthread    # optimised BLAS for CHOLMOD's supernodal factorisation
+  libopenblas-dev         # OpenBLAS for CHOLMOD's supernodal factorisation (linked ahead of Ceres' ATLAS)
   libopencv-dev libopencv-contrib-dev   # OpenCV 4.6 with contrib (ximgproc, rgbd)
   libcli11-dev            # argument parsing
   nlohmann-json3-dev      # JSON

@@ -1,4 +1,5 @@
 #include "cairn/backend/incremental_optimizer.h"
+#include "cairn/backend/linear_algebra_threads.h"
 
 #include <algorithm>
 #include <chrono>
@@ -126,6 +127,7 @@ UpdateSummary BasicIncrementalOptimizer<PoseT>::Update(UpdateMode mode) {
   UpdateSummary summary;
   summary.mode = mode;
   const auto start = Clock::now();
+  const ScopedLinearAlgebraThreads linear_algebra_threads(m.options.solver.num_threads);
 
   ceres::Solver::Options solver_options = internal::MakeSolverOptions(m.options.solver);
   ceres::Solver::Summary ceres_summary;

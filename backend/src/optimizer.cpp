@@ -8,6 +8,7 @@
 #include <ceres/solver.h>
 
 #include "cairn/backend/initialization.h"
+#include "cairn/backend/linear_algebra_threads.h"
 #include "cairn/graph/error.h"
 #include "pose_problem.h"
 #include "solver_settings.h"
@@ -67,6 +68,7 @@ OptimizationSummary OptimizeImpl(BasicPoseGraph<PoseT>& graph, const OptimizerOp
   std::string error;
   if (!options.IsValid(&error)) throw InputError("optimizer options: " + error);
   internal::ValidateGraph(graph);
+  const ScopedLinearAlgebraThreads linear_algebra_threads(options.num_threads);
 
   OptimizationSummary summary;
   summary.objective_kind = options.objective;
