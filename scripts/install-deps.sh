@@ -10,6 +10,8 @@ PACKAGES=(
   libsuitesparse-dev      # CHOLMOD for the chordal initialisation
   libopenblas-dev         # OpenBLAS for CHOLMOD's supernodal factorisation (linked ahead of Ceres' ATLAS)
   libopencv-dev libopencv-contrib-dev   # OpenCV 4.6 with contrib (ximgproc, rgbd)
+  libopengv-dev           # three-point RANSAC (threept_arun)
+  libnanoflann-dev        # kd-tree for ICP
   libcli11-dev            # argument parsing
   nlohmann-json3-dev      # JSON
   libgtest-dev libgmock-dev

@@ -1,0 +1,80 @@
+#pragma once
+// Keypoints and descriptors on the intensity image and on the depth image rendered as grey
+// (seed 000 Sect. 3.2): one detector interface, SIFT by default, ORB and AKAZE as fast options.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "cairn/frontend/frame.h"
+
+namespace cairn {
+
+enum class DetectorKind { kSift, kOrb, kAkaze };
+const char* DetectorName(DetectorKind kind);
+/// "sift" | "orb" | "akaze"; throws InputError naming the value otherwise.
+DetectorKind ParseDetectorKind(const std::string& name);
+
+/// One keypoint of a frame. `point_camera` is the back-projected 3D point in the camera frame (metres),
+/// valid only when `has_depth` (the depth under the keypoint is valid).
+struct Keypoint {
+  Eigen::Vector2f pixel = Eigen::Vector2f::Zero();  // (u, v), OpenCV's pixel convention
+  float size = 0.0F;                                // diameter of the meaningful neighbourhood, px
+  float angle = -1.0F;                              // degrees, -1 = none
+  float response = 0.0F;
+  int octave = 0;
+  bool has_depth = false;
+  Eigen::Vector3d point_camera = Eigen::Vector3d::Zero();
+};
+
+/// The keypoints of one image with their descriptors, row k of `descriptors` for keypoint k:
+/// CV_32F (SIFT, 128 columns) or CV_8U (ORB, AKAZE: binary, compared by Hamming distance).
+struct FeatureSet {
+  DetectorKind kind = DetectorKind::kSift;
+  std::vector<Keypoint> keypoints;
+  cv::Mat descriptors;
+
+  std::size_t size() const { return keypoints.size(); }
+  bool empty() const { return keypoints.empty(); }
+  bool BinaryDescriptors() const { return descriptors.type() == CV_8U; }
+};
+
+struct FeatureOptions {
+  DetectorKind detector = DetectorKind::kSift;
+  int max_features = 1500;  // strongest kept; 0 = all
+  // SIFT's contrast threshold (OpenCV's default 0.04 finds few keypoints on dim RGB-D images).
+  double sift_contrast_threshold = 0.02;
+  float orb_fast_threshold = 12.0F;
+};
+
+/// Detects keypoints on a grey CV_8UC1 image inside `mask` (empty = everywhere) and attaches the 3D
+/// point from `depth` (CV_32F metres, 0/NaN = none) where `valid` (empty = finite positive depth).
+class FeatureDetector {
+ public:
+  explicit FeatureDetector(const FeatureOptions& options = {});
+  ~FeatureDetector();
+  FeatureDetector(FeatureDetector&&) noexcept;
+  FeatureDetector& operator=(FeatureDetector&&) noexcept;
+
+  const FeatureOptions& options() const { return options_; }
+  /// Throws InputError when the images are empty, of the wrong type or of different sizes.
+  FeatureSet Detect(const cv::Mat& grey, const cv::Mat& mask, const cv::Mat& depth,
+                    const cv::Mat& valid, const PinholeCamera& camera) const;
+
+ private:
+  FeatureOptions options_;
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// The frame's intensity as CV_8UC1 (BGR converted to grey; grey images returned as they are).
+cv::Mat IntensityImage(const Frame& frame);
+
+/// The seed's depth grey image: valid depths in [min_depth_m, max_depth_m] mapped linearly to
+/// 0..255 (near = dark), invalid pixels 0. With min >= max, the range of the frame's valid depths.
+cv::Mat DepthToGrey(const cv::Mat& depth, const cv::Mat& valid, float min_depth_m = 0.0F,
+                    float max_depth_m = 0.0F);
+
+}  // namespace cairn

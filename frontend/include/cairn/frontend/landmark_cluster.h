@@ -1,0 +1,33 @@
+#pragma once
+// Landmark clusters (seed 000 Sect. 3.2): depth keypoints linked into clusters along depth-continuous
+// segments; the intensity keypoints inside a cluster's boundary form the landmark.
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+namespace cairn {
+
+struct LandmarkCluster {
+  int id = 0;  // index in the frame's cluster list
+  // Indices into the frame's intensity FeatureSet (the landmark's keypoints; only ones with depth).
+  std::vector<int> keypoints;
+  // Indices into the frame's depth-image FeatureSet (the linked cluster members).
+  std::vector<int> depth_members;
+  // Boundary in pixels: convex hull of the member depth keypoints, counter-clockwise.
+  std::vector<cv::Point2f> boundary;
+  Eigen::Vector3d centroid_camera = Eigen::Vector3d::Zero();  // mean of the keypoints' 3D points, m
+  Eigen::Vector3d extent = Eigen::Vector3d::Zero();           // axis-aligned size in the camera frame, m
+};
+
+/// What clustering did with a frame's keypoints, for the stats and the seed's comparisons.
+struct ClusteringReport {
+  int depth_keypoints = 0;     // keypoints on the depth image
+  int background_removed = 0;  // depth keypoints outside the working range (step 1)
+  int linked = 0;              // depth keypoints that ended in a cluster
+  int clusters = 0;
+  int keypoints_kept = 0;      // intensity keypoints inside some cluster
+  int keypoints_dropped = 0;   // intensity keypoints outside every cluster (background, shadows, no depth)
+};
+
+}  // namespace cairn

@@ -1,0 +1,34 @@
+#pragma once
+// Rigid transform from 3D-3D point pairs: OpenGV's threept_arun inside
+// sac::Ransac<sac_problems::point_cloud::PointCloudSacProblem>, refined on the inliers.
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "cairn/graph/pose.h"
+
+namespace cairn {
+
+struct RigidRansacOptions {
+  double inlier_threshold_m = 0.02;  // point distance after the transform
+  int max_iterations = 500;
+  double probability = 0.999;
+  int min_inliers = 6;                // fewer: failure ("too few inliers")
+};
+
+struct RigidRansacResult {
+  bool ok = false;
+  Pose3 T_a_b;               // points_a[i] ~ T_a_b * points_b[i]
+  std::vector<int> inliers;  // indices into the input pairs
+  int iterations = 0;
+  double inlier_rmse_m = 0.0;
+  std::string failure;       // why not ok ("3 pairs, need at least 3 non-collinear", ...)
+};
+
+/// Never throws on degenerate data: it reports the failure. Throws InputError for size mismatch.
+RigidRansacResult EstimateRigidTransformRansac(const std::vector<Eigen::Vector3d>& points_a,
+                                               const std::vector<Eigen::Vector3d>& points_b,
+                                               const RigidRansacOptions& options = {});
+
+}  // namespace cairn
