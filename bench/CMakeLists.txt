@@ -7,3 +7,7 @@ foreach(source ${CAIRN_BENCH_SOURCES})
   target_compile_definitions(cairn_${name} PRIVATE CAIRN_SHARED_DATASETS_DIR="${CAIRN_SHARED_DATASETS}")
   cairn_target_options(cairn_${name})
 endforeach()
+# OpenCV's RGB-D odometry (contrib rgbd) as the reference the frontend is measured against.
+find_package(OpenCV 4 REQUIRED COMPONENTS rgbd)
+target_link_libraries(cairn_odometry_bench PRIVATE opencv_rgbd nlohmann_json::nlohmann_json)
+

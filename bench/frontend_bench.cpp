@@ -1,9 +1,11 @@
-// Frame rates of the synthetic generator (render + sensor model) and of the fringe decoder at
-// 640x480, single thread (Google Benchmark). Results go to docs/benchmarks.md.
+// Frame rates of the synthetic generator (render + sensor model), of the fringe decoder and of the
+// image encoding of a written frame at 640x480, single thread (Google Benchmark). Results go to
+// docs/benchmarks.md.
 
 #include <benchmark/benchmark.h>
 
 #include "cairn/frontend/structured_light.h"
+#include "cairn/frontend/synthetic/image_files.h"
 #include "cairn/frontend/synthetic/renderer.h"
 #include "cairn/frontend/synthetic/scene.h"
 #include "cairn/frontend/synthetic/sensor_models.h"
@@ -70,7 +72,36 @@ void BM_DecodeFringes(benchmark::State& state) {
   state.SetLabel("640x480, " + std::to_string(frame.fringe.size()) + " fringe images per frame");
 }
 
+// Encoding the files WriteSequence writes for one structured-light frame (15 fringe PNGs, colour,
+// 16-bit depth, visibility mask; depth, object and face id TIFFs), without the disk.
+void BM_EncodeFrameFiles(benchmark::State& state) {
+  const auto& d = Data();
+  SensorConfig sensor;
+  sensor.model = SensorModel::kStructuredLight;
+  cv::Mat visible;
+  const Frame frame = SimulateFrame(d.scene, sensor.rig.camera, d.trajectory[0].T_world_body, 0.0, sensor, 1,
+                                    &visible);
+  cv::Mat depth16;
+  frame.depth.convertTo(depth16, CV_16U, 5000.0);
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    bytes = 0;
+    for (const cv::Mat& fringe : frame.fringe) bytes += EncodePng(fringe, PngFilter::kUp).size();
+    bytes += EncodePng(frame.image, PngFilter::kAverage).size();
+    bytes += EncodePng(depth16, PngFilter::kSub).size();
+    bytes += EncodePng(visible, PngFilter::kUp).size();
+    bytes += EncodeTiff(frame.depth_truth).size();
+    bytes += EncodeTiff(frame.object_ids).size();
+    bytes += EncodeTiff(frame.face_ids).size();
+  }
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()),
+                                             benchmark::Counter::kIsRate);
+  state.counters["MB"] = static_cast<double>(bytes) / 1e6;
+  state.SetLabel("640x480 structured-light frame, " + std::to_string(frame.fringe.size() + 6) + " images");
+}
+
 BENCHMARK(BM_RenderView)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EncodeFrameFiles)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SimulateFrame)
     ->Arg(static_cast<int>(SensorModel::kNone))
     ->Arg(static_cast<int>(SensorModel::kKinect))

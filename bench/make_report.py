@@ -466,6 +466,40 @@ def tables(results, groups):
             w(f"| {b['name']} | {b.get('label', '')} | {per_frame_ms:.1f} | "
               f"{1000.0 / per_frame_ms:.1f} |")
         w("")
+
+    # 8. Visual odometry: real frames against OpenCV, synthetic drift and recall.
+    odometry = os.path.join(results, "raw", "odometry.jsonl")
+    if os.path.exists(odometry):
+        rows = [json.loads(line) for line in open(odometry) if line.strip().startswith("{")]
+        real = [r for r in rows if "method" in r]
+        synthetic = [r for r in rows if "synthetic" in r]
+        if real:
+            w("### Visual odometry on real frames (`cairn_odometry_bench`, shared fr1/xyz frames)\n")
+            w("Per-frame trajectory, ATE RMSE with the TUM rules; each method on the same frames in the "
+              "same run (median time of the repeats). Targets: ATE <= 8 mm, and better than OpenCV's "
+              "RgbdOdometry and ICPOdometry on both accuracy and time.\n")
+            w("| method | frames | ATE RMSE [mm] | time per frame [ms] |")
+            w("|---|---|---|---|")
+            for r in real:
+                w(f"| {r['method']} | {r['frames']} | {1000 * r['ate_rmse_m']:.2f} | "
+                  f"{r['ms_per_frame_median']:.1f} |")
+            w("")
+        if synthetic:
+            w("### Visual odometry on synthetic sequences (drift without loop closure, recall)\n")
+            w("Default rubble scene, 640x480, SIFT mode. Error = position error of the last frame (and the "
+              "largest over the run) relative to the first frame, against the distance travelled; target "
+              "<= 1 % (seed 000: 4.8 % over 941 cm). Recall as seed 000 defines it, against the keyframe "
+              "(target >= 85 % for clusters; the seed measured 42 % for single keypoints).\n")
+            w("| trajectory | sensor | frames | path [m] | final error [mm] | final [%] | max [%] | "
+              "keyframes | fallbacks | clusters/frame | cluster recall | keypoint recall | odometry [ms/frame] |")
+            w("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+            for r in synthetic:
+                w(f"| {r['synthetic']} | {r['sensor']} | {r['frames']} | {r['path_m']:.2f} | "
+                  f"{1000 * r['final_error_m']:.1f} | {r['final_error_percent']:.2f} | "
+                  f"{r['max_error_percent']:.2f} | {r['keyframes']} | {r['fallbacks']} | "
+                  f"{r['clusters_per_frame']:.1f} | {100 * r['cluster_recall']:.0f} % | "
+                  f"{100 * r['keypoint_recall']:.0f} % | {r['odometry_ms_per_frame']:.0f} |")
+            w("")
     return md
 
 

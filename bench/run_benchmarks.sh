@@ -188,6 +188,16 @@ if [[ -x "$frontend_bench" ]]; then
     >"$out/logs/frontend.txt" 2>&1 || echo "  frontend benchmarks FAILED, see $out/logs/frontend.txt" >&2
 fi
 
+echo "== visual odometry: fr1/xyz against OpenCV, synthetic drift and recall" >&2
+odometry_bench="$build/bench/cairn_odometry_bench"
+if [[ -x "$odometry_bench" ]]; then
+  odometry_frames=300
+  ((quick)) && odometry_frames=60
+  "$odometry_bench" "$datasets/rgbd/tum_fr1_xyz_first37" --repeats "$repeats" --synthetic "$odometry_frames" \
+    >"$out/raw/odometry.jsonl" 2>"$out/logs/odometry.txt" ||
+    echo "  odometry benchmark FAILED, see $out/logs/odometry.txt" >&2
+fi
+
 echo "$load_start at the start, $(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null || echo '?') at the end" >"$out/loadavg.txt"
 
 report_args=(--results "$out")

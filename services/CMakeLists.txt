@@ -9,7 +9,8 @@ target_link_libraries(cairn PRIVATE cairn::backend cairn::graph CLI11::CLI11
                       nlohmann_json::nlohmann_json Threads::Threads)
 
 add_executable(cairn-sensor cli/sensor_main.cpp ${CAIRN_CLI_COMMON} cli/synth_command.cpp
-  cli/decode_command.cpp)
+  cli/decode_command.cpp cli/odometry_command.cpp
+  cli/landmarks_command.cpp)
 target_link_libraries(cairn-sensor PRIVATE cairn::frontend cairn::graph CLI11::CLI11
                       nlohmann_json::nlohmann_json Threads::Threads)
 add_dependencies(cairn cairn-sensor)

@@ -1,11 +1,17 @@
 // Chordal initialisation, Carlone et al. ICRA 2015 (see initialization.h).
+//
+// Both linear systems are assembled directly in CHOLMOD's compressed-column form (lower triangle)
+// from one sparsity pattern, the graph of the unknown vertices: the translation Laplacian has it,
+// the rotation system has it with every entry a D x D block. One fill-reducing ordering (CHOLMOD's
+// default analysis of the Laplacian) serves both, expanded block-wise for the rotations.
 
-#include <unordered_map>
+#include <algorithm>
+#include <string>
 #include <vector>
 
-#include <Eigen/CholmodSupport>
+#include <cholmod.h>
+#include <Eigen/Core>
 #include <Eigen/SVD>
-#include <Eigen/Sparse>
 
 #include "cairn/backend/initialization.h"
 #include "cairn/graph/error.h"
@@ -14,52 +20,208 @@
 namespace cairn {
 namespace {
 
-using SparseMatrix = Eigen::SparseMatrix<double>;
-using Triplets = std::vector<Eigen::Triplet<double>>;
-
-// Unknown index (0..m-1) of every non-anchor vertex, -1 for anchors.
+// The graph's vertices by slot (their position in id order), each with its unknown index
+// (0..m-1) or -1 for an anchor.
 template <class PoseT>
-std::unordered_map<VertexId, int> UnknownIndices(const BasicPoseGraph<PoseT>& graph,
-                                                 const std::set<VertexId>& anchors) {
-  std::unordered_map<VertexId, int> index;
-  index.reserve(graph.vertices.size());
-  int next = 0;
-  for (const auto& entry : graph.vertices)
-    index[entry.first] = anchors.count(entry.first) ? -1 : next++;
-  return index;
-}
+class VertexIndex {
+ public:
+  VertexIndex(const BasicPoseGraph<PoseT>& graph, const std::set<VertexId>& anchors) {
+    ids_.reserve(graph.vertices.size());
+    for (const auto& entry : graph.vertices) ids_.push_back(entry.first);
+    contiguous_ = ids_.empty() || ids_.back() - ids_.front() + 1 == static_cast<VertexId>(ids_.size());
+    unknown_.resize(ids_.size());
+    for (std::size_t s = 0; s < ids_.size(); ++s)
+      unknown_[s] = anchors.count(ids_[s]) ? -1 : num_unknowns_++;
+  }
+  // Slot of `id`, -1 if the graph has no such vertex.
+  int Slot(VertexId id) const {
+    if (contiguous_) {
+      if (ids_.empty() || id < ids_.front() || id > ids_.back()) return -1;
+      return static_cast<int>(id - ids_.front());
+    }
+    const auto it = std::lower_bound(ids_.begin(), ids_.end(), id);
+    return it != ids_.end() && *it == id ? static_cast<int>(it - ids_.begin()) : -1;
+  }
+  int Unknown(int slot) const { return unknown_[slot]; }
+  int NumUnknowns() const { return num_unknowns_; }
+  std::size_t NumSlots() const { return ids_.size(); }
+
+ private:
+  std::vector<VertexId> ids_;
+  std::vector<int> unknown_;
+  int num_unknowns_ = 0;
+  bool contiguous_ = true;
+};
+
+// A constraint's end slots and unknown indices.
+struct EdgeEnds {
+  int slot_i, slot_j;
+  int i, j;  // unknown indices, -1 for anchors
+};
 
 template <class PoseT>
-void CheckEndpoints(const BasicPoseGraph<PoseT>& graph) {
+std::vector<EdgeEnds> ResolveEdges(const BasicPoseGraph<PoseT>& graph,
+                                   const VertexIndex<PoseT>& index) {
+  std::vector<EdgeEnds> ends(graph.constraints.size());
   for (std::size_t k = 0; k < graph.constraints.size(); ++k) {
     const auto& c = graph.constraints[k];
-    if (!graph.hasVertex(c.from) || !graph.hasVertex(c.to))
+    const int a = index.Slot(c.from), b = index.Slot(c.to);
+    if (a < 0 || b < 0)
       throw InputError("constraint " + std::to_string(k) + " (" + std::to_string(c.from) + " -> " +
                        std::to_string(c.to) + ") refers to a missing vertex");
+    ends[k] = {a, b, index.Unknown(a), index.Unknown(b)};
   }
+  return ends;
 }
 
-// Solves H X = B (H symmetric positive definite) with CHOLMOD's supernodal Cholesky.
-Eigen::MatrixXd SolveSpd(const SparseMatrix& H, const Eigen::MatrixXd& B, const char* what) {
-  Eigen::CholmodSupernodalLLT<SparseMatrix> solver;
-  solver.compute(H);
-  if (solver.info() != Eigen::Success)
-    throw InputError(std::string("chordal initialisation: the ") + what +
-                     " system is singular (a connected component without an anchor, or "
-                     "constraints with zero information)");
-  Eigen::MatrixXd X = solver.solve(B);
-  if (solver.info() != Eigen::Success || !X.allFinite())
-    throw InputError(std::string("chordal initialisation: solving the ") + what + " system failed");
-  return X;
+// Lower triangle (diagonal included) of the graph of the unknown vertices, compressed by column:
+// column j holds row j first, then its neighbours i > j in increasing order. offdiag[k] is the
+// position of edge k's entry (max(i, j), min(i, j)), -1 if an end is an anchor or i == j.
+struct VertexPattern {
+  int n = 0;
+  std::vector<int> colptr, rows, offdiag;
+};
+
+VertexPattern BuildPattern(int m, const std::vector<EdgeEnds>& edges) {
+  VertexPattern p;
+  p.n = m;
+  std::vector<int> start(m + 1, 0);
+  for (const EdgeEnds& e : edges)
+    if (e.i >= 0 && e.j >= 0 && e.i != e.j) ++start[std::min(e.i, e.j) + 1];
+  for (int j = 0; j < m; ++j) start[j + 1] += start[j] + 1;  // + 1: the diagonal
+  std::vector<int> rows(start[m]), fill(start.begin(), start.end() - 1);
+  for (int j = 0; j < m; ++j) rows[fill[j]++] = j;
+  for (const EdgeEnds& e : edges)
+    if (e.i >= 0 && e.j >= 0 && e.i != e.j) rows[fill[std::min(e.i, e.j)]++] = std::max(e.i, e.j);
+  // Sort and deduplicate each column (parallel edges share an entry).
+  p.colptr.assign(m + 1, 0);
+  p.rows.reserve(rows.size());
+  for (int j = 0; j < m; ++j) {
+    const auto begin = rows.begin() + start[j], end = rows.begin() + start[j + 1];
+    std::sort(begin + 1, end);
+    p.rows.insert(p.rows.end(), begin, std::unique(begin, end));
+    p.colptr[j + 1] = static_cast<int>(p.rows.size());
+  }
+  p.offdiag.assign(edges.size(), -1);
+  for (std::size_t k = 0; k < edges.size(); ++k) {
+    const EdgeEnds& e = edges[k];
+    if (e.i < 0 || e.j < 0 || e.i == e.j) continue;
+    const int col = std::min(e.i, e.j), row = std::max(e.i, e.j);
+    const auto first = p.rows.begin() + p.colptr[col] + 1, last = p.rows.begin() + p.colptr[col + 1];
+    p.offdiag[k] = static_cast<int>(std::lower_bound(first, last, row) - p.rows.begin());
+  }
+  return p;
 }
 
-// Adds the 2x2 / 3x3 block w*M at block (bi, bj).
-template <int D, class Matrix>
-void AddBlock(Triplets& triplets, int bi, int bj, const Matrix& M) {
-  for (int r = 0; r < D; ++r)
-    for (int c = 0; c < D; ++c)
-      if (M(r, c) != 0.0) triplets.emplace_back(D * bi + r, D * bj + c, M(r, c));
-}
+// The pattern with every entry a D x D block (the diagonal blocks' lower triangles only): column
+// D j + c holds rows D j + c .. D j + D - 1, then D i .. D i + D - 1 for every neighbour i > j.
+template <int D>
+struct BlockPattern {
+  explicit BlockPattern(const VertexPattern& p) : base(p) {
+    colptr.assign(D * p.n + 1, 0);
+    for (int j = 0; j < p.n; ++j) {
+      const int neighbours = p.colptr[j + 1] - p.colptr[j] - 1;
+      for (int c = 0; c < D; ++c)
+        colptr[D * j + c + 1] = colptr[D * j + c] + (D - c) + D * neighbours;
+    }
+    rows.resize(colptr.back());
+    for (int j = 0; j < p.n; ++j)
+      for (int c = 0; c < D; ++c) {
+        int q = colptr[D * j + c];
+        for (int r = c; r < D; ++r) rows[q++] = D * j + r;
+        for (int k = p.colptr[j] + 1; k < p.colptr[j + 1]; ++k)
+          for (int r = 0; r < D; ++r) rows[q++] = D * p.rows[k] + r;
+      }
+  }
+  // Position of entry (r, c) of diagonal block j, r >= c.
+  int Diagonal(int j, int r, int c) const { return colptr[D * j + c] + (r - c); }
+  // Position of entry (r, c) of the off-diagonal block at base-pattern position k (column j).
+  int OffDiagonal(int k, int j, int r, int c) const {
+    return colptr[D * j + c] + (D - c) + D * (k - base.colptr[j] - 1) + r;
+  }
+
+  const VertexPattern& base;
+  std::vector<int> colptr, rows;
+};
+
+// A CHOLMOD workspace; the factors it makes are freed with it.
+class Cholmod {
+ public:
+  Cholmod() { cholmod_start(&common_); }
+  ~Cholmod() {
+    for (cholmod_factor* f : factors_) cholmod_free_factor(&f, &common_);
+    cholmod_finish(&common_);
+  }
+  Cholmod(const Cholmod&) = delete;
+  Cholmod& operator=(const Cholmod&) = delete;
+
+  // A symmetric matrix given by its lower triangle (values may be null: pattern only).
+  static cholmod_sparse View(int n, std::vector<int>& colptr, std::vector<int>& rows,
+                             double* values) {
+    cholmod_sparse A{};
+    A.nrow = A.ncol = static_cast<std::size_t>(n);
+    A.nzmax = rows.size();
+    A.p = colptr.data();
+    A.i = rows.data();
+    A.x = values;
+    A.stype = -1;
+    A.itype = CHOLMOD_INT;
+    A.xtype = values != nullptr ? CHOLMOD_REAL : CHOLMOD_PATTERN;
+    A.dtype = CHOLMOD_DOUBLE;
+    A.sorted = 1;
+    A.packed = 1;
+    return A;
+  }
+
+  // Symbolic analysis with CHOLMOD's default choice of ordering, or with `perm` if given.
+  cholmod_factor* Analyze(cholmod_sparse* A, std::vector<int>* perm) {
+    if (perm != nullptr) {
+      common_.nmethods = 1;
+      common_.method[0].ordering = CHOLMOD_GIVEN;
+    } else {
+      common_.nmethods = 0;
+    }
+    cholmod_factor* f = cholmod_analyze_p(A, perm != nullptr ? perm->data() : nullptr, nullptr, 0,
+                                          &common_);
+    if (f == nullptr)
+      throw InputError("chordal initialisation: CHOLMOD's analysis failed (status " +
+                       std::to_string(common_.status) + ")");
+    factors_.push_back(f);
+    return f;
+  }
+
+  // Solves A X = B (A symmetric positive definite, analysed as f).
+  Eigen::MatrixXd Solve(cholmod_sparse* A, cholmod_factor* f, Eigen::MatrixXd& B,
+                        const char* what) {
+    if (!cholmod_factorize(A, f, &common_) || f->minor < f->n)
+      throw InputError(std::string("chordal initialisation: the ") + what +
+                       " system is singular (a connected component without an anchor, or "
+                       "constraints with zero information)");
+    cholmod_dense b{};
+    b.nrow = static_cast<std::size_t>(B.rows());
+    b.ncol = static_cast<std::size_t>(B.cols());
+    b.nzmax = b.nrow * b.ncol;
+    b.d = b.nrow;
+    b.x = B.data();
+    b.xtype = CHOLMOD_REAL;
+    b.dtype = CHOLMOD_DOUBLE;
+    cholmod_dense* x = cholmod_solve(CHOLMOD_A, f, &b, &common_);
+    if (x == nullptr)
+      throw InputError(std::string("chordal initialisation: solving the ") + what +
+                       " system failed");
+    Eigen::MatrixXd X = Eigen::Map<const Eigen::MatrixXd>(static_cast<const double*>(x->x),
+                                                          B.rows(), B.cols());
+    cholmod_free_dense(&x, &common_);
+    if (!X.allFinite())
+      throw InputError(std::string("chordal initialisation: solving the ") + what +
+                       " system failed");
+    return X;
+  }
+
+ private:
+  cholmod_common common_;
+  std::vector<cholmod_factor*> factors_;
+};
 
 template <int D>
 Eigen::Matrix<double, D, D> ProjectToSO(const Eigen::Matrix<double, D, D>& M) {
@@ -96,87 +258,113 @@ template <class PoseT>
 void InitializeChordalImpl(BasicPoseGraph<PoseT>& graph, const std::set<VertexId>& anchors) {
   constexpr int D = PoseT::kDimension;
   using MatrixD = Eigen::Matrix<double, D, D>;
-  CheckEndpoints(graph);
-  const auto index = UnknownIndices(graph, anchors);
-  int m = 0;
-  for (const auto& [id, k] : index) {
-    (void)id;
-    if (k >= 0) ++m;
-  }
+  using VectorD = Eigen::Matrix<double, D, 1>;
+  const VertexIndex<PoseT> index(graph, anchors);
+  const std::vector<EdgeEnds> edges = ResolveEdges(graph, index);
+  const int m = index.NumUnknowns();
   if (m == 0) return;
 
+  std::vector<PoseT*> pose_of_slot;
+  pose_of_slot.reserve(index.NumSlots());
+  for (auto& entry : graph.vertices) pose_of_slot.push_back(&entry.second);
   // Per vertex rotation (D x D); anchors keep theirs.
-  std::unordered_map<VertexId, MatrixD> rotation;
-  rotation.reserve(graph.vertices.size());
-  for (const auto& [id, pose] : graph.vertices) rotation[id] = pose.rotationMatrix();
+  std::vector<MatrixD> rotation(index.NumSlots());
+  for (std::size_t s = 0; s < index.NumSlots(); ++s)
+    rotation[s] = pose_of_slot[s]->rotationMatrix();
+
+  VertexPattern pattern = BuildPattern(m, edges);
+  Cholmod cholmod;
+  cholmod_sparse L_pattern = Cholmod::View(m, pattern.colptr, pattern.rows, nullptr);
+  cholmod_factor* L_factor = cholmod.Analyze(&L_pattern, nullptr);
+  const int* vertex_order = static_cast<const int*>(L_factor->Perm);
 
   // ---- 1. rotations. Unknown per vertex v and row c: r_v^c (D-vector), R_v = [r^0^T; ...].
   // Edge residual r_j^c - R~^T r_i^c, weight kappa: blocks H_ii += k I, H_jj += k I,
   // H_ij += -k R~, H_ji += -k R~^T. Anchored ends move to the right-hand side (one column per row
   // c).
-  Triplets triplets;
-  triplets.reserve(graph.constraints.size() * 4 * D * D);
+  BlockPattern<D> block_pattern(pattern);
+  std::vector<double> H_values(block_pattern.rows.size(), 0.0);
   Eigen::MatrixXd B = Eigen::MatrixXd::Zero(D * m, D);
-  const MatrixD I = MatrixD::Identity();
-  for (const auto& c : graph.constraints) {
+  // Adds M to block (bi, bj) of H, or M^T to (bj, bi): only the lower triangle is stored.
+  auto add_block = [&](int bi, int bj, int k, const MatrixD& M) {
+    for (int c = 0; c < D; ++c)
+      for (int r = 0; r < D; ++r) {
+        if (bi == bj) {
+          if (r >= c) H_values[block_pattern.Diagonal(bi, r, c)] += M(r, c);
+        } else if (bi > bj) {
+          H_values[block_pattern.OffDiagonal(k, bj, r, c)] += M(r, c);
+        } else {
+          H_values[block_pattern.OffDiagonal(k, bi, r, c)] += M(c, r);
+        }
+      }
+  };
+  for (std::size_t e = 0; e < edges.size(); ++e) {
+    const auto& c = graph.constraints[e];
     const double k = Kappa(c);
     const MatrixD Rm = MeasuredRotation(c);
-    const int i = index.at(c.from), j = index.at(c.to);
-    if (i >= 0) AddBlock<D>(triplets, i, i, k * I);
-    if (j >= 0) AddBlock<D>(triplets, j, j, k * I);
+    const int i = edges[e].i, j = edges[e].j;
+    for (int v : {i, j})
+      if (v >= 0)
+        for (int r = 0; r < D; ++r) H_values[block_pattern.Diagonal(v, r, r)] += k;
     if (i >= 0 && j >= 0) {
-      AddBlock<D>(triplets, i, j, -k * Rm);
-      AddBlock<D>(triplets, j, i, -k * Rm.transpose());
+      add_block(i, j, pattern.offdiag[e], -k * Rm);
+      if (i == j) add_block(j, i, -1, -k * Rm.transpose());
     } else if (i >= 0) {
       // r_j known: gradient term for r_i is -k R~ r_j -> B_i += k R~ r_j  (r_j = row c of R_j)
-      B.block<D, D>(D * i, 0) += k * Rm * rotation.at(c.to).transpose();
+      B.block<D, D>(D * i, 0) += k * Rm * rotation[edges[e].slot_j].transpose();
     } else if (j >= 0) {
-      B.block<D, D>(D * j, 0) += k * Rm.transpose() * rotation.at(c.from).transpose();
+      B.block<D, D>(D * j, 0) += k * Rm.transpose() * rotation[edges[e].slot_i].transpose();
     }
   }
-  SparseMatrix H(D * m, D * m);
-  H.setFromTriplets(triplets.begin(), triplets.end());
-  const Eigen::MatrixXd X = SolveSpd(H, B, "rotation");
-  for (auto& [id, pose] : graph.vertices) {
-    const int v = index.at(id);
+  std::vector<int> block_order(D * m);
+  for (int q = 0; q < m; ++q)
+    for (int r = 0; r < D; ++r) block_order[D * q + r] = D * vertex_order[q] + r;
+  cholmod_sparse H =
+      Cholmod::View(D * m, block_pattern.colptr, block_pattern.rows, H_values.data());
+  cholmod_factor* H_factor = cholmod.Analyze(&H, &block_order);
+  const Eigen::MatrixXd X = cholmod.Solve(&H, H_factor, B, "rotation");
+  for (std::size_t s = 0; s < index.NumSlots(); ++s) {
+    const int v = index.Unknown(static_cast<int>(s));
     if (v < 0) continue;
     // Column c of X's block holds r_v^c, i.e. row c of R_v.
     const MatrixD R = ProjectToSO<D>(X.block<D, D>(D * v, 0).transpose());
-    SetRotation(pose, R);
-    rotation[id] = R;
+    SetRotation(*pose_of_slot[s], R);
+    rotation[s] = R;
   }
 
   // ---- 2. translations: weighted Laplacian in t, one column per coordinate.
-  triplets.clear();
+  std::vector<double> L_values(pattern.rows.size(), 0.0);
   Eigen::MatrixXd b = Eigen::MatrixXd::Zero(m, D);
-  for (const auto& c : graph.constraints) {
+  for (std::size_t e = 0; e < edges.size(); ++e) {
+    const auto& c = graph.constraints[e];
     const double w = Tau(c);
-    const int i = index.at(c.from), j = index.at(c.to);
+    const int i = edges[e].i, j = edges[e].j;
     // t_j - t_i = R_i t~ =: d
-    const Eigen::Matrix<double, D, 1> d = rotation.at(c.from) * c.T_from_to.translation;
+    const VectorD d = rotation[edges[e].slot_i] * c.T_from_to.translation;
     if (i >= 0) {
-      triplets.emplace_back(i, i, w);
+      L_values[pattern.colptr[i]] += w;
       b.row(i) -= w * d.transpose();
     }
     if (j >= 0) {
-      triplets.emplace_back(j, j, w);
+      L_values[pattern.colptr[j]] += w;
       b.row(j) += w * d.transpose();
     }
     if (i >= 0 && j >= 0) {
-      triplets.emplace_back(i, j, -w);
-      triplets.emplace_back(j, i, -w);
+      if (i == j)
+        L_values[pattern.colptr[i]] -= 2.0 * w;
+      else
+        L_values[pattern.offdiag[e]] -= w;
     } else if (i >= 0) {
-      b.row(i) += w * graph.vertices.at(c.to).translation.transpose();
+      b.row(i) += w * pose_of_slot[edges[e].slot_j]->translation.transpose();
     } else if (j >= 0) {
-      b.row(j) += w * graph.vertices.at(c.from).translation.transpose();
+      b.row(j) += w * pose_of_slot[edges[e].slot_i]->translation.transpose();
     }
   }
-  SparseMatrix L(m, m);
-  L.setFromTriplets(triplets.begin(), triplets.end());
-  const Eigen::MatrixXd T = SolveSpd(L, b, "translation");
-  for (auto& [id, pose] : graph.vertices) {
-    const int v = index.at(id);
-    if (v >= 0) pose.translation = T.row(v).transpose();
+  cholmod_sparse L = Cholmod::View(m, pattern.colptr, pattern.rows, L_values.data());
+  const Eigen::MatrixXd T = cholmod.Solve(&L, L_factor, b, "translation");
+  for (std::size_t s = 0; s < index.NumSlots(); ++s) {
+    const int v = index.Unknown(static_cast<int>(s));
+    if (v >= 0) pose_of_slot[s]->translation = T.row(v).transpose();
   }
 }
 

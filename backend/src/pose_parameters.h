@@ -4,7 +4,6 @@
 
 #include <memory>
 
-#include <ceres/autodiff_cost_function.h>
 #include <ceres/manifold.h>
 #include <ceres/product_manifold.h>
 
@@ -60,7 +59,8 @@ struct PoseParameters<Pose2> {
   }
 };
 
-// The weighted residual of one constraint, as a Ceres cost function. `repaired` is set when the
+// The weighted residual of one constraint, as a Ceres cost function with analytic Jacobians (the
+// templated functors in residual_*.h are their autodiff reference). `repaired` is set when the
 // information matrix was indefinite and had to be clamped.
 inline std::unique_ptr<ceres::CostFunction> MakeCostFunction(const Constraint3& c,
                                                              ObjectiveKind kind, bool* repaired) {
@@ -68,13 +68,12 @@ inline std::unique_ptr<ceres::CostFunction> MakeCostFunction(const Constraint3& 
     *repaired = false;
     const double kappa = RotationPrecision3(c.information.block<3, 3>(3, 3));
     const double tau = TranslationPrecision<3>(c.information.block<3, 3>(0, 0));
-    return std::make_unique<ceres::AutoDiffCostFunction<ChordalPose3Residual, 12, 7, 7>>(
-        new ChordalPose3Residual(c.T_from_to, kappa, tau));
+    return std::make_unique<ChordalPose3Cost>(c.T_from_to, kappa, tau);
   }
   const auto sqrt_info = ComputeSqrtInformation<6>(c.information);
   *repaired = sqrt_info.repaired;
-  return std::make_unique<ceres::AutoDiffCostFunction<RelativePose3Residual, 6, 7, 7>>(
-      new RelativePose3Residual(c.T_from_to, sqrt_info.U, kind == ObjectiveKind::kG2o));
+  return std::make_unique<RelativePose3Cost>(c.T_from_to, sqrt_info.U,
+                                             kind == ObjectiveKind::kG2o);
 }
 
 inline std::unique_ptr<ceres::CostFunction> MakeCostFunction(const Constraint2& c,
@@ -83,13 +82,11 @@ inline std::unique_ptr<ceres::CostFunction> MakeCostFunction(const Constraint2& 
     *repaired = false;
     const double kappa = c.information(2, 2);
     const double tau = TranslationPrecision<2>(c.information.block<2, 2>(0, 0));
-    return std::make_unique<ceres::AutoDiffCostFunction<ChordalPose2Residual, 6, 3, 3>>(
-        new ChordalPose2Residual(c.T_from_to, kappa, tau));
+    return std::make_unique<ChordalPose2Cost>(c.T_from_to, kappa, tau);
   }
   const auto sqrt_info = ComputeSqrtInformation<3>(c.information);
   *repaired = sqrt_info.repaired;
-  return std::make_unique<ceres::AutoDiffCostFunction<RelativePose2Residual, 3, 3, 3>>(
-      new RelativePose2Residual(c.T_from_to, sqrt_info.U));
+  return std::make_unique<RelativePose2Cost>(c.T_from_to, sqrt_info.U);
 }
 
 }  // namespace cairn::internal

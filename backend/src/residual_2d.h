@@ -1,10 +1,12 @@
 #pragma once
-// Relative-pose residuals between two SE(2) poses, for Ceres autodiff. 2D graphs are solved
-// natively: parameter block per pose (3 doubles) [x, y, theta] = T_world_pose; theta is free and
-// wrapped only when written back.
+// Relative-pose residuals between two SE(2) poses: templated functors (the reference, usable with
+// Ceres autodiff) and cost functions with analytic Jacobians (what the optimiser uses). 2D graphs
+// are solved natively: parameter block per pose (3 doubles) [x, y, theta] = T_world_pose, Euclidean;
+// theta is free and wrapped only when written back.
 
 #include <cmath>
 
+#include <ceres/sized_cost_function.h>
 #include <Eigen/Core>
 
 #include "cairn/graph/pose.h"
@@ -83,6 +85,115 @@ class ChordalPose2Residual {
 
  private:
   Pose2 measured_;
+  double sqrt_kappa_;
+  double sqrt_tau_;
+};
+
+// RelativePose2Residual with analytic Jacobians. With u = R(th_i)^T (t_j - t_i):
+//   d e_t / dt_j = R~^T R_i^T = -d e_t / dt_i,  d e_t / dth_i = R~^T [u_y, -u_x],
+//   d e_th / dth_j = 1 = -d e_th / dth_i (the wrap is piecewise constant); then r = U e.
+class RelativePose2Cost final : public ceres::SizedCostFunction<3, 3, 3> {
+ public:
+  RelativePose2Cost(const Pose2& T_i_j_measured, const Eigen::Matrix3d& sqrt_info)
+      : measured_(T_i_j_measured),
+        cos_measured_(std::cos(T_i_j_measured.theta)),
+        sin_measured_(std::sin(T_i_j_measured.theta)),
+        sqrt_info_(sqrt_info) {}
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    const double* pose_i = parameters[0];
+    const double* pose_j = parameters[1];
+    // The same operations as RelativePose2Residual::operator()<double>.
+    const double dx = pose_j[0] - pose_i[0];
+    const double dy = pose_j[1] - pose_i[1];
+    const double ci = std::cos(pose_i[2]), si = std::sin(pose_i[2]);
+    const double ux = ci * dx + si * dy - measured_.translation.x();
+    const double uy = -si * dx + ci * dy - measured_.translation.y();
+    const double cm = cos_measured_, sm = sin_measured_;
+    Eigen::Vector3d e;
+    e << cm * ux + sm * uy, -sm * ux + cm * uy,
+        WrapAngleJet(pose_j[2] - pose_i[2] - measured_.theta);
+    Eigen::Map<Eigen::Vector3d> residual(residuals);
+    residual = sqrt_info_ * e;
+    if (jacobians == nullptr) return true;
+
+    // B = R~^T R_i^T = R(th_i + th~)^T.
+    const double c = cm * ci - sm * si, s = cm * si + sm * ci;
+    Eigen::Matrix3d J_j;  // d e / d pose_j
+    J_j << c, s, 0.0,     //
+        -s, c, 0.0,       //
+        0.0, 0.0, 1.0;
+    // d u / dth_i = [-s_i dx + c_i dy, -c_i dx - s_i dy] = [u_y + t~_y, -(u_x + t~_x)].
+    const double dux = uy + measured_.translation.y();
+    const double duy = -(ux + measured_.translation.x());
+    using RowMajor3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
+    if (jacobians[0] != nullptr) {
+      Eigen::Matrix3d J_i = -J_j;
+      J_i(0, 2) = cm * dux + sm * duy;
+      J_i(1, 2) = -sm * dux + cm * duy;
+      Eigen::Map<RowMajor3>(jacobians[0]).noalias() = sqrt_info_ * J_i;
+    }
+    if (jacobians[1] != nullptr) Eigen::Map<RowMajor3>(jacobians[1]).noalias() = sqrt_info_ * J_j;
+    return true;
+  }
+
+ private:
+  Pose2 measured_;
+  double cos_measured_;
+  double sin_measured_;
+  Eigen::Matrix3d sqrt_info_;
+};
+
+// ChordalPose2Residual with analytic Jacobians (derivatives of the cosines and sines).
+class ChordalPose2Cost final : public ceres::SizedCostFunction<6, 3, 3> {
+ public:
+  ChordalPose2Cost(const Pose2& T_i_j_measured, double kappa, double tau)
+      : measured_(T_i_j_measured),
+        cos_measured_(std::cos(T_i_j_measured.theta)),
+        sin_measured_(std::sin(T_i_j_measured.theta)),
+        sqrt_kappa_(std::sqrt(kappa)),
+        sqrt_tau_(std::sqrt(tau)) {}
+
+  bool Evaluate(double const* const* parameters, double* r, double** jacobians) const override {
+    const double* pose_i = parameters[0];
+    const double* pose_j = parameters[1];
+    const double ci = std::cos(pose_i[2]), si = std::sin(pose_i[2]);
+    const double cj = std::cos(pose_j[2]), sj = std::sin(pose_j[2]);
+    const double cm = cos_measured_, sm = sin_measured_;
+    const double c = ci * cm - si * sm;
+    const double s = si * cm + ci * sm;
+    const double k = sqrt_kappa_, w = sqrt_tau_;
+    r[0] = k * (cj - c);
+    r[1] = k * (sj - s);
+    r[2] = k * (-sj + s);
+    r[3] = k * (cj - c);
+    const double tx = measured_.translation.x(), ty = measured_.translation.y();
+    const double rtx = ci * tx - si * ty, rty = si * tx + ci * ty;  // R_i t~
+    r[4] = w * (pose_j[0] - pose_i[0] - rtx);
+    r[5] = w * (pose_j[1] - pose_i[1] - rty);
+    if (jacobians == nullptr) return true;
+    if (jacobians[0] != nullptr) {
+      double* J = jacobians[0];  // 6 x 3, row-major; d c / dth_i = -s, d s / dth_i = c
+      const double rows[6][3] = {{0.0, 0.0, k * s},   {0.0, 0.0, -k * c}, {0.0, 0.0, k * c},
+                                 {0.0, 0.0, k * s},   {-w, 0.0, w * rty}, {0.0, -w, -w * rtx}};
+      for (int a = 0; a < 6; ++a)
+        for (int b = 0; b < 3; ++b) J[3 * a + b] = rows[a][b];
+    }
+    if (jacobians[1] != nullptr) {
+      double* J = jacobians[1];
+      const double rows[6][3] = {{0.0, 0.0, -k * sj}, {0.0, 0.0, k * cj}, {0.0, 0.0, -k * cj},
+                                 {0.0, 0.0, -k * sj}, {w, 0.0, 0.0},      {0.0, w, 0.0}};
+      for (int a = 0; a < 6; ++a)
+        for (int b = 0; b < 3; ++b) J[3 * a + b] = rows[a][b];
+    }
+    return true;
+  }
+
+ private:
+  Pose2 measured_;
+  double cos_measured_;
+  double sin_measured_;
   double sqrt_kappa_;
   double sqrt_tau_;
 };

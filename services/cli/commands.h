@@ -18,5 +18,7 @@ void AddDemoCommand(CLI::App& app);      // demo_command.cpp
 // In the cairn-sensor program (sensor_main.cpp), which links OpenCV:
 void AddSynthCommand(CLI::App& app);     // synth_command.cpp   (synthetic rubble sequences)
 void AddDecodeCommand(CLI::App& app);    // decode_command.cpp  (fringe sequences -> depth)
+void AddOdometryCommand(CLI::App& app);  // odometry_command.cpp (frontend over a TUM folder)
+void AddLandmarksCommand(CLI::App& app); // landmarks_command.cpp (draws clusters and matches)
 
 }  // namespace cairn::cli

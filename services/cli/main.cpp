@@ -13,7 +13,7 @@
 
 namespace {
 
-constexpr const char* kSensorCommands[] = {"synth", "decode"};
+constexpr const char* kSensorCommands[] = {"synth", "decode", "odometry", "landmarks"};
 
 bool IsSensorCommand(const char* name) {
   for (const char* command : kSensorCommands)
@@ -48,5 +48,7 @@ int main(int argc, char** argv) {
   // Listed for --help; `cairn synth ...` runs cairn-sensor before parsing gets here.
   app.add_subcommand("synth", "Synthetic rubble RGB-D sequences (run `cairn synth --help`)");
   app.add_subcommand("decode", "Decode a fringe sequence into depth (run `cairn decode --help`)");
+  app.add_subcommand("odometry", "Visual odometry over a TUM RGB-D folder (run `cairn odometry --help`)");
+  app.add_subcommand("landmarks", "Draw a frame's landmark clusters and matches (run `cairn landmarks --help`)");
   return cairn::cli::ParseAndRun(app, argc, argv);
 }

@@ -1,4 +1,4 @@
-// cairn-sensor: the subcommands that need OpenCV (synth, decode; later odometry and landmarks).
+// cairn-sensor: the subcommands that need OpenCV (synth, decode, odometry, landmarks).
 // `cairn` runs this program for them (see main.cpp), so that the graph tools (optimize, eval,
 // graph-sim) start without loading OpenCV's ~150 shared libraries (0.1-0.2 s per process).
 
@@ -11,5 +11,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   cairn::cli::AddSynthCommand(app);
   cairn::cli::AddDecodeCommand(app);
+  cairn::cli::AddOdometryCommand(app);
+  cairn::cli::AddLandmarksCommand(app);
   return cairn::cli::ParseAndRun(app, argc, argv);
 }

@@ -1,9 +1,11 @@
-// Residuals: autodiff Jacobians against central numerical differences, closed-form values of each
-// objective, and the manifold invariants of the pose parameterisation.
+// Residuals: autodiff Jacobians of the reference functors against central numerical differences,
+// the optimiser's analytic cost functions against autodiff (values and tangent-space Jacobians),
+// closed-form values of each objective, and the manifold invariants of the pose parameterisation.
 
 #include <cmath>
 #include <random>
 
+#include <ceres/autodiff_cost_function.h>
 #include <ceres/manifold_test_utils.h>
 #include <ceres/numeric_diff_cost_function.h>
 #include <gmock/gmock.h>
@@ -61,7 +63,7 @@ TEST_P(Residual3Test, AutodiffJacobiansMatchNumericalDifferences) {
     PoseParameters<Pose3>::Write(Ti, a);
     PoseParameters<Pose3>::Write(Tj, b);
     bool repaired = true;
-    const auto cost = MakeCostFunction(c, GetParam(), &repaired);
+    MakeCostFunction(c, GetParam(), &repaired);
     EXPECT_FALSE(repaired);
     if (GetParam() == ObjectiveKind::kSeSync) {
       ExpectJacobiansMatch<ChordalPose3Residual, 12, 7>(
@@ -73,7 +75,81 @@ TEST_P(Residual3Test, AutodiffJacobiansMatchNumericalDifferences) {
       const auto U = ComputeSqrtInformation<6>(c.information).U;
       const bool half = GetParam() == ObjectiveKind::kG2o;
       ExpectJacobiansMatch<RelativePose3Residual, 6, 7>(
-          new RelativePose3Residual(c.T_from_to, U, half), *cost, a, b, 1e-6);
+          new RelativePose3Residual(c.T_from_to, U, half),
+          ceres::AutoDiffCostFunction<RelativePose3Residual, 6, 7, 7>(
+              new RelativePose3Residual(c.T_from_to, U, half)),
+          a, b, 1e-6);
+    }
+  }
+}
+
+// The autodiff reference of MakeCostFunction's cost: the same functor and weights.
+std::unique_ptr<ceres::CostFunction> AutodiffCost(const Constraint3& c, ObjectiveKind kind) {
+  if (kind == ObjectiveKind::kSeSync) {
+    const double kappa = RotationPrecision3(c.information.block<3, 3>(3, 3));
+    const double tau = TranslationPrecision<3>(c.information.block<3, 3>(0, 0));
+    return std::make_unique<ceres::AutoDiffCostFunction<ChordalPose3Residual, 12, 7, 7>>(
+        new ChordalPose3Residual(c.T_from_to, kappa, tau));
+  }
+  return std::make_unique<ceres::AutoDiffCostFunction<RelativePose3Residual, 6, 7, 7>>(
+      new RelativePose3Residual(c.T_from_to, ComputeSqrtInformation<6>(c.information).U,
+                                kind == ObjectiveKind::kG2o));
+}
+
+// Residuals (1e-12) and Jacobians in the tangent space, J P with P the manifold's PlusJacobian
+// (1e-9), of the analytic cost against autodiff; also with one block's Jacobian not requested.
+void ExpectAnalyticMatchesAutodiff3(const ceres::CostFunction& analytic,
+                                    const ceres::CostFunction& autodiff, const double* a,
+                                    const double* b, const std::string& what) {
+  const int R = analytic.num_residuals();
+  ASSERT_EQ(R, autodiff.num_residuals());
+  const auto manifold = PoseParameters<Pose3>::MakeManifold();
+  const double* params[2] = {a, b};
+  std::vector<double> r1(R), r2(R), r3(R);
+  std::vector<double> ja1(R * 7), jb1(R * 7), ja2(R * 7), jb2(R * 7), jb3(R * 7);
+  double* j1[2] = {ja1.data(), jb1.data()};
+  double* j2[2] = {ja2.data(), jb2.data()};
+  double* j3[2] = {nullptr, jb3.data()};
+  ASSERT_TRUE(analytic.Evaluate(params, r1.data(), j1));
+  ASSERT_TRUE(autodiff.Evaluate(params, r2.data(), j2));
+  ASSERT_TRUE(analytic.Evaluate(params, r3.data(), j3));
+  for (int k = 0; k < R; ++k) {
+    EXPECT_NEAR(r1[k], r2[k], 1e-12 * (1.0 + std::abs(r2[k]))) << what << ", residual " << k;
+    EXPECT_EQ(r1[k], r3[k]) << what;
+  }
+  for (int block = 0; block < 2; ++block) {
+    using Ambient = Eigen::Matrix<double, Eigen::Dynamic, 7, Eigen::RowMajor>;
+    const Eigen::Map<const Ambient> J_analytic(j1[block], R, 7), J_autodiff(j2[block], R, 7);
+    Eigen::Matrix<double, 7, 6, Eigen::RowMajor> P;
+    ASSERT_TRUE(manifold->PlusJacobian(params[block], P.data()));
+    const Eigen::MatrixXd T_analytic = J_analytic * P, T_autodiff = J_autodiff * P;
+    for (int r = 0; r < R; ++r)
+      for (int c = 0; c < 6; ++c)
+        EXPECT_NEAR(T_analytic(r, c), T_autodiff(r, c), 1e-9)
+            << what << ", d r" << r << " / d pose_" << (block == 0 ? "i" : "j") << "[" << c << "]";
+  }
+  for (int k = 0; k < R * 7; ++k) EXPECT_EQ(jb1[k], jb3[k]) << what;
+}
+
+TEST_P(Residual3Test, AnalyticJacobiansMatchAutodiff) {
+  std::mt19937 rng(17);
+  // Error rotations from zero (the small-angle series) over typical (0.3) to large (up to and
+  // beyond pi, where the rotation vector wraps).
+  for (const double error_scale : {0.0, 1e-7, 1e-4, 0.3, 1.5, 3.0}) {
+    for (int trial = 0; trial < 10; ++trial) {
+      Constraint3 c;
+      c.T_from_to = RandomPose3(rng, 0.8);
+      c.information = RandomInformation6(rng);
+      const Pose3 Ti = RandomPose3(rng, 1.0);
+      const Pose3 Tj = Ti * c.T_from_to * RandomPose3(rng, error_scale);
+      double a[7], b[7];
+      PoseParameters<Pose3>::Write(Ti, a);
+      PoseParameters<Pose3>::Write(Tj, b);
+      bool repaired = false;
+      const auto analytic = MakeCostFunction(c, GetParam(), &repaired);
+      const auto autodiff = AutodiffCost(c, GetParam());
+      ExpectAnalyticMatchesAutodiff3(*analytic, *autodiff, a, b,
+                                     "error scale " + std::to_string(error_scale));
     }
   }
 }
@@ -151,6 +227,46 @@ TEST(Residual2Test, AutodiffJacobiansMatchNumericalDifferences) {
         ceres::AutoDiffCostFunction<ChordalPose2Residual, 6, 3, 3>(
             new ChordalPose2Residual(m, 2.0, 5.0)),
         a, b, 1e-6);
+  }
+}
+
+TEST(Residual2Test, AnalyticJacobiansMatchAutodiff) {
+  std::mt19937 rng(23);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int trial = 0; trial < 40; ++trial) {
+    Constraint2 c;
+    c.T_from_to = Pose2(n(rng), n(rng), 3.0 * n(rng));
+    Eigen::Matrix3d A;
+    for (int i = 0; i < 9; ++i) A.data()[i] = n(rng);
+    c.information = A * A.transpose() + Eigen::Matrix3d::Identity();
+    const double a[3] = {n(rng), n(rng), 4.0 * n(rng)};
+    const double b[3] = {n(rng), n(rng), 4.0 * n(rng)};
+    const double* params[2] = {a, b};
+    const auto U = ComputeSqrtInformation<3>(c.information).U;
+    const double kappa = c.information(2, 2);
+    const double tau = TranslationPrecision<2>(c.information.block<2, 2>(0, 0));
+    for (ObjectiveKind kind : {ObjectiveKind::kDefault, ObjectiveKind::kSeSync}) {
+      bool repaired = false;
+      const auto analytic = MakeCostFunction(c, kind, &repaired);
+      std::unique_ptr<ceres::CostFunction> autodiff;
+      if (kind == ObjectiveKind::kSeSync)
+        autodiff = std::make_unique<ceres::AutoDiffCostFunction<ChordalPose2Residual, 6, 3, 3>>(
+            new ChordalPose2Residual(c.T_from_to, kappa, tau));
+      else
+        autodiff = std::make_unique<ceres::AutoDiffCostFunction<RelativePose2Residual, 3, 3, 3>>(
+            new RelativePose2Residual(c.T_from_to, U));
+      const int R = analytic->num_residuals();
+      std::vector<double> r1(R), r2(R), ja1(3 * R), jb1(3 * R), ja2(3 * R), jb2(3 * R);
+      double* j1[2] = {ja1.data(), jb1.data()};
+      double* j2[2] = {ja2.data(), jb2.data()};
+      ASSERT_TRUE(analytic->Evaluate(params, r1.data(), j1));
+      ASSERT_TRUE(autodiff->Evaluate(params, r2.data(), j2));
+      for (int k = 0; k < R; ++k) EXPECT_NEAR(r1[k], r2[k], 1e-12 * (1.0 + std::abs(r2[k])));
+      for (int k = 0; k < 3 * R; ++k) {
+        EXPECT_NEAR(ja1[k], ja2[k], 1e-9) << ToString(kind) << ", d r / d pose_i, entry " << k;
+        EXPECT_NEAR(jb1[k], jb2[k], 1e-9) << ToString(kind) << ", d r / d pose_j, entry " << k;
+      }
+    }
   }
 }
 

@@ -3,17 +3,17 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <random>
+#include <type_traits>
+#include <vector>
 
 #include "cairn/frontend/structured_light.h"
+#include "cairn/frontend/synthetic/noise.h"
 #include "cairn/frontend/synthetic/renderer.h"
 #include "cairn/graph/error.h"
+#include "phase_math.h"
 
 namespace cairn {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kTwoPi = 2.0 * kPi;
 
 void CheckCalibration(const ProjectorCalibration& calibration, const char* what) {
   std::string why;
@@ -40,6 +40,7 @@ synthetic::RenderedView ProjectorDepthView(const synthetic::Scene& scene,
                                            const Pose3& T_world_camera) {
   synthetic::RenderOptions options;
   options.shade = false;
+  options.range_and_ids = false;
   return synthetic::RenderView(scene, calibration.projector,
                                T_world_camera * calibration.T_camera_projector, options);
 }
@@ -56,56 +57,107 @@ Illumination Illuminate(const synthetic::RenderedView& cam, const synthetic::Ren
   const Eigen::Vector3d& t = T_projector_camera.translation;
   const Eigen::Vector3d projector_centre = cal.T_camera_projector.translation;
   const PinholeCamera& pc = cal.projector;
+  const PinholeCamera& cc = cal.camera;
+  // The camera ray of pixel (u, v) is (x_u, y_v, 1); in the projector frame R (x_u, y_v, 1) =
+  // x_u R.col(0) + (y_v R.col(1) + R.col(2)): the bracket is fixed per row, x_u per column.
+  std::vector<double> ray_x(static_cast<std::size_t>(W));
+  for (int u = 0; u < W; ++u) ray_x[u] = (u - cc.cx) / cc.fx;
+  const Eigen::Vector3d r0 = R.col(0);
+  const float* zbuf = proj.depth.ptr<float>(0);
+  const std::size_t zbuf_stride = proj.depth.step1();
+  const double u_max = pc.width - 0.5, v_max = pc.height - 0.5;
   for (int v = 0; v < H; ++v) {
+    const double ray_y = (v - cc.cy) / cc.fy;
+    const Eigen::Vector3d row_dir = ray_y * R.col(1) + R.col(2);
     const float* depth = cam.depth.ptr<float>(v);
     const cv::Vec3f* normal = cam.normal_camera.ptr<cv::Vec3f>(v);
+    unsigned char* lit = out.lit.ptr<unsigned char>(v);
+    double* up_row = out.u_p.ptr<double>(v);
+    double* cos_row = out.cos_inc.ptr<double>(v);
     for (int u = 0; u < W; ++u) {
       const double z = depth[u];
       if (!(z > 0.0) || !std::isfinite(z)) continue;
-      const Eigen::Vector3d P = cal.camera.Backproject(u, v, z);
-      const Eigen::Vector3d Pp = R * P + t;
+      const double xn = ray_x[u];
+      const Eigen::Vector3d Pp = z * (xn * r0 + row_dir) + t;  // = R * P + t
       if (Pp.z() <= 0.0) continue;
-      const double up = pc.fx * Pp.x() / Pp.z() + pc.cx;
-      const double vp = pc.fy * Pp.y() / Pp.z() + pc.cy;
-      if (!(up >= -0.5 && up < pc.width - 0.5 && vp >= -0.5 && vp < pc.height - 0.5)) continue;
-      const Eigen::Vector3d n(normal[u][0], normal[u][1], normal[u][2]);
-      const double cos_inc = n.dot((projector_centre - P).normalized());
+      const double inv_z = 1.0 / Pp.z();
+      const double up = pc.fx * Pp.x() * inv_z + pc.cx;
+      const double vp = pc.fy * Pp.y() * inv_z + pc.cy;
+      if (!(up >= -0.5 && up < u_max && vp >= -0.5 && vp < v_max)) continue;
+      const Eigen::Vector3d to_projector = projector_centre - Eigen::Vector3d(xn * z, ray_y * z, z);
+      const double cos_inc =
+          (normal[u][0] * to_projector.x() + normal[u][1] * to_projector.y() + normal[u][2] * to_projector.z()) /
+          to_projector.norm();
       if (!(cos_inc > 0.0)) continue;
-      const int iu = std::clamp(static_cast<int>(std::lround(up)), 0, pc.width - 1);
-      const int iv = std::clamp(static_cast<int>(std::lround(vp)), 0, pc.height - 1);
-      const double zbuf = proj.depth.at<float>(iv, iu);
-      if (zbuf > 0.0 && zbuf < Pp.z() - ShadowTolerance(Pp.z())) continue;  // shadowed
-      out.lit.at<unsigned char>(v, u) = 255;
-      out.u_p.at<double>(v, u) = up;
-      out.cos_inc.at<double>(v, u) = cos_inc;
+      // Nearest projector pixel: up, vp >= -0.5 here, so rounding is truncation of x + 0.5.
+      const int iu = std::min(static_cast<int>(up + 0.5), pc.width - 1);
+      const int iv = std::min(static_cast<int>(vp + 0.5), pc.height - 1);
+      const double zp = zbuf[static_cast<std::size_t>(iv) * zbuf_stride + static_cast<std::size_t>(iu)];
+      if (zp > 0.0 && zp < Pp.z() - ShadowTolerance(Pp.z())) continue;  // shadowed
+      lit[u] = 255;
+      up_row[u] = up;
+      cos_row[u] = cos_inc;
     }
   }
   return out;
 }
 
-// Standard normal deviates from mt19937_64 by Box-Muller (the same on every platform, unlike
-// std::normal_distribution).
-class Gaussian {
- public:
-  explicit Gaussian(std::uint64_t seed) : rng_(seed) {}
-  double operator()() {
-    if (has_spare_) {
-      has_spare_ = false;
-      return spare_;
-    }
-    const double u1 = (static_cast<double>(rng_() >> 11) + 0.5) * (1.0 / 9007199254740992.0);
-    const double u2 = static_cast<double>(rng_() >> 11) * (1.0 / 9007199254740992.0);
-    const double r = std::sqrt(-2.0 * std::log(u1));
-    spare_ = r * std::sin(kTwoPi * u2);
-    has_spare_ = true;
-    return r * std::cos(kTwoPi * u2);
-  }
+// The k-th smallest value (0-based), exactly what std::nth_element finds, in a third of its time on
+// a frame's 300 000 peaks: a histogram over [min, max] finds the bin holding rank k, and only that
+// bin's values are selected from. Reorders *values.
+double OrderStatistic(std::vector<double>* values, std::size_t k) {
+  std::vector<double>& v = *values;
+  const auto [lo_it, hi_it] = std::minmax_element(v.begin(), v.end());
+  const double lo = *lo_it, hi = *hi_it;
+  if (!(hi > lo)) return lo;  // all equal (or not comparable: leave it to the caller's test)
+  constexpr int kBins = 4096;
+  const double scale = kBins / (hi - lo);
+  auto bin = [&](double x) { return std::min(kBins - 1, static_cast<int>((x - lo) * scale)); };
+  std::vector<std::size_t> count(kBins, 0);
+  for (double x : v) ++count[bin(x)];
+  int b = 0;
+  std::size_t below = 0;
+  while (below + count[b] <= k) below += count[b++];
+  // The bin is monotone in x, so rank k is the (k - below)-th smallest of bin b.
+  std::vector<double> in_bin;
+  in_bin.reserve(count[b]);
+  for (double x : v)
+    if (bin(x) == b) in_bin.push_back(x);
+  const auto nth = in_bin.begin() + static_cast<std::ptrdiff_t>(k - below);
+  std::nth_element(in_bin.begin(), nth, in_bin.end());
+  return *nth;
+}
 
- private:
-  std::mt19937_64 rng_;
-  double spare_ = 0.0;
-  bool has_spare_ = false;
-};
+// One fringe image row of one group: I_k = base + half (1 + cos(phi + (k - 2) 2 pi / 3)) + sigma n,
+// where cos(phi -+ 2 pi / 3) = -cos(phi) / 2 +- sqrt(3) / 2 sin(phi) (weights wc, ws), so one sincos
+// per pixel and group serves the three shifts. Clamped to [0, 255]; 8-bit output is rounded. The
+// restrict qualifiers let the loop vectorise (an 8-bit output could otherwise alias the inputs).
+template <typename Pixel>
+CAIRN_NO_TRAPPING_MATH void FringeRow(int W, const double* __restrict base, const double* __restrict half,
+                                      const double* __restrict cos_phi, const double* __restrict sin_phi,
+                                      const double* __restrict noise, double sigma, double wc, double ws,
+                                      Pixel* __restrict out) {
+  for (int u = 0; u < W; ++u) {
+    double value = base[u] + half[u] * (1.0 + wc * cos_phi[u] + ws * sin_phi[u]) + sigma * noise[u];
+    value = value > 0.0 ? value : 0.0;  // std::max and std::min, written out (see CAIRN_NO_TRAPPING_MATH)
+    value = value < 255.0 ? value : 255.0;
+    if constexpr (std::is_same_v<Pixel, unsigned char>)
+      out[u] = static_cast<unsigned char>(static_cast<int>(value + 0.5));  // value >= 0: round half up
+    else
+      out[u] = static_cast<float>(value);
+  }
+}
+
+// The three rows of one group (shifts -2 pi / 3, 0, +2 pi / 3).
+template <typename Pixel>
+void FringeGroupRows(int W, const double* base, const double* half, const double* cos_phi, const double* sin_phi,
+                     const double* noise, double sigma, Pixel* const out[3]) {
+  constexpr double kHalfSqrt3 = 0.86602540378443864676;
+  const double cos_weight[3] = {-0.5, 1.0, -0.5}, sin_weight[3] = {kHalfSqrt3, 0.0, -kHalfSqrt3};
+  for (int k = 0; k < 3; ++k)
+    FringeRow(W, base, half, cos_phi, sin_phi, noise + static_cast<std::ptrdiff_t>(k) * W, sigma, cos_weight[k],
+              sin_weight[k], out[k]);
+}
 
 }  // namespace
 
@@ -150,17 +202,21 @@ Frame SimulateStructuredLight(const synthetic::Scene& scene, const ProjectorCali
         }
     }
     if (!peaks.empty()) {
-      const auto nth = peaks.begin() + static_cast<std::ptrdiff_t>(noise.exposure_percentile * (peaks.size() - 1));
-      std::nth_element(peaks.begin(), nth, peaks.end());
-      if (*nth > 0.0) exposure = std::clamp(noise.exposure_target / *nth, 0.1, 10.0);
+      const double peak =
+          OrderStatistic(&peaks, static_cast<std::size_t>(noise.exposure_percentile * (peaks.size() - 1)));
+      if (peak > 0.0) exposure = std::clamp(noise.exposure_target / peak, 0.1, 10.0);
     }
   }
   const double ambient = noise.ambient * exposure, gain = noise.projector_gain * exposure;
   const std::size_t groups = calibration.periods.size();
   std::vector<cv::Mat> images(3 * groups);
   for (auto& m : images) m.create(H, W, noise.quantize_8bit ? CV_8UC1 : CV_32FC1);
-  Gaussian gauss(seed);
-  std::vector<double> shift_cos(3);
+  // Row by row: the per-pixel terms once, then per group one sincos per pixel and 3 W deviates.
+  // Noise is drawn for every pixel, surface or not, so a pixel's noise does not depend on the scene.
+  synthetic::NormalSampler gauss(seed);
+  const double sigma = noise.grey_noise_std;
+  const std::size_t w = static_cast<std::size_t>(W);
+  std::vector<double> base(w), half(w), cos_phi(w), sin_phi(w), deviates(3 * w, 0.0);
   for (int v = 0; v < H; ++v) {
     const cv::Vec3f* albedo = cam.albedo.ptr<cv::Vec3f>(v);
     const float* depth = cam.depth.ptr<float>(v);
@@ -170,20 +226,21 @@ Frame SimulateStructuredLight(const synthetic::Scene& scene, const ProjectorCali
     for (int u = 0; u < W; ++u) {
       const bool surface = depth[u] > 0.0f;
       const double a = surface ? (albedo[u][0] + albedo[u][1] + albedo[u][2]) / 3.0 : 0.0;
-      const double base = ambient * a;
-      const double amplitude = lit[u] ? gain * a * cosi[u] : 0.0;
-      for (std::size_t g = 0; g < groups; ++g) {
-        const double phase = kTwoPi * up[u] / calibration.periods[g];
-        for (int k = 1; k <= 3; ++k) {
-          double value = base + amplitude * (0.5 + 0.5 * std::cos(phase + (k - 2) * kTwoPi / 3.0));
-          if (noise.grey_noise_std > 0.0) value += noise.grey_noise_std * gauss();
-          value = std::clamp(value, 0.0, 255.0);
-          cv::Mat& img = images[3 * g + static_cast<std::size_t>(k - 1)];
-          if (noise.quantize_8bit)
-            img.ptr<unsigned char>(v)[u] = static_cast<unsigned char>(std::lround(value));
-          else
-            img.ptr<float>(v)[u] = static_cast<float>(value);
-        }
+      base[u] = ambient * a;
+      half[u] = lit[u] ? 0.5 * gain * a * cosi[u] : 0.0;  // amplitude / 2
+    }
+    for (std::size_t g = 0; g < groups; ++g) {
+      const double inv_period = 1.0 / calibration.periods[g];
+      for (int u = 0; u < W; ++u) internal::SinCosTurns(up[u] * inv_period, &cos_phi[u], &sin_phi[u]);
+      if (sigma > 0.0) gauss.Fill(deviates.data(), deviates.size());
+      if (noise.quantize_8bit) {
+        unsigned char* rows[3] = {images[3 * g].ptr<unsigned char>(v), images[3 * g + 1].ptr<unsigned char>(v),
+                                  images[3 * g + 2].ptr<unsigned char>(v)};
+        FringeGroupRows(W, base.data(), half.data(), cos_phi.data(), sin_phi.data(), deviates.data(), sigma, rows);
+      } else {
+        float* rows[3] = {images[3 * g].ptr<float>(v), images[3 * g + 1].ptr<float>(v),
+                          images[3 * g + 2].ptr<float>(v)};
+        FringeGroupRows(W, base.data(), half.data(), cos_phi.data(), sin_phi.data(), deviates.data(), sigma, rows);
       }
     }
   }

@@ -29,10 +29,18 @@ inline std::uint32_t Hash3(std::int32_t x, std::int32_t y, std::uint32_t seed) {
 }
 inline float Unit(std::uint32_t h) { return static_cast<float>(h >> 8) * (1.0f / 16777216.0f); }
 
+// floor(x) as an integer for |x| < 2^62: exactly std::floor, in half the instructions (without
+// SSE4.1, std::floor is a libm call or a long inline sequence).
+inline std::int64_t FloorToInt(double x) {
+  const auto i = static_cast<std::int64_t>(x);  // truncates towards zero
+  return i - static_cast<std::int64_t>(x < static_cast<double>(i));
+}
+
 // Value noise in [0, 1) at (x, y) in lattice units.
 inline float ValueNoise(double x, double y, std::uint32_t seed) {
-  const double fx = std::floor(x), fy = std::floor(y);
-  const auto ix = static_cast<std::int32_t>(fx), iy = static_cast<std::int32_t>(fy);
+  const std::int64_t lx = FloorToInt(x), ly = FloorToInt(y);
+  const double fx = static_cast<double>(lx), fy = static_cast<double>(ly);
+  const auto ix = static_cast<std::int32_t>(lx), iy = static_cast<std::int32_t>(ly);
   float tx = static_cast<float>(x - fx), ty = static_cast<float>(y - fy);
   tx = tx * tx * (3.0f - 2.0f * tx);
   ty = ty * ty * (3.0f - 2.0f * ty);
@@ -103,8 +111,8 @@ Eigen::Vector3f EvalTexture(const FaceTexture& t, double s, double u) {
       break;
     }
     case TextureKind::kChecker: {
-      const auto ix = static_cast<std::int64_t>(std::floor(s / t.cell));
-      const auto iy = static_cast<std::int64_t>(std::floor(u / t.cell));
+      const std::int64_t ix = FloorToInt(s / t.cell);
+      const std::int64_t iy = FloorToInt(u / t.cell);
       const bool odd = ((ix + iy) & 1) != 0;
       // Some squares get a third shade so that the pattern is not self-similar everywhere.
       const float r = Unit(Hash3(static_cast<std::int32_t>(ix), static_cast<std::int32_t>(iy), t.seed ^ 0xC4EC4u));
@@ -351,14 +359,17 @@ RenderedView RenderView(const Scene& scene, const PinholeCamera& camera, const P
   }
 
   RenderedView view;
-  view.depth = cv::Mat(H, W, CV_32FC1, cv::Scalar(0));
-  view.range = cv::Mat(H, W, CV_32FC1, cv::Scalar(0));
-  view.object_ids = cv::Mat(H, W, CV_32SC1, cv::Scalar(0));
-  view.face_ids = cv::Mat(H, W, CV_32SC1, cv::Scalar(0));
+  // Every pixel of every output is written below (zeros where nothing is hit): no zero fill first.
+  view.depth.create(H, W, CV_32FC1);
+  if (options.range_and_ids) {
+    view.range.create(H, W, CV_32FC1);
+    view.object_ids.create(H, W, CV_32SC1);
+    view.face_ids.create(H, W, CV_32SC1);
+  }
   if (options.shade) {
-    view.albedo = cv::Mat(H, W, CV_32FC3, cv::Scalar(0, 0, 0));
-    view.normal_camera = cv::Mat(H, W, CV_32FC3, cv::Scalar(0, 0, 0));
-    view.color = cv::Mat(H, W, CV_8UC3, cv::Scalar(0, 0, 0));
+    view.albedo.create(H, W, CV_32FC3);
+    view.normal_camera.create(H, W, CV_32FC3);
+    view.color.create(H, W, CV_8UC3);
   }
   // Face textures, made lazily for the faces that are actually visible.
   std::vector<std::vector<FaceTexture>> textures(scene.primitives.size());
@@ -366,29 +377,57 @@ RenderedView RenderView(const Scene& scene, const PinholeCamera& camera, const P
   if (light.norm() > 0) light.normalize();
   const float ambient = static_cast<float>(scene.ambient);
   const auto& srgb = SrgbTable();
+  thread_local std::vector<double> z_row;  // the pixel's depth in double, 0 = nothing hit
+  z_row.resize(static_cast<std::size_t>(W));
 
   for (int y = 0; y < H; ++y) {
     float* drow = view.depth.ptr<float>(y);
-    float* rrow = view.range.ptr<float>(y);
-    std::int32_t* orow = view.object_ids.ptr<std::int32_t>(y);
-    std::int32_t* frow = view.face_ids.ptr<std::int32_t>(y);
+    float* rrow = options.range_and_ids ? view.range.ptr<float>(y) : nullptr;
+    std::int32_t* orow = options.range_and_ids ? view.object_ids.ptr<std::int32_t>(y) : nullptr;
+    std::int32_t* frow = options.range_and_ids ? view.face_ids.ptr<std::int32_t>(y) : nullptr;
     const std::int32_t* trow = tri_at.data() + static_cast<std::size_t>(y) * W;
     const double ry = (y - cy) / fy;
+    // Geometry first, in its own loop: the division and the square root of every pixel are
+    // independent of each other, which the shading's long loop body kept from overlapping.
     for (int x = 0; x < W; ++x) {
       const int id = trow[x];
-      if (id < 0) continue;
+      double z = 0.0;
+      if (id >= 0) {
+        const TriangleRecord& rec = records[id];
+        const Eigen::Vector3d ray((x - cx) / fx, ry, 1.0);
+        const double denom = rec.n.dot(ray);
+        if (denom < 0) z = rec.d / denom;
+      }
+      z_row[x] = z;
+      drow[x] = static_cast<float>(z);
+      if (!options.range_and_ids) continue;
+      if (z == 0.0) {
+        rrow[x] = 0.0f;
+        orow[x] = frow[x] = 0;
+        continue;
+      }
       const TriangleRecord& rec = records[id];
       const Eigen::Vector3d ray((x - cx) / fx, ry, 1.0);
-      const double denom = rec.n.dot(ray);
-      if (!(denom < 0)) continue;
-      const double z = rec.d / denom;
-      const Eigen::Vector3d pc = ray * z;
-      drow[x] = static_cast<float>(z);
-      rrow[x] = static_cast<float>(pc.norm());
+      rrow[x] = static_cast<float>((ray * z).norm());
       const Primitive& prim = scene.primitives[rec.primitive];
       orow[x] = prim.object_id;
       frow[x] = prim.FaceId(rec.face);
-      if (!options.shade) continue;
+    }
+    if (!options.shade) continue;
+    cv::Vec3f* arow = view.albedo.ptr<cv::Vec3f>(y);
+    cv::Vec3f* nrow = view.normal_camera.ptr<cv::Vec3f>(y);
+    cv::Vec3b* crow = view.color.ptr<cv::Vec3b>(y);
+    for (int x = 0; x < W; ++x) {
+      const double z = z_row[x];
+      if (z == 0.0) {
+        arow[x] = nrow[x] = cv::Vec3f(0.0f, 0.0f, 0.0f);
+        crow[x] = cv::Vec3b(0, 0, 0);
+        continue;
+      }
+      const TriangleRecord& rec = records[trow[x]];
+      const Eigen::Vector3d ray((x - cx) / fx, ry, 1.0);
+      const Eigen::Vector3d pc = ray * z;
+      const Primitive& prim = scene.primitives[rec.primitive];
       const PrimitiveFrame& pf = frames[rec.primitive];
       const Eigen::Vector3d pl = pf.R_local_camera * pc + pf.t_local_camera;
       double s = 0, t = 0;
@@ -419,10 +458,9 @@ RenderedView RenderView(const Scene& scene, const PinholeCamera& camera, const P
       const Eigen::Vector3f albedo = EvalTexture(tex[rec.face], s, t);
       const float lambert = static_cast<float>(std::max(0.0, -normal.dot(light)));  // light travels along `light`
       const float shade = ambient + (1.0f - ambient) * lambert;
-      view.albedo.ptr<cv::Vec3f>(y)[x] = cv::Vec3f(albedo.x(), albedo.y(), albedo.z());
-      view.normal_camera.ptr<cv::Vec3f>(y)[x] =
-          cv::Vec3f(static_cast<float>(normal.x()), static_cast<float>(normal.y()), static_cast<float>(normal.z()));
-      cv::Vec3b& c = view.color.ptr<cv::Vec3b>(y)[x];
+      arow[x] = cv::Vec3f(albedo.x(), albedo.y(), albedo.z());
+      nrow[x] = cv::Vec3f(static_cast<float>(normal.x()), static_cast<float>(normal.y()), static_cast<float>(normal.z()));
+      cv::Vec3b& c = crow[x];
       for (int k = 0; k < 3; ++k) {
         const float v = std::min(1.0f, albedo[2 - k] * shade);
         c[k] = srgb[static_cast<std::size_t>(v * 4096.0f + 0.5f)];

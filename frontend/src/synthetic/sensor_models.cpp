@@ -6,6 +6,7 @@
 #include <cmath>
 #include <vector>
 
+#include "cairn/frontend/synthetic/noise.h"
 #include "cairn/graph/error.h"
 
 namespace cairn::synthetic {
@@ -76,7 +77,7 @@ cv::Mat KinectDepth(const RenderedView& view, const PinholeCamera& camera, const
   const cv::Mat& truth = view.depth;
   const int W = truth.cols, H = truth.rows;
   cv::Mat out(H, W, CV_32FC1, cv::Scalar(0));
-  Rng rng(MixSeed(seed, 0x1C1EC7));
+  NormalSampler gauss(MixSeed(seed, 0x1C1EC7));
   const double fb = model.focal_length * model.baseline;
   const double g = model.GaussianCoefficient();
   const double cos_max = std::cos(model.max_incidence_deg * M_PI / 180.0);
@@ -88,7 +89,7 @@ cv::Mat KinectDepth(const RenderedView& view, const PinholeCamera& camera, const
       const double z = row[x];
       // One normal draw per pixel, surface or not: the noise at a pixel does not depend on the
       // content elsewhere in the image.
-      const double n = rng.Normal();
+      const double n = gauss();
       if (!(z > 0)) continue;
       if (z < model.min_depth || z > model.max_depth) continue;
       float lo = row[x], hi = row[x];
@@ -133,7 +134,7 @@ TofMeasurement TofDepth(const RenderedView& view, const PinholeCamera& camera, c
   m.depth = cv::Mat(H, W, CV_32FC1, cv::Scalar(0));
   m.amplitude = cv::Mat(H, W, CV_32FC1, cv::Scalar(0));
   m.sigma = cv::Mat(H, W, CV_32FC1, cv::Scalar(0));
-  Rng rng(MixSeed(seed, 0x70F));
+  NormalSampler gauss(MixSeed(seed, 0x70F));
   const double gain = model.amplitude_scale * model.integration_time_ms;
   for (int y = 0; y < H; ++y) {
     const float* zrow = view.depth.ptr<float>(y);
@@ -143,7 +144,7 @@ TofMeasurement TofDepth(const RenderedView& view, const PinholeCamera& camera, c
     float* srow = m.sigma.ptr<float>(y);
     const double ry = (y - camera.cy) / camera.fy;
     for (int x = 0; x < W; ++x) {
-      const double n = rng.Normal();  // one draw per pixel (see KinectDepth)
+      const double n = gauss();  // one draw per pixel (see KinectDepth)
       const double z = zrow[x], r = rrow[x];
       if (!(z > 0) || !(r > 0)) continue;
       double rho = 0.5, cos_inc = 1.0;
@@ -187,7 +188,7 @@ cv::Mat NoisyColor(const cv::Mat& color, double sigma, std::uint64_t seed) {
     for (; pos < table.size(); ++pos) table[pos] = static_cast<std::int16_t>(kmax);
   }
   cv::Mat out(color.size(), color.type());
-  Rng rng(MixSeed(seed, 0xC01));
+  SplitMix64 rng(MixSeed(seed, 0xC01));
   const int channels = color.channels();
   std::uint64_t bits = 0;
   int left = 0;
@@ -196,7 +197,7 @@ cv::Mat NoisyColor(const cv::Mat& color, double sigma, std::uint64_t seed) {
     std::uint8_t* o = out.ptr<std::uint8_t>(y);
     for (int i = 0; i < color.cols * channels; ++i) {
       if (left == 0) {
-        bits = rng.NextU64();
+        bits = rng();
         left = 4;
       }
       const int k = table[bits & 0xFFFFu];

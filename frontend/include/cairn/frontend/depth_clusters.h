@@ -1,6 +1,21 @@
 #pragma once
 // Depth-based clustering of keypoints into landmark clusters (seed 000 Sect. 3.2.1 steps 1-4,
 // Eqs. 4-7, and Sect. 3.2.2).
+//
+// 1. Background subtraction: pixels without valid depth in [min_depth_m, max_depth_m] (and, by
+//    default, the pixels of the dominant plane) are background; depth keypoints on them are removed.
+// 2. Canny-Deriche edges of the depth image: the depth discontinuities.
+// 3. From a start keypoint, a square window of half-side r grows until it holds keypoints not yet
+//    clustered (nearest neighbours from a kd-tree); the cluster grows on from every keypoint it
+//    links (region growing, as the seed repeats steps 3 and 4).
+// 4. The segment to each neighbour is sampled for depth; it is a link when it does not cross an
+//    edge, the samples lie in the end points' depth range widened by a threshold (Eqs. 4-6), and
+//    they neither step away from nor scatter around the depth interpolated between the end points
+//    (how the stored sample depths decide membership, Eq. 7). Each keypoint keeps its best links
+//    (smallest depth change and sample variation). Members need min_connections links inside the
+//    cluster; clusters are the connected components of what remains.
+// Sect. 3.2.2: a cluster's boundary is the convex hull of its members; the intensity keypoints with
+// depth inside it, reachable from a nearby member by a depth-continuous segment, form the landmark.
 #include <vector>
 
 #include "cairn/frontend/features.h"
@@ -10,18 +25,106 @@
 namespace cairn {
 
 struct DepthClusterOptions {
-  // Step 1: background subtraction, the sensor's working range (metres).
+  // Step 1: background subtraction, the sensor's working range (metres). Pixels outside it (or
+  // without valid depth) are background for every later step, keypoints on them are removed.
   float min_depth_m = 0.3F;
   float max_depth_m = 4.0F;
-  // Further fields (Canny-Deriche parameters, search window, depth-step threshold along a segment,
-  // minimum connections per member, minimum cluster size) are defined by the implementation.
+  // Step 1, extended: the dominant plane of the foreground (RANSAC) is background too when it holds
+  // at least support_plane_min_fraction of the foreground pixels; its pixels are those within
+  // support_plane_distance_m + support_plane_distance_relative * z. The seed's range cut assumes a
+  // sensor facing the rubble; a camera looking down at it (our trajectories) sees the floor inside
+  // the working range, and every object on it would be depth-continuous with every other.
+  bool remove_support_plane = true;
+  float support_plane_distance_m = 0.015F;
+  float support_plane_distance_relative = 0.005F;
+  float support_plane_min_fraction = 0.2F;
+
+  // Step 2: Canny-Deriche. alpha (1/px) is the Deriche filter's sharpness (larger = less smoothing),
+  // omega (> 0, small) its oscillation (-> 0 gives Deriche's original filter). The hysteresis
+  // thresholds are the heights of the depth steps (metres) whose response they equal.
+  double deriche_alpha = 1.0;
+  double deriche_omega = 0.01;
+  float edge_low_step_m = 0.02F;
+  float edge_high_step_m = 0.04F;
+
+  // Depth keypoints within merge_radius_px of each other (and within depth_threshold_m in depth)
+  // are one node: SIFT finds a corner at several scales, and a clump is one point of the surface.
+  float merge_radius_px = 4.0F;
+
+  // Steps 3-4: the growing square search window (half-side r, pixels) around a keypoint starts at
+  // window_initial_px and grows by window_step_px (at most to window_max_px) until it holds
+  // links_per_keypoint neighbours, not yet clustered, reached along depth-continuous segments; the
+  // keypoint links to the best of them (smallest depth change plus sample variation) and the
+  // cluster grows on from each. Members already in the cluster inside the window are linked too.
+  float window_initial_px = 8.0F;
+  float window_step_px = 8.0F;
+  float window_max_px = 160.0F;
+  int links_per_keypoint = 3;
+
+  // Step 4: sampling the segment between two keypoints.
+  float sample_spacing_px = 1.0F;   // the seed's N samples = length / spacing
+  // Edge pixels (and missing depth) this close to an end point are ignored: a depth keypoint sits
+  // on the discontinuity that made it.
+  float endpoint_margin_px = 3.0F;
+  // An edge is crossed when the segment runs within this angle of the edge's normal; closer to the
+  // tangent it runs along the boundary and only the depth tests apply.
+  float crossing_angle_deg = 60.0F;
+  // Eq. 6 threshold: samples within [min - t, max + t] of the end-point depths,
+  // t = depth_threshold_m + depth_threshold_relative * (larger end-point depth).
+  float depth_threshold_m = 0.01F;
+  float depth_threshold_relative = 0.01F;
+  // Depth step: a sample may differ from the depth interpolated (linearly in 1/z, exact on planes)
+  // between the end points by step_threshold_m + step_threshold_relative * z; both 0 = off.
+  float step_threshold_m = 0.005F;
+  float step_threshold_relative = 0.005F;
+  // Eq. 7 as a test: the RMS deviation of the samples from the interpolated depth at most
+  // rms_threshold_m + rms_threshold_relative * z (a fold between two touching surfaces raises it
+  // although no single sample steps far); both 0 = off. The defaults allow a Kinect-class sensor's
+  // noise (about 2 mm at 1 m) and reject folds of a few millimetres.
+  float rms_threshold_m = 0.0025F;
+  float rms_threshold_relative = 0.0005F;
+  // Eq. 6 and the step test fail on this many consecutive violating samples (a boundary moves a run
+  // of samples, sensor noise single ones).
+  int min_violation_run = 2;
+  // Fraction of a segment's samples that may lack depth or lie in the background (a segment along a
+  // silhouette strays out here and there; one across the background crosses its rim, an edge).
+  float max_missing_fraction = 0.25F;
+
+  // Membership (Eq. 7): links a member needs inside its cluster, and the smallest cluster kept.
   int min_connections = 2;
+  int min_cluster_members = 3;  // depth keypoints
+
+  // Sect. 3.2.2: an intensity keypoint inside a boundary joins the cluster if a segment from one of
+  // its `assignment_neighbours` nearest members passes the step-4 test (drops background seen
+  // through the hull's concavities); with several candidate clusters, the one whose member is
+  // nearest in depth wins. false = every keypoint inside the hull joins.
+  bool assignment_requires_continuity = true;
+  // Intensity keypoints within this many pixels of the background or of a depth edge are dropped:
+  // they straddle a boundary (the descriptor mixes two surfaces, and what shows behind an edge
+  // changes with the viewpoint).
+  int keypoint_clearance_px = 2;
+  int assignment_neighbours = 3;
   int min_cluster_keypoints = 3;  // intensity keypoints needed for a landmark
 };
 
-/// Clusters `depth_features` (detected on DepthToGrey of the frame) and assigns the intensity
-/// keypoints inside each cluster boundary. Keypoints outside every cluster are dropped and counted.
-/// Throws InputError for an empty frame or mismatched image sizes.
+/// Step 1 on pixels: CV_8UC1, 255 on the foreground (valid depth inside the working range, off the
+/// support plane when options.remove_support_plane). Throws InputError as ClusterLandmarks.
+cv::Mat DepthForegroundMask(const Frame& frame, const DepthClusterOptions& options = {});
+
+/// The image to detect the depth keypoints on. The seed subtracts the background before it computes
+/// them: DepthToGrey over the foreground's own depth range (near = dark), the background painted
+/// white (far), so that the silhouettes of near objects stand out (DepthToGrey's 0 for "no depth"
+/// is the colour of the nearest surfaces). CV_8UC1. Depth grey images have little texture: SIFT
+/// needs a low contrast threshold on them (0.005 rather than 0.02) and no cap on the count.
+cv::Mat ForegroundDepthGrey(const Frame& frame, const DepthClusterOptions& options = {});
+
+/// Clusters `depth_features` (detected on ForegroundDepthGrey of the frame) and assigns the
+/// intensity keypoints inside each cluster boundary. Keypoints outside every cluster are dropped
+/// and counted. Depth comes from `frame.depth` inside DepthForegroundMask (the pixel under a
+/// keypoint, or the nearest such depth of its 3x3 neighbourhood). A frame without depth gives no
+/// clusters.
+/// Throws InputError for an empty frame, depth that is not CV_32FC1, mismatched image sizes,
+/// keypoints outside the image, descriptor rows that do not match the keypoints, or invalid options.
 std::vector<LandmarkCluster> ClusterLandmarks(const Frame& frame, const FeatureSet& depth_features,
                                               const FeatureSet& intensity_features,
                                               const DepthClusterOptions& options = {},

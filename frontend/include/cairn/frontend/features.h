@@ -47,6 +47,9 @@ struct FeatureOptions {
   // SIFT's contrast threshold (OpenCV's default 0.04 finds few keypoints on dim RGB-D images).
   double sift_contrast_threshold = 0.02;
   float orb_fast_threshold = 12.0F;
+  // Detect on the image resized by this factor (keypoints are mapped back to full resolution).
+  // OpenCV's SIFT doubles its input for the first octave; 0.5 skips that 4x larger level.
+  double detection_scale = 1.0;
 };
 
 /// Detects keypoints on a grey CV_8UC1 image inside `mask` (empty = everywhere) and attaches the 3D
@@ -73,7 +76,7 @@ class FeatureDetector {
 cv::Mat IntensityImage(const Frame& frame);
 
 /// The seed's depth grey image: valid depths in [min_depth_m, max_depth_m] mapped linearly to
-/// 0..255 (near = dark), invalid pixels 0. With min >= max, the range of the frame's valid depths.
+/// 1..255 (near = dark), invalid and out-of-range pixels 0. With min >= max, the range of the frame's valid depths.
 cv::Mat DepthToGrey(const cv::Mat& depth, const cv::Mat& valid, float min_depth_m = 0.0F,
                     float max_depth_m = 0.0F);
 

@@ -1,6 +1,8 @@
 #pragma once
 // Point-to-plane ICP with a maximum association distance d_max (seed 000 Eq. 8, seed 002 Sect. 4.1),
 // nearest neighbours from nanoflann, and an information matrix from the normal equations.
+#include <cstddef>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -13,35 +15,93 @@ namespace cairn {
 struct IcpOptions {
   double max_correspondence_distance_m = 0.05;  // d_max
   int max_iterations = 30;
-  double translation_tolerance_m = 1e-5;  // stop when the update is smaller
+  // Stop when an association round moves the pose less than both (or the associations repeat).
+  double translation_tolerance_m = 1e-5;
   double rotation_tolerance_rad = 1e-5;
-  int normal_neighbours = 8;              // k nearest target points for each normal
+  // k nearest target points for each normal (PCA). The normals' noise falls as ~1/k: with 12
+  // neighbours a plane sampled every 7 mm with 1 mm noise has ~3 degree normal errors.
+  int normal_neighbours = 12;
   int min_correspondences = 12;
-  // A direction of the 6x6 Hessian is unconstrained (aperture problem, seed 002 Sect. 4.2.2) when its
-  // eigenvalue is below this fraction of the largest.
-  double degeneracy_ratio = 1e-4;
+  // A direction is unconstrained (aperture problem, seed 002 Sect. 4.2.2) when its eigenvalue of the
+  // unit-free Hessian (IcpResult::normalized_eigenvalues) is below this fraction of the largest; the
+  // Gauss-Newton step leaves such directions at the guess. A plane's in-plane eigenvalues are not
+  // zero but the mean squared error of the normals (~3e-3 in the example above, ~1e-2 with 8
+  // neighbours), so the ratio must sit above that; three orthogonal planes give ~0.25.
+  double degeneracy_ratio = 0.03;
   // Floor of the residual standard deviation used for the information, metres (sensor noise).
   double min_sigma_m = 0.002;
+  // Use at most this many source points: an evenly spread, deterministic subset of the finite
+  // source points (every (n / max)-th in input order); 0 uses all. The cost of ICP is about linear
+  // in the source points; the information then counts only the points used.
+  int max_source_points = 0;
 };
 
 struct IcpResult {
   bool converged = false;
   Pose3 T_target_source;  // target_point ~ T_target_source * source_point
-  int iterations = 0;
-  int correspondences = 0;
+  int iterations = 0;       // association rounds, each solved to convergence by Gauss-Newton
+  int correspondences = 0;  // at the solution
   double rmse_m = 0.0;  // point-to-plane residual RMS at the solution
   // Information of T_target_source in graph/'s tangent order [translation, rotation]: J^T J / sigma^2
-  // at the solution (sigma from the residuals, at least min_sigma_m).
+  // at the solution (sigma from the residuals, at least min_sigma_m). The tangent is the right
+  // perturbation T_target_source * Pose3(Exp(omega), dt), [dt, omega] in the source frame: the error
+  // the backend weighs for an edge from the target pose to the source pose. When `degenerate`, the
+  // unconstrained directions (left at the guess) get zero information instead of the little the
+  // normals' noise puts into J^T J there.
   Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();
-  // Eigenvalues of the Hessian J^T J, ascending; `degenerate` when the smallest is below
-  // degeneracy_ratio of the largest. `failure` says why not converged.
+  // Eigenvalues of the Hessian J^T J in the tangent above, ascending (units m^-2 and rad^-2 mixed).
   Eigen::Matrix<double, 6, 1> hessian_eigenvalues = Eigen::Matrix<double, 6, 1>::Zero();
+  // Eigenvalues of J^T J / correspondences in a unit-free tangent (translation of the source
+  // centroid, rotation about it times the source's RMS radius: both point displacements), ascending;
+  // ~1 for a direction every residual sees fully, ~0 for one none sees. `degenerate` when the
+  // smallest is below degeneracy_ratio of the largest.
+  Eigen::Matrix<double, 6, 1> normalized_eigenvalues = Eigen::Matrix<double, 6, 1>::Zero();
   bool degenerate = false;
-  std::string failure;
+  std::string failure;  // why not converged
 };
 
-/// Aligns `source` to `target` from `T_target_source_guess`. Normals are estimated on the target.
-/// Never throws on degenerate data (reports it); empty clouds give converged = false.
+class PointToPlaneTarget;
+namespace internal {
+class PointToPlaneSurface;  // icp_point_to_plane.cpp
+const PointToPlaneSurface* SurfaceOf(const PointToPlaneTarget& target);
+}  // namespace internal
+
+/// A target cloud prepared for point-to-plane ICP against many sources (the odometry registers
+/// every frame to the same keyframe): a kd-tree over its finite points, built once, and their PCA
+/// normals (k nearest neighbours), each computed on its first use and then kept.
+///
+/// Thread safety: the const interface, including AlignPointToPlane with this target, may be used
+/// from several threads at once; a normal is written once, by the thread that first claims it, and
+/// the others compute their own copy meanwhile. Movable, not copyable; a moved-from target is
+/// empty.
+class PointToPlaneTarget {
+ public:
+  /// Non-finite points are dropped. Throws InputError when normal_neighbours < 3.
+  explicit PointToPlaneTarget(std::vector<Eigen::Vector3d> points,
+                              int normal_neighbours = IcpOptions().normal_neighbours);
+  PointToPlaneTarget(PointToPlaneTarget&&) noexcept;
+  PointToPlaneTarget& operator=(PointToPlaneTarget&&) noexcept;
+  ~PointToPlaneTarget();
+
+  std::size_t size() const;  // finite points
+  bool empty() const { return size() == 0; }
+  int normal_neighbours() const;
+
+ private:
+  friend const internal::PointToPlaneSurface* internal::SurfaceOf(const PointToPlaneTarget& target);
+  std::unique_ptr<const internal::PointToPlaneSurface> surface_;
+};
+
+/// Aligns `source` to `target` from `T_target_source_guess`. Normals are estimated on the target
+/// with target.normal_neighbours() (options.normal_neighbours is not used). Non-finite source
+/// points are skipped. Never throws on degenerate data (reports it); an empty cloud gives
+/// converged = false. Throws InputError for invalid options.
+IcpResult AlignPointToPlane(const std::vector<Eigen::Vector3d>& source,
+                            const PointToPlaneTarget& target, const Pose3& T_target_source_guess,
+                            const IcpOptions& options = {});
+
+/// As above with a target prepared for this call only (PointToPlaneTarget(target,
+/// options.normal_neighbours)): prepare it once instead when aligning many sources to one target.
 IcpResult AlignPointToPlane(const std::vector<Eigen::Vector3d>& source,
                             const std::vector<Eigen::Vector3d>& target,
                             const Pose3& T_target_source_guess, const IcpOptions& options = {});

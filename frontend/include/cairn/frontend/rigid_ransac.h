@@ -15,6 +15,8 @@ struct RigidRansacOptions {
   int max_iterations = 500;
   double probability = 0.999;
   int min_inliers = 6;                // fewer: failure ("too few inliers")
+  // Seed of the sample draws: the same input, options and seed give the same result.
+  unsigned int random_seed = 1;
 };
 
 struct RigidRansacResult {
@@ -26,7 +28,10 @@ struct RigidRansacResult {
   std::string failure;       // why not ok ("3 pairs, need at least 3 non-collinear", ...)
 };
 
-/// Never throws on degenerate data: it reports the failure. Throws InputError for size mismatch.
+/// Never throws on degenerate data (fewer than 3 pairs, non-finite coordinates, identical points,
+/// too few inliers, points or inliers collinear: spreading off their main axis by no more than the
+/// inlier threshold, which leaves the rotation about it unobserved): it reports the failure. Throws InputError for a size mismatch or
+/// invalid options (threshold <= 0, max_iterations < 1, probability outside (0, 1)).
 RigidRansacResult EstimateRigidTransformRansac(const std::vector<Eigen::Vector3d>& points_a,
                                                const std::vector<Eigen::Vector3d>& points_b,
                                                const RigidRansacOptions& options = {});

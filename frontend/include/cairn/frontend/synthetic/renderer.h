@@ -37,8 +37,9 @@ struct RenderOptions {
   double near = 0.05;          // metres: the near clipping plane
   int cylinder_segments = 48;
   int debris_cylinder_segments = 16;  // small rods of debris (role "debris", <= 6 cm across)
-  // Skip outputs a caller does not need (e.g. a projector visibility pass needs depth only).
+  // Skip outputs a caller does not need, left empty (e.g. a shadow-map pass needs depth only).
   bool shade = true;           // albedo, normal_camera and color
+  bool range_and_ids = true;   // range, object_ids and face_ids
 };
 
 // Renders the scene seen by `camera` at T_world_camera (z-buffer rasterisation, one sample per

@@ -1,6 +1,7 @@
 #pragma once
 // Depth-sensor models applied to a rendered view (renderer.h). Every model is deterministic in
-// its seed (synthetic::Rng: std::mt19937_64 with our own normal transform).
+// its seed (noise.h: splitmix64, normal deviates by the ziggurat method; the same numbers on every
+// platform).
 //
 // none: the exact rendered depth, z_meas = z.
 //

@@ -15,6 +15,9 @@
 //                            by the camera and lit by the projector
 //   rgb.txt, depth.txt, associations.txt, groundtruth.txt (TUM formats; T_world_camera)
 //   scene.json, camera.json (camera_io.h; structured light adds the "projector" block)
+// The images are written by image_files.h: standard PNG, and TIFF with lossless deflate
+// compression and a predictor (any TIFF reader, cv::imread included, reads them; the pixel types
+// are the ones listed above).
 
 #include <cstdint>
 #include <functional>

@@ -1,0 +1,222 @@
+// Frontend benchmarks, one JSON object per line on stdout:
+//  - real frames (default: the shared fr1/xyz frames): ATE RMSE (TUM rules) of the per-frame
+//    trajectory and milliseconds per frame, side by side with OpenCV's RGB-D odometry (contrib rgbd),
+//    each method on the same frames in the same run;
+//  - --synthetic N: N-frame traverse and loop with the kinect and structured-light models: the
+//    accumulated position error against the distance travelled (no loop closure), keyframes, fallbacks,
+//    cluster and keypoint recall.
+//
+//   cairn_odometry_bench [TUM_DIR] [--repeats N] [--synthetic N] [--no-real]
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <functional>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+#include <opencv2/core/eigen.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/rgbd.hpp>
+
+#include "cairn/frontend/synthetic/scene.h"
+#include "cairn/frontend/synthetic/sensor_models.h"
+#include "cairn/frontend/synthetic/sequence.h"
+#include "cairn/frontend/synthetic/trajectories.h"
+#include "cairn/frontend/tum_rgbd_source.h"
+#include "cairn/frontend/visual_odometry.h"
+#include "cairn/graph/trajectory.h"
+#include "cairn/graph/trajectory_metrics.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct RunResult {
+  cairn::Trajectory trajectory;
+  double ms_per_frame = 0;
+};
+
+cairn::Pose3 PoseFromRt(const cv::Mat& Rt) {
+  Eigen::Matrix4d m;
+  cv::cv2eigen(Rt, m);
+  return cairn::Pose3(Eigen::Quaterniond(m.topLeftCorner<3, 3>()).normalized(), m.topRightCorner<3, 1>());
+}
+
+// OpenCV's odometry, frame to frame: Rt maps points of the source (current) frame into the
+// destination (previous) frame when called as compute(current, previous).
+RunResult RunOpenCv(const std::vector<cairn::Frame>& frames, cv::Ptr<cv::rgbd::Odometry> odometry) {
+  RunResult r;
+  const auto start = Clock::now();
+  cairn::Pose3 T_world_camera;
+  cv::Mat previous_grey, previous_depth;
+  for (const cairn::Frame& f : frames) {
+    cv::Mat grey, depth;
+    cv::cvtColor(f.image, grey, cv::COLOR_BGR2GRAY);
+    depth = f.depth.clone();
+    cv::patchNaNs(depth, 0);
+    if (!previous_grey.empty()) {
+      cv::Mat Rt;
+      const bool ok = odometry->compute(grey, depth, cv::Mat(), previous_grey, previous_depth, cv::Mat(), Rt);
+      if (ok) T_world_camera = T_world_camera * PoseFromRt(Rt);
+    }
+    r.trajectory.push_back({f.timestamp, T_world_camera});
+    previous_grey = grey;
+    previous_depth = depth;
+  }
+  r.ms_per_frame = std::chrono::duration<double, std::milli>(Clock::now() - start).count() / frames.size();
+  return r;
+}
+
+RunResult RunCairn(const std::vector<cairn::Frame>& frames, cairn::OdometryMode mode) {
+  cairn::OdometryOptions options;
+  options.mode = mode;
+  cairn::VisualOdometry odometry(options);
+  RunResult r;
+  const auto start = Clock::now();
+  for (const cairn::Frame& f : frames) {
+    const cairn::OdometryFrameResult out = odometry.Process(f);
+    r.trajectory.push_back({out.timestamp, out.T_world_camera});
+  }
+  r.ms_per_frame = std::chrono::duration<double, std::milli>(Clock::now() - start).count() / frames.size();
+  return r;
+}
+
+double PathLength(const cairn::Trajectory& t) {
+  double length = 0;
+  for (std::size_t i = 1; i < t.size(); ++i)
+    length += (t[i].T_world_body.translation - t[i - 1].T_world_body.translation).norm();
+  return length;
+}
+
+void RunSynthetic(std::size_t frames) {
+  using namespace cairn::synthetic;
+  const Scene scene = GenerateRubbleScene(SceneOptions{});
+  for (const char* trajectory_name : {"traverse", "loop"}) {
+    for (SensorModel model : {SensorModel::kKinect, SensorModel::kStructuredLight}) {
+      TrajectoryOptions to;
+      to.frames = frames;
+      const cairn::Trajectory truth = MakeTrajectory(trajectory_name, scene.room_size, to);
+      const cairn::PinholeCamera camera = SyntheticCamera(640, 480, model);
+      SensorConfig sensor;
+      sensor.model = model;
+      cairn::VisualOdometry odometry;
+      double max_error = 0, odometry_ms = 0;
+      int fallbacks = 0;
+      cairn::RecallCounts cluster_recall, keypoint_recall;
+      cairn::Pose3 T_world_camera;
+      double clusters = 0;
+      for (std::size_t i = 0; i < truth.size(); ++i) {
+        const cairn::Frame frame = SimulateFrame(scene, camera, truth[i].T_world_body, truth[i].timestamp, sensor,
+                                                 MixSeed(scene.seed, i));
+        const cairn::OdometryFrameResult r = odometry.Process(frame);
+        odometry_ms += r.times.total;
+        fallbacks += r.fallback_reason.empty() ? 0 : 1;
+        clusters += r.clusters;
+        if (r.cluster_recall) cluster_recall += *r.cluster_recall;
+        if (r.keypoint_recall) keypoint_recall += *r.keypoint_recall;
+        const cairn::Pose3 T_first_i = truth.front().T_world_body.inverse() * truth[i].T_world_body;
+        max_error = std::max(max_error, (r.T_world_camera.translation - T_first_i.translation).norm());
+        T_world_camera = r.T_world_camera;
+        std::cerr << "\r" << trajectory_name << " " << ToString(model) << " " << i + 1 << "/" << truth.size() << std::flush;
+      }
+      std::cerr << "\n";
+      const cairn::Pose3 T_first_last = truth.front().T_world_body.inverse() * truth.back().T_world_body;
+      const double final_error = (T_world_camera.translation - T_first_last.translation).norm();
+      const double length = PathLength(truth);
+      std::cout << nlohmann::json{{"synthetic", trajectory_name},
+                                  {"sensor", ToString(model)},
+                                  {"frames", truth.size()},
+                                  {"path_m", length},
+                                  {"final_error_m", final_error},
+                                  {"max_error_m", max_error},
+                                  {"final_error_percent", 100.0 * final_error / length},
+                                  {"max_error_percent", 100.0 * max_error / length},
+                                  {"keyframes", odometry.Keyframes().size()},
+                                  {"fallbacks", fallbacks},
+                                  {"clusters_per_frame", clusters / truth.size()},
+                                  {"cluster_recall", cluster_recall.Recall()},
+                                  {"cluster_precision", cluster_recall.Precision()},
+                                  {"keypoint_recall", keypoint_recall.Recall()},
+                                  {"keypoint_precision", keypoint_recall.Precision()},
+                                  {"odometry_ms_per_frame", odometry_ms / truth.size()}}
+                       .dump()
+                << std::endl;
+    }
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string folder = std::string(CAIRN_SHARED_DATASETS_DIR) + "/rgbd/tum_fr1_xyz_first37";
+  int repeats = 3;
+  std::size_t synthetic_frames = 0;
+  bool real = true;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--repeats" && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--synthetic" && i + 1 < argc) synthetic_frames = static_cast<std::size_t>(std::atol(argv[++i]));
+    else if (a == "--no-real") real = false;
+    else folder = a;
+  }
+  if (synthetic_frames > 0) {
+    try {
+      RunSynthetic(synthetic_frames);
+    } catch (const std::exception& e) {
+      std::cerr << "odometry_bench: synthetic: " << e.what() << "\n";
+      return 1;
+    }
+  }
+  if (!real) return 0;
+  if (!std::filesystem::exists(folder)) {
+    std::cerr << "odometry_bench: " << folder << " not found (the shared datasets are absent); skipped\n";
+    return 0;
+  }
+  try {
+    cairn::TumRgbdSource source(folder);
+    std::vector<cairn::Frame> frames;
+    for (std::size_t i = 0; i < source.Size(); ++i) frames.push_back(source.Load(i));
+    cairn::Trajectory truth;
+    for (const cairn::Frame& f : frames)
+      if (f.T_world_camera_truth) truth.push_back({f.timestamp, *f.T_world_camera_truth});
+    const cairn::PinholeCamera& c = source.Camera();
+    const cv::Mat K = (cv::Mat_<float>(3, 3) << c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1);
+
+    struct Method {
+      std::string name;
+      std::function<RunResult()> run;
+    };
+    const std::vector<Method> methods = {
+        {"cairn sift", [&] { return RunCairn(frames, cairn::OdometryMode::kSift); }},
+        {"cairn orb", [&] { return RunCairn(frames, cairn::OdometryMode::kOrb); }},
+        {"opencv RgbdOdometry", [&] { return RunOpenCv(frames, cv::rgbd::RgbdOdometry::create(K)); }},
+        {"opencv ICPOdometry", [&] { return RunOpenCv(frames, cv::rgbd::ICPOdometry::create(K)); }},
+    };
+    for (const Method& m : methods) {
+      std::vector<double> times;
+      double ate = 0;
+      for (int k = 0; k < repeats; ++k) {
+        const RunResult r = m.run();
+        times.push_back(r.ms_per_frame);
+        ate = cairn::ComputeAte(truth, r.trajectory).error.rmse;
+      }
+      std::sort(times.begin(), times.end());
+      std::cout << nlohmann::json{{"method", m.name},
+                                  {"frames", frames.size()},
+                                  {"ate_rmse_m", ate},
+                                  {"ms_per_frame_median", times[times.size() / 2]},
+                                  {"repeats", repeats}}
+                       .dump()
+                << std::endl;
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "odometry_bench: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,44 @@
+#pragma once
+// Recall of landmark matching against synthetic ground truth (object ids and true poses), as seed 000
+// defines it: matched clusters / clusters in the overlap of two views, and the same for single
+// keypoints (the seed: 85 % for clusters, 42 % for single SIFT keypoints).
+#include <vector>
+
+#include "cairn/frontend/cluster_matching.h"
+#include "cairn/frontend/features.h"
+#include "cairn/frontend/frame.h"
+#include "cairn/frontend/landmark_cluster.h"
+
+namespace cairn {
+
+struct RecallCounts {
+  int in_overlap = 0;         // items of view a that are visible in view b
+  int matched_correctly = 0;  // of those, matched to the right item of view b
+  int matched_wrongly = 0;    // matches (of any item of a) to a wrong item of b
+  double Recall() const { return in_overlap > 0 ? static_cast<double>(matched_correctly) / in_overlap : 0.0; }
+  double Precision() const {
+    const int n = matched_correctly + matched_wrongly;
+    return n > 0 ? static_cast<double>(matched_correctly) / n : 0.0;
+  }
+  RecallCounts& operator+=(const RecallCounts& o);
+};
+
+/// True when both frames carry what the evaluation needs: object ids and true poses.
+bool HasRecallTruth(const Frame& frame);
+
+/// A cluster of view a is in the overlap when most of its keypoints are visible in view b (project
+/// inside the image onto the same object, unoccluded); a match is right when both clusters' majority
+/// object ids agree.
+RecallCounts EvaluateClusterRecall(const Frame& frame_a, const FeatureSet& features_a,
+                                   const std::vector<LandmarkCluster>& clusters_a, const Frame& frame_b,
+                                   const FeatureSet& features_b,
+                                   const std::vector<LandmarkCluster>& clusters_b,
+                                   const ClusterMatchResult& matches);
+
+/// A keypoint of view a (with depth) is in the overlap when it is visible in view b; a match is
+/// right when the matched keypoint lies within `pixel_tolerance` of its true projection.
+RecallCounts EvaluateKeypointRecall(const Frame& frame_a, const FeatureSet& features_a, const Frame& frame_b,
+                                    const FeatureSet& features_b, const std::vector<KeypointMatch>& matches,
+                                    double pixel_tolerance = 4.0);
+
+}  // namespace cairn

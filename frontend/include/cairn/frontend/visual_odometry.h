@@ -1,0 +1,146 @@
+#pragma once
+// The frontend pipeline (seed 000 Sect. 3.2-3.3, seed 001 Sect. III keyframing): keypoints on the
+// intensity and depth images -> landmark clusters -> cluster matching against the last keyframe ->
+// three-point RANSAC -> point-to-plane ICP on the landmark points -> pose and constraint.
+//
+// Keyframes: every frame is matched against the last keyframe. When the matches fall below
+// `keyframe_min_matches`, the frame becomes a keyframe. When matching against the keyframe fails,
+// the frame is registered to the previous frame and becomes a keyframe. When that fails too (dark,
+// depth-less or featureless frames), the pose is the constant-velocity guess with a weak
+// information, and the constraint is marked as a fallback.
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cairn/frontend/cluster_matching.h"
+#include "cairn/frontend/depth_clusters.h"
+#include "cairn/frontend/dsig.h"
+#include "cairn/frontend/features.h"
+#include "cairn/frontend/frame.h"
+#include "cairn/frontend/icp.h"
+#include "cairn/frontend/landmark_recall.h"
+#include "cairn/frontend/rigid_ransac.h"
+#include "cairn/graph/constraint.h"
+#include "cairn/graph/pose.h"
+
+namespace cairn {
+
+// kSift: SIFT keypoints (the seed); kOrb: the fast mode; kDsig: range only (seed 001), for dark
+// and textureless scenes. SIFT and ORB fall back to dSig when keypoint registration fails.
+enum class OdometryMode { kSift, kOrb, kDsig };
+const char* OdometryModeName(OdometryMode mode);
+/// "sift" | "orb" | "dsig"; throws InputError otherwise.
+OdometryMode ParseOdometryMode(const std::string& name);
+
+struct OdometryOptions {
+  OdometryMode mode = OdometryMode::kSift;
+  FeatureOptions features;         // detector follows `mode` (sift / orb)
+  bool depth_keypoints = true;     // SIFT on the depth grey image for the clusters (seed 000)
+  double depth_sift_contrast_threshold = 0.005;  // depth grey images have little texture
+  bool use_clusters = true;        // extract landmark clusters (keyframes carry them)
+  // Register with the cluster matches only (seed 000: keypoints outside clusters are dropped).
+  // Off by default: on the synthetic rubble and on fr1/xyz, matching every keypoint with depth
+  // (single-keypoint matching) gives less drift (docs/benchmarks.md); the clusters are still
+  // extracted, matched for the recall figures, and kept with the keyframes as landmarks.
+  // When the clusters give too few matches (few or no clusters: flat or cluttered real scenes),
+  // match every keypoint with depth before falling back to dSig.
+  bool single_keypoint_fallback = true;
+  bool register_with_clusters = false;
+  DepthClusterOptions clusters;
+  ClusterMatchOptions matching;
+  RigidRansacOptions ransac;
+  IcpOptions icp;
+  bool refine_with_icp = true;
+  DsigOptions dsig;
+  bool dsig_fallback = true;       // try dSig when keypoint registration fails (sift / orb)
+  RigidRansacOptions dsig_ransac = {0.05, 1000, 0.999, 8};  // grid keypoints are poorly localised
+  IcpOptions dsig_icp;             // on the downsampled clouds
+  int icp_pixel_stride = 4;        // depth pixels sampled for ICP (every n-th row and column)
+  bool icp_on_landmarks_only = true;  // seed 000 Eq. 8: only points inside cluster boundaries
+  int min_landmark_icp_points = 1500;  // fewer landmark points: ICP on the whole depth image
+  int min_inliers = 12;            // fewer RANSAC inliers: the registration failed
+  int keyframe_min_matches = 60;   // fewer inliers against the keyframe: new keyframe
+  // Weak information of a constant-velocity fallback (per unit: 1/m^2, 1/rad^2).
+  double fallback_information = 1.0;
+  // Synthetic frames (object ids and true poses): measure cluster and single-keypoint recall
+  // against the keyframe (extra matching, timed separately, not part of `total`).
+  bool evaluate_recall = true;
+};
+
+/// Time spent in each stage of one frame, milliseconds (the analogue of seed 000 Table 2).
+struct OdometryStageTimes {
+  double detect_intensity = 0, detect_depth = 0, cluster = 0, match = 0, ransac = 0, icp = 0,
+         total = 0;
+  double evaluation = 0;  // recall evaluation (synthetic truth only), outside `total`
+  OdometryStageTimes& operator+=(const OdometryStageTimes& o);
+};
+
+enum class Registration { kFirst, kKeyframe, kPreviousFrame, kConstantVelocity };
+const char* RegistrationName(Registration r);
+
+struct OdometryFrameResult {
+  double timestamp = 0;
+  Pose3 T_world_camera;
+  Registration registration = Registration::kFirst;
+  bool is_keyframe = false;
+  int keyframe_id = 0;      // the keyframe this frame was registered to (or is)
+  bool degenerate = false;  // ICP reported an unconstrained direction
+  bool used_dsig = false;   // registered by dSig (mode dsig, or the keypoints failed)
+  bool single_keypoints = false;  // the clusters gave too few matches: matched every keypoint
+  std::string fallback_reason;  // why the registration fell back ("" when it did not)
+  ClusteringReport clustering;
+  int clusters = 0;
+  int matched_clusters = 0;
+  int keypoint_matches = 0;
+  int inliers = 0;
+  // Against the keyframe, when the frames carry synthetic truth and evaluate_recall is set.
+  std::optional<RecallCounts> cluster_recall;
+  std::optional<RecallCounts> keypoint_recall;
+  OdometryStageTimes times;
+};
+
+/// A keyframe: its pose estimate, what was extracted from it, and the constraint from its
+/// predecessor (T_from_to with from = previous keyframe id, to = this id; absent for the first).
+struct OdometryKeyframe {
+  int id = 0;
+  double timestamp = 0;
+  Pose3 T_world_camera;
+  FeatureSet features;
+  FeatureSet depth_features;
+  std::vector<LandmarkCluster> clusters;
+  std::optional<Constraint3> constraint_from_previous;
+  bool constraint_is_fallback = false;
+};
+
+/// What the pipeline extracted from the last processed frame and how it matched the keyframe it was
+/// registered to (for drawing, `cairn landmarks`).
+struct OdometryFrameDetail {
+  FeatureSet features;
+  FeatureSet depth_features;
+  std::vector<LandmarkCluster> clusters;
+  int reference_keyframe = -1;        // id of the keyframe matched against (-1: none)
+  ClusterMatchResult cluster_matches;  // a = this frame, b = the reference keyframe
+  std::vector<int> inlier_matches;    // indices into cluster_matches.AllMatches() kept by RANSAC
+};
+
+class VisualOdometry {
+ public:
+  explicit VisualOdometry(const OdometryOptions& options = {});
+  ~VisualOdometry();
+
+  /// Processes the next frame. Bad frames (empty, mismatched sizes) throw InputError naming the
+  /// frame; frames without usable data are registered by the fallback and reported.
+  OdometryFrameResult Process(const Frame& frame);
+
+  const std::vector<OdometryKeyframe>& Keyframes() const;
+  const OdometryFrameDetail& LastFrameDetail() const;
+  const OdometryOptions& options() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace cairn

@@ -1,0 +1,220 @@
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "cairn/frontend/features.h"
+#include "cairn/graph/error.h"
+
+namespace cairn {
+
+const char* DetectorName(DetectorKind kind) {
+  switch (kind) {
+    case DetectorKind::kSift:
+      return "sift";
+    case DetectorKind::kOrb:
+      return "orb";
+    case DetectorKind::kAkaze:
+      return "akaze";
+  }
+  return "unknown";
+}
+
+DetectorKind ParseDetectorKind(const std::string& name) {
+  for (DetectorKind k : {DetectorKind::kSift, DetectorKind::kOrb, DetectorKind::kAkaze})
+    if (name == DetectorName(k)) return k;
+  throw InputError("unknown detector '" + name + "' (expected sift, orb or akaze)");
+}
+
+struct FeatureDetector::Impl {
+  cv::Ptr<cv::Feature2D> feature2d;
+};
+
+namespace {
+
+cv::Ptr<cv::Feature2D> MakeFeature2D(const FeatureOptions& o) {
+  switch (o.detector) {
+    case DetectorKind::kSift:
+      return cv::SIFT::create(o.max_features, 3, o.sift_contrast_threshold);
+    case DetectorKind::kOrb: {
+      const int n = o.max_features > 0 ? o.max_features : 5000;
+      return cv::ORB::create(n, 1.2F, 8, 19, 0, 2, cv::ORB::HARRIS_SCORE, 31,
+                             static_cast<int>(o.orb_fast_threshold));
+    }
+    case DetectorKind::kAkaze:
+      return cv::AKAZE::create();
+  }
+  throw InputError("feature options: unknown detector");
+}
+
+// Depth under a keypoint: the pixel's own depth when valid, else the nearest valid depth of its
+// 3x3 neighbourhood (keypoints sit on corners, where one pixel is often missing).
+bool DepthAt(const cv::Mat& depth, const cv::Mat& valid, const cv::Point2f& p, float* z) {
+  const int u0 = static_cast<int>(std::lround(p.x));
+  const int v0 = static_cast<int>(std::lround(p.y));
+  if (u0 < 0 || v0 < 0 || u0 >= depth.cols || v0 >= depth.rows) return false;
+  auto ok = [&](int u, int v) {
+    if (u < 0 || v < 0 || u >= depth.cols || v >= depth.rows) return false;
+    const float d = depth.at<float>(v, u);
+    if (!(d > 0.0F) || !std::isfinite(d)) return false;
+    return valid.empty() || valid.at<unsigned char>(v, u) != 0;
+  };
+  if (ok(u0, v0)) {
+    *z = depth.at<float>(v0, u0);
+    return true;
+  }
+  float best = 0.0F;
+  for (int dv = -1; dv <= 1; ++dv)
+    for (int du = -1; du <= 1; ++du)
+      if (ok(u0 + du, v0 + dv)) {
+        const float d = depth.at<float>(v0 + dv, u0 + du);
+        if (best == 0.0F || d < best) best = d;  // the nearer surface owns a corner
+      }
+  *z = best;
+  return best > 0.0F;
+}
+
+void CheckImages(const cv::Mat& grey, const cv::Mat& mask, const cv::Mat& depth,
+                 const cv::Mat& valid) {
+  if (grey.empty()) throw InputError("feature detection: the image is empty");
+  if (grey.type() != CV_8UC1)
+    throw InputError("feature detection: the image must be 8-bit grey (CV_8UC1)");
+  auto same_size = [&](const cv::Mat& m, const char* name) {
+    if (!m.empty() && m.size() != grey.size())
+      throw InputError(std::string("feature detection: ") + name + " is " +
+                       std::to_string(m.cols) + "x" + std::to_string(m.rows) + ", the image " +
+                       std::to_string(grey.cols) + "x" + std::to_string(grey.rows));
+  };
+  same_size(mask, "the mask");
+  same_size(depth, "the depth image");
+  same_size(valid, "the validity mask");
+  if (!mask.empty() && mask.type() != CV_8UC1)
+    throw InputError("feature detection: the mask must be CV_8UC1");
+  if (!depth.empty() && depth.type() != CV_32FC1)
+    throw InputError("feature detection: depth must be CV_32FC1 metres");
+  if (!valid.empty() && valid.type() != CV_8UC1)
+    throw InputError("feature detection: the validity mask must be CV_8UC1");
+}
+
+}  // namespace
+
+FeatureDetector::FeatureDetector(const FeatureOptions& options)
+    : options_(options), impl_(std::make_unique<Impl>()) {
+  if (options.max_features < 0) throw InputError("feature options: max_features must be >= 0");
+  if (!(options.detection_scale > 0.05 && options.detection_scale <= 1.0))
+    throw InputError("feature options: detection_scale must be in (0.05, 1]");
+  impl_->feature2d = MakeFeature2D(options);
+}
+FeatureDetector::~FeatureDetector() = default;
+FeatureDetector::FeatureDetector(FeatureDetector&&) noexcept = default;
+FeatureDetector& FeatureDetector::operator=(FeatureDetector&&) noexcept = default;
+
+FeatureSet FeatureDetector::Detect(const cv::Mat& grey, const cv::Mat& mask, const cv::Mat& depth,
+                                   const cv::Mat& valid, const PinholeCamera& camera) const {
+  CheckImages(grey, mask, depth, valid);
+  std::vector<cv::KeyPoint> cv_keypoints;
+  cv::Mat descriptors;
+  const double scale = options_.detection_scale;
+  if (scale != 1.0) {
+    cv::Mat small_grey, small_mask;
+    cv::resize(grey, small_grey, cv::Size(), scale, scale, cv::INTER_AREA);
+    if (!mask.empty()) cv::resize(mask, small_mask, small_grey.size(), 0, 0, cv::INTER_NEAREST);
+    impl_->feature2d->detectAndCompute(small_grey, small_mask, cv_keypoints, descriptors);
+    // Pixel centres: u_full = (u_small + 0.5) / scale - 0.5.
+    for (cv::KeyPoint& k : cv_keypoints) {
+      k.pt.x = static_cast<float>((k.pt.x + 0.5) / scale - 0.5);
+      k.pt.y = static_cast<float>((k.pt.y + 0.5) / scale - 0.5);
+      k.size = static_cast<float>(k.size / scale);
+    }
+  } else {
+    impl_->feature2d->detectAndCompute(grey, mask, cv_keypoints, descriptors);
+  }
+  if (options_.detector == DetectorKind::kAkaze && options_.max_features > 0 &&
+      static_cast<int>(cv_keypoints.size()) > options_.max_features) {
+    // AKAZE has no cap of its own: keep the strongest responses.
+    std::vector<int> order(cv_keypoints.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+    std::partial_sort(order.begin(), order.begin() + options_.max_features, order.end(),
+                      [&](int a, int b) { return cv_keypoints[a].response > cv_keypoints[b].response; });
+    order.resize(options_.max_features);
+    std::vector<cv::KeyPoint> kept;
+    cv::Mat kept_desc(static_cast<int>(order.size()), descriptors.cols, descriptors.type());
+    for (std::size_t i = 0; i < order.size(); ++i) {
+      kept.push_back(cv_keypoints[order[i]]);
+      descriptors.row(order[i]).copyTo(kept_desc.row(static_cast<int>(i)));
+    }
+    cv_keypoints.swap(kept);
+    descriptors = kept_desc;
+  }
+
+  FeatureSet set;
+  set.kind = options_.detector;
+  set.descriptors = descriptors;
+  set.keypoints.reserve(cv_keypoints.size());
+  for (const cv::KeyPoint& k : cv_keypoints) {
+    Keypoint kp;
+    kp.pixel = {k.pt.x, k.pt.y};
+    kp.size = k.size;
+    kp.angle = k.angle;
+    kp.response = k.response;
+    kp.octave = k.octave;
+    float z = 0.0F;
+    if (!depth.empty() && DepthAt(depth, valid, k.pt, &z)) {
+      kp.has_depth = true;
+      kp.point_camera = camera.Backproject(k.pt.x, k.pt.y, z);
+    }
+    set.keypoints.push_back(kp);
+  }
+  return set;
+}
+
+cv::Mat IntensityImage(const Frame& frame) {
+  if (frame.image.empty()) throw InputError("frame " + frame.source + ": no image");
+  cv::Mat grey;
+  if (frame.image.type() == CV_8UC1) return frame.image;
+  if (frame.image.type() == CV_8UC3) {
+    cv::cvtColor(frame.image, grey, cv::COLOR_BGR2GRAY);
+    return grey;
+  }
+  throw InputError("frame " + frame.source + ": the image must be CV_8UC1 or CV_8UC3");
+}
+
+cv::Mat DepthToGrey(const cv::Mat& depth, const cv::Mat& valid, float min_depth_m,
+                    float max_depth_m) {
+  if (depth.empty() || depth.type() != CV_32FC1)
+    throw InputError("depth grey image: depth must be a non-empty CV_32FC1 image");
+  if (!valid.empty() && (valid.size() != depth.size() || valid.type() != CV_8UC1))
+    throw InputError("depth grey image: the validity mask must be CV_8UC1 of the depth's size");
+  auto is_valid = [&](int r, int c, float d) {
+    return d > 0.0F && std::isfinite(d) && (valid.empty() || valid.at<unsigned char>(r, c) != 0);
+  };
+  float lo = min_depth_m;
+  float hi = max_depth_m;
+  if (!(lo < hi)) {
+    lo = 1e30F;
+    hi = 0.0F;
+    for (int r = 0; r < depth.rows; ++r)
+      for (int c = 0; c < depth.cols; ++c) {
+        const float d = depth.at<float>(r, c);
+        if (!is_valid(r, c, d)) continue;
+        lo = std::min(lo, d);
+        hi = std::max(hi, d);
+      }
+  }
+  cv::Mat grey(depth.size(), CV_8UC1, cv::Scalar(0));
+  if (!(lo < hi)) return grey;
+  const float scale = 254.0F / (hi - lo);
+  for (int r = 0; r < depth.rows; ++r) {
+    const float* d = depth.ptr<float>(r);
+    unsigned char* g = grey.ptr<unsigned char>(r);
+    for (int c = 0; c < depth.cols; ++c) {
+      if (!is_valid(r, c, d[c]) || d[c] < lo || d[c] > hi) continue;
+      g[c] = static_cast<unsigned char>(1 + std::lround((d[c] - lo) * scale));
+    }
+  }
+  return grey;
+}
+
+}  // namespace cairn

@@ -1,0 +1,106 @@
+#include "cairn/frontend/landmark_recall.h"
+
+#include <cmath>
+#include <map>
+#include <optional>
+
+namespace cairn {
+
+RecallCounts& RecallCounts::operator+=(const RecallCounts& o) {
+  in_overlap += o.in_overlap;
+  matched_correctly += o.matched_correctly;
+  matched_wrongly += o.matched_wrongly;
+  return *this;
+}
+
+bool HasRecallTruth(const Frame& frame) {
+  return !frame.object_ids.empty() && frame.T_world_camera_truth.has_value();
+}
+
+namespace {
+
+int ObjectAt(const Frame& f, const Eigen::Vector2f& pixel) {
+  const int u = static_cast<int>(std::lround(pixel.x()));
+  const int v = static_cast<int>(std::lround(pixel.y()));
+  if (u < 0 || v < 0 || u >= f.object_ids.cols || v >= f.object_ids.rows) return 0;
+  return f.object_ids.at<int>(v, u);
+}
+
+// Where keypoint k of view a appears in view b, if it is visible there (same object, not hidden
+// behind a nearer surface).
+std::optional<Eigen::Vector2f> VisibleIn(const Frame& a, const Keypoint& k, const Frame& b) {
+  if (!k.has_depth) return std::nullopt;
+  const Pose3 T_b_a = b.T_world_camera_truth->inverse() * *a.T_world_camera_truth;
+  const Eigen::Vector3d p_b = T_b_a * k.point_camera;
+  if (p_b.z() <= 0.05) return std::nullopt;
+  const Eigen::Vector2d uv = b.camera.Project(p_b);
+  const int u = static_cast<int>(std::lround(uv.x()));
+  const int v = static_cast<int>(std::lround(uv.y()));
+  if (u < 0 || v < 0 || u >= b.object_ids.cols || v >= b.object_ids.rows) return std::nullopt;
+  if (b.object_ids.at<int>(v, u) != ObjectAt(a, k.pixel)) return std::nullopt;
+  const cv::Mat& depth_b = b.depth_truth.empty() ? b.depth : b.depth_truth;
+  const float z = depth_b.at<float>(v, u);
+  if (std::isfinite(z) && z > 0 && std::abs(z - p_b.z()) > 0.03 + 0.01 * p_b.z()) return std::nullopt;
+  return uv.cast<float>();
+}
+
+int MajorityObject(const Frame& f, const FeatureSet& features, const LandmarkCluster& c) {
+  std::map<int, int> votes;
+  for (int k : c.keypoints) ++votes[ObjectAt(f, features.keypoints[k].pixel)];
+  int best = 0, best_votes = -1;
+  for (const auto& [id, n] : votes)
+    if (n > best_votes) best = id, best_votes = n;
+  return best;
+}
+
+}  // namespace
+
+RecallCounts EvaluateClusterRecall(const Frame& frame_a, const FeatureSet& features_a,
+                                   const std::vector<LandmarkCluster>& clusters_a, const Frame& frame_b,
+                                   const FeatureSet& features_b,
+                                   const std::vector<LandmarkCluster>& clusters_b,
+                                   const ClusterMatchResult& matches) {
+  RecallCounts counts;
+  if (!HasRecallTruth(frame_a) || !HasRecallTruth(frame_b)) return counts;
+  std::map<int, int> partner;  // cluster a -> cluster b
+  for (const ClusterMatch& m : matches.clusters) partner[m.cluster_a] = m.cluster_b;
+  for (std::size_t c = 0; c < clusters_a.size(); ++c) {
+    const LandmarkCluster& cluster = clusters_a[c];
+    const int object = MajorityObject(frame_a, features_a, cluster);
+    int visible = 0;
+    for (int k : cluster.keypoints) visible += VisibleIn(frame_a, features_a.keypoints[k], frame_b) ? 1 : 0;
+    const bool in_overlap = object != 0 && 2 * visible > static_cast<int>(cluster.keypoints.size());
+    const auto it = partner.find(static_cast<int>(c));
+    const bool right = it != partner.end() &&
+                       MajorityObject(frame_b, features_b, clusters_b[it->second]) == object;
+    if (in_overlap) {
+      ++counts.in_overlap;
+      if (right) ++counts.matched_correctly;
+    }
+    if (it != partner.end() && !right) ++counts.matched_wrongly;
+  }
+  return counts;
+}
+
+RecallCounts EvaluateKeypointRecall(const Frame& frame_a, const FeatureSet& features_a, const Frame& frame_b,
+                                    const FeatureSet& features_b, const std::vector<KeypointMatch>& matches,
+                                    double pixel_tolerance) {
+  RecallCounts counts;
+  if (!HasRecallTruth(frame_a) || !HasRecallTruth(frame_b)) return counts;
+  std::map<int, int> partner;
+  for (const KeypointMatch& m : matches) partner[m.a] = m.b;
+  for (std::size_t i = 0; i < features_a.size(); ++i) {
+    const std::optional<Eigen::Vector2f> uv = VisibleIn(frame_a, features_a.keypoints[i], frame_b);
+    const auto it = partner.find(static_cast<int>(i));
+    const bool right = it != partner.end() && uv &&
+                       (features_b.keypoints[it->second].pixel - *uv).norm() <= pixel_tolerance;
+    if (uv) {
+      ++counts.in_overlap;
+      if (right) ++counts.matched_correctly;
+    }
+    if (it != partner.end() && !right) ++counts.matched_wrongly;
+  }
+  return counts;
+}
+
+}  // namespace cairn

@@ -1,0 +1,134 @@
+// cairn landmarks --tum DIR --frame K [--out FILE.png] [--mode sift|orb]: runs the frontend up to
+// frame K and draws that frame's keypoints, landmark clusters and its cluster matches to the keyframe
+// it was registered to, side by side (like seed 000 Figs. 8-9).
+
+#include <iostream>
+#include <map>
+#include <string>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "cairn/frontend/tum_rgbd_source.h"
+#include "cairn/frontend/visual_odometry.h"
+#include "cairn/graph/error.h"
+#include "cli/commands.h"
+
+namespace cairn::cli {
+namespace {
+
+struct LandmarksArgs {
+  std::string tum;
+  std::size_t frame = 1;
+  std::string out = "landmarks.png";
+  std::string mode = "sift";
+  std::string intrinsics;
+};
+
+cv::Scalar ClusterColour(int cluster) {
+  // Well-separated hues (golden-angle steps), full saturation.
+  cv::Mat hsv(1, 1, CV_8UC3, cv::Scalar((cluster * 47) % 180, 230, 255)), bgr;
+  cv::cvtColor(hsv, bgr, cv::COLOR_HSV2BGR);
+  const cv::Vec3b c = bgr.at<cv::Vec3b>(0, 0);
+  return cv::Scalar(c[0], c[1], c[2]);
+}
+
+cv::Mat ColourImage(const Frame& f) {
+  cv::Mat bgr;
+  if (f.image.channels() == 1) cv::cvtColor(f.image, bgr, cv::COLOR_GRAY2BGR);
+  else bgr = f.image.clone();
+  return bgr;
+}
+
+// Draws keypoints (dropped: small grey; in a cluster: the cluster's colour) and cluster boundaries.
+void DrawClusters(cv::Mat& canvas, const cv::Point2f& offset, const FeatureSet& features,
+                  const std::vector<LandmarkCluster>& clusters) {
+  std::vector<int> cluster_of(features.size(), -1);
+  for (const LandmarkCluster& c : clusters)
+    for (int k : c.keypoints) cluster_of[k] = c.id;
+  for (std::size_t i = 0; i < features.size(); ++i) {
+    const cv::Point2f p(features.keypoints[i].pixel.x() + offset.x, features.keypoints[i].pixel.y() + offset.y);
+    if (cluster_of[i] < 0) cv::circle(canvas, p, 1, cv::Scalar(150, 150, 150), cv::FILLED, cv::LINE_AA);
+    else cv::circle(canvas, p, 3, ClusterColour(cluster_of[i]), 1, cv::LINE_AA);
+  }
+  for (const LandmarkCluster& c : clusters) {
+    std::vector<cv::Point> polygon;
+    for (const cv::Point2f& p : c.boundary)
+      polygon.emplace_back(static_cast<int>(p.x + offset.x), static_cast<int>(p.y + offset.y));
+    if (polygon.size() >= 2) cv::polylines(canvas, polygon, true, ClusterColour(c.id), 2, cv::LINE_AA);
+  }
+}
+
+void RunLandmarks(const LandmarksArgs& args) {
+  TumRgbdOptions source_options;
+  source_options.intrinsics = args.intrinsics;
+  TumRgbdSource source(args.tum, source_options);
+  if (args.frame >= source.Size())
+    throw InputError("--frame " + std::to_string(args.frame) + ": " + args.tum + " has " +
+                     std::to_string(source.Size()) + " frames");
+  OdometryOptions options;
+  options.mode = ParseOdometryMode(args.mode);
+  options.evaluate_recall = false;
+  VisualOdometry odometry(options);
+  std::map<int, std::size_t> keyframe_frame;  // keyframe id -> frame index
+  std::map<int, OdometryKeyframe> keyframe_data;
+  OdometryFrameResult last;
+  for (std::size_t i = 0; i <= args.frame; ++i) {
+    last = odometry.Process(source.Load(i));
+    if (last.is_keyframe) keyframe_frame[last.keyframe_id] = i;
+  }
+  const OdometryFrameDetail& detail = odometry.LastFrameDetail();
+  const Frame current = source.Load(args.frame);
+  cv::Mat left = ColourImage(current);
+  cv::Mat canvas(left.rows, 2 * left.cols, CV_8UC3, cv::Scalar(0, 0, 0));
+  left.copyTo(canvas(cv::Rect(0, 0, left.cols, left.rows)));
+  DrawClusters(canvas, {0, 0}, detail.features, detail.clusters);
+  const cv::Point2f right_offset(static_cast<float>(left.cols), 0);
+  std::string caption = "frame " + std::to_string(args.frame) + ": " + std::to_string(detail.clusters.size()) +
+                        " clusters, " + std::to_string(last.clustering.keypoints_kept) + " keypoints kept, " +
+                        std::to_string(last.clustering.keypoints_dropped) + " dropped";
+  if (detail.reference_keyframe >= 0 && keyframe_frame.count(detail.reference_keyframe) != 0) {
+    const Frame reference = source.Load(keyframe_frame.at(detail.reference_keyframe));
+    ColourImage(reference).copyTo(canvas(cv::Rect(left.cols, 0, left.cols, left.rows)));
+    const OdometryKeyframe& kf = odometry.Keyframes().at(static_cast<std::size_t>(detail.reference_keyframe));
+    DrawClusters(canvas, right_offset, kf.features, kf.clusters);
+    const std::vector<KeypointMatch> matches = detail.cluster_matches.AllMatches();
+    std::vector<bool> inlier(matches.size(), false);
+    for (int i : detail.inlier_matches)
+      if (i >= 0 && i < static_cast<int>(matches.size())) inlier[i] = true;
+    for (std::size_t i = 0; i < matches.size(); ++i) {
+      const Keypoint& a = detail.features.keypoints[matches[i].a];
+      const Keypoint& b = kf.features.keypoints[matches[i].b];
+      cv::line(canvas, cv::Point2f(a.pixel.x(), a.pixel.y()),
+               cv::Point2f(b.pixel.x() + right_offset.x, b.pixel.y()),
+               inlier[i] ? cv::Scalar(60, 220, 60) : cv::Scalar(40, 40, 230), 1, cv::LINE_AA);
+    }
+    caption += "; " + std::to_string(detail.cluster_matches.clusters.size()) + " clusters matched to keyframe " +
+               std::to_string(detail.reference_keyframe) + " (frame " +
+               std::to_string(keyframe_frame.at(detail.reference_keyframe)) + "), " +
+               std::to_string(detail.inlier_matches.size()) + "/" + std::to_string(matches.size()) +
+               " matches kept by RANSAC";
+  } else {
+    caption += " (first keyframe: nothing to match)";
+  }
+  cv::rectangle(canvas, cv::Rect(0, 0, canvas.cols, 22), cv::Scalar(0, 0, 0), cv::FILLED);
+  cv::putText(canvas, caption, {6, 16}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+  if (!cv::imwrite(args.out, canvas)) throw InputError("cannot write " + args.out);
+  std::cout << "landmarks: " << caption << " -> " << args.out << "\n";
+}
+
+}  // namespace
+
+void AddLandmarksCommand(CLI::App& app) {
+  auto args = std::make_shared<LandmarksArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "landmarks", "Draw a frame's keypoints, landmark clusters and matches to its keyframe (PNG)");
+  cmd->add_option("--tum", args->tum, "TUM-layout folder")->required();
+  cmd->add_option("--frame", args->frame, "Frame index (0-based)")->required();
+  cmd->add_option("--out", args->out, "Output image (PNG)")->capture_default_str();
+  cmd->add_option("--mode", args->mode, "sift, orb or dsig")->capture_default_str();
+  cmd->add_option("--intrinsics", args->intrinsics, "fr1, fr2, fr3, ros-default or a camera.json");
+  cmd->callback([args]() { RunLandmarks(*args); });
+}
+
+}  // namespace cairn::cli

@@ -1,0 +1,684 @@
+// Landmark clusters from depth keypoints (seed 000 Sect. 3.2): outcomes against the synthetic
+// scenes' exact object ids, the segment test of Eqs. 4-7, the membership rule, bad input.
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "../../frontend/src/clusters/depth_edges.h"
+#include "../../frontend/src/clusters/link_graph.h"
+#include "../../frontend/src/clusters/segment_check.h"
+#include "cairn/frontend/depth_clusters.h"
+#include "cairn/frontend/features.h"
+#include "cairn/frontend/synthetic/scene.h"
+#include "cairn/frontend/synthetic/sensor_models.h"
+#include "cairn/frontend/synthetic/sequence.h"
+#include "cairn/frontend/synthetic/trajectories.h"
+#include "cairn/graph/error.h"
+
+namespace cairn {
+namespace {
+
+using clusters::CheckSegment;
+using clusters::DepthView;
+using clusters::SegmentCheck;
+using clusters::SegmentCheckOptions;
+using clusters::SegmentVerdict;
+using clusters::ToString;
+
+// ---- synthetic frames --------------------------------------------------------------------------
+
+// Two textured boxes at different depths (fronts 1.05 m and 1.6 m away) before a wall at 3 m, seen
+// level: every pair of objects is separated by a depth step. Object ids: wall 1, boxes 2 and 3.
+const synthetic::Scene& TwoBoxScene() {
+  static const synthetic::Scene scene = synthetic::ParseSceneJson(R"({
+    "primitives": [
+      {"kind": "box", "role": "wall", "object_id": 1, "position": [3.05, 0, 1], "size": [0.1, 6, 4]},
+      {"kind": "box", "object_id": 2, "position": [1.25, 0.12, 1.0], "rotation_vector": [0, 0, 0.5],
+       "size": [0.3, 0.35, 0.35]},
+      {"kind": "box", "object_id": 3, "position": [1.85, -0.22, 1.05], "rotation_vector": [0, 0, -0.4],
+       "size": [0.4, 0.5, 0.5]}
+    ]})",
+                                                                  "two_boxes");
+  return scene;
+}
+
+// Three boxes standing on a floor (id 1), seen from 1 m above and looking down 50 degrees: the
+// boxes touch the floor, so only the support plane separates them from it.
+const synthetic::Scene& BoxesOnFloorScene() {
+  static const synthetic::Scene scene = synthetic::ParseSceneJson(R"({
+    "primitives": [
+      {"kind": "box", "role": "floor", "object_id": 1, "position": [0, 0, -0.05], "size": [8, 8, 0.1]},
+      {"kind": "box", "object_id": 2, "position": [1.0, 0.25, 0.15], "rotation_vector": [0, 0, 0.4],
+       "size": [0.3, 0.3, 0.3]},
+      {"kind": "box", "object_id": 3, "position": [1.2, -0.3, 0.1], "rotation_vector": [0, 0, -0.3],
+       "size": [0.25, 0.35, 0.2]},
+      {"kind": "box", "object_id": 4, "position": [1.6, 0.05, 0.2], "size": [0.3, 0.5, 0.4]}
+    ]})",
+                                                                        "boxes_on_floor");
+  return scene;
+}
+
+Frame RenderFrame(const synthetic::Scene& scene, const Pose3& T_world_camera,
+                  synthetic::SensorModel model = synthetic::SensorModel::kNone) {
+  synthetic::SensorConfig sensor;
+  sensor.model = model;
+  return synthetic::SimulateFrame(scene, synthetic::SyntheticCamera(640, 480, model), T_world_camera, 0.0, sensor,
+                                  /*seed=*/7);
+}
+
+Frame TwoBoxFrame() { return RenderFrame(TwoBoxScene(), synthetic::LookPose({0.0, 0.0, 1.0}, 0.0, 0.0)); }
+
+const synthetic::Scene& RubbleScene() {
+  static const synthetic::Scene scene = synthetic::GenerateRubbleScene(synthetic::SceneOptions{});
+  return scene;
+}
+
+struct Detected {
+  FeatureSet depth;      // SIFT on the depth grey image of the foreground (seed Sect. 3.2.1 step 1)
+  FeatureSet intensity;  // SIFT on the intensity image
+};
+
+// The detection the seed implies: background subtracted first, then SIFT on the depth grey image
+// of the foreground (ForegroundDepthGrey) and on the intensity image. Depth images have little
+// contrast, so the depth detector uses a lower contrast threshold and keeps every keypoint.
+Detected DetectFeatures(const Frame& frame, const DepthClusterOptions& options = {}) {
+  FeatureOptions depth_options;
+  depth_options.sift_contrast_threshold = 0.005;
+  depth_options.max_features = 0;
+  const FeatureDetector depth_detector(depth_options);
+  // All intensity keypoints: with the strongest 1500 only, the speckled wall and floor textures
+  // leave some objects without any.
+  FeatureOptions intensity_options;
+  intensity_options.max_features = 0;
+  const FeatureDetector intensity_detector(intensity_options);
+  const cv::Mat valid = frame.ValidMask();
+  Detected d;
+  d.depth = depth_detector.Detect(ForegroundDepthGrey(frame, options), {}, frame.depth, valid, frame.camera);
+  d.intensity = intensity_detector.Detect(IntensityImage(frame), {}, frame.depth, valid, frame.camera);
+  return d;
+}
+
+int ObjectAt(const Frame& frame, const Eigen::Vector2f& pixel) {
+  const int u = static_cast<int>(std::lround(pixel.x())), v = static_cast<int>(std::lround(pixel.y()));
+  return frame.object_ids.at<int>(v, u);
+}
+
+// The object ids within `radius` pixels of a keypoint.
+std::set<int> ObjectsNear(const Frame& frame, const Eigen::Vector2f& pixel, int radius) {
+  std::set<int> ids;
+  const int u0 = static_cast<int>(std::lround(pixel.x())), v0 = static_cast<int>(std::lround(pixel.y()));
+  for (int v = std::max(0, v0 - radius); v <= std::min(frame.object_ids.rows - 1, v0 + radius); ++v)
+    for (int u = std::max(0, u0 - radius); u <= std::min(frame.object_ids.cols - 1, u0 + radius); ++u)
+      ids.insert(frame.object_ids.at<int>(v, u));
+  return ids;
+}
+
+void AddEdges(DepthView& view) {
+  const clusters::DepthEdgeMap map = clusters::DepthEdges(view.depth, view.valid, clusters::DepthEdgeOptions{});
+  view.edges = map.edges;
+  view.edge_normals = map.normals;
+}
+
+// The view ClusterLandmarks works in: the frame's depth within the foreground, with edges.
+DepthView ViewOf(const Frame& frame, const DepthClusterOptions& options = {}) {
+  DepthView view;
+  view.depth = frame.depth;
+  view.valid = DepthForegroundMask(frame, options);
+  AddEdges(view);
+  return view;
+}
+
+std::set<int> MemberObjects(const Frame& frame, const LandmarkCluster& c, const FeatureSet& depth) {
+  std::set<int> ids;
+  for (int m : c.depth_members) ids.insert(ObjectAt(frame, depth.keypoints[m].pixel));
+  return ids;
+}
+std::set<int> KeypointObjects(const Frame& frame, const LandmarkCluster& c, const FeatureSet& intensity) {
+  std::set<int> ids;
+  for (int k : c.keypoints) ids.insert(ObjectAt(frame, intensity.keypoints[k].pixel));
+  return ids;
+}
+
+void ExpectReportAddsUp(const ClusteringReport& r, const std::vector<LandmarkCluster>& clusters,
+                        const Detected& d) {
+  EXPECT_EQ(r.depth_keypoints, static_cast<int>(d.depth.size()));
+  EXPECT_EQ(r.clusters, static_cast<int>(clusters.size()));
+  EXPECT_EQ(r.keypoints_kept + r.keypoints_dropped, static_cast<int>(d.intensity.size()));
+  int kept = 0, linked = 0;
+  std::set<int> seen_keypoints, seen_members;
+  for (std::size_t c = 0; c < clusters.size(); ++c) {
+    EXPECT_EQ(clusters[c].id, static_cast<int>(c));
+    kept += static_cast<int>(clusters[c].keypoints.size());
+    linked += static_cast<int>(clusters[c].depth_members.size());
+    for (int k : clusters[c].keypoints) EXPECT_TRUE(seen_keypoints.insert(k).second) << "keypoint " << k << " twice";
+    for (int m : clusters[c].depth_members) EXPECT_TRUE(seen_members.insert(m).second) << "member " << m << " twice";
+  }
+  EXPECT_EQ(r.keypoints_kept, kept);
+  EXPECT_EQ(r.linked, linked);
+  EXPECT_LE(r.linked + r.background_removed, r.depth_keypoints);
+}
+
+// ---- the segment test (Eqs. 4-7) ---------------------------------------------------------------
+
+cv::Mat ConstantDepth(float z) { return cv::Mat(60, 100, CV_32FC1, cv::Scalar(z)); }
+
+TEST(DepthClusterSegment, FlatSurfaceIsContinuous) {
+  DepthView view;
+  view.depth = ConstantDepth(1.0F);
+  const SegmentCheck check = CheckSegment(view, {10, 30}, 1.0F, {90, 30}, 1.0F, SegmentCheckOptions{});
+  EXPECT_TRUE(check.Linked()) << ToString(check.verdict);
+  EXPECT_GT(check.samples, 70);
+  EXPECT_LT(check.mean_deviation_m, 1e-6F);
+}
+
+TEST(DepthClusterSegment, SlantedPlaneIsContinuousWhateverItsSlant) {
+  // A plane z = 1 / (a + b u): 1/z affine in the image, depth from 0.8 m to 2.4 m along the row.
+  DepthView view;
+  view.depth = ConstantDepth(1.0F);
+  for (int v = 0; v < view.depth.rows; ++v)
+    for (int u = 0; u < view.depth.cols; ++u)
+      view.depth.at<float>(v, u) = 1.0F / (1.25F - 0.00833F * static_cast<float>(u));
+  const float za = view.depth.at<float>(30, 5), zb = view.depth.at<float>(30, 95);
+  const SegmentCheck check = CheckSegment(view, {5, 30}, za, {95, 30}, zb, SegmentCheckOptions{});
+  EXPECT_TRUE(check.Linked()) << ToString(check.verdict);
+  EXPECT_LT(check.rms_deviation_m, 1e-4F);
+}
+
+TEST(DepthClusterSegment, SegmentAcrossADepthDiscontinuityIsNotLinked) {
+  // Both ends at 1.0 m; a 0.5 m nearer strip (an object in front) lies between them.
+  DepthView view;
+  view.depth = ConstantDepth(1.0F);
+  view.depth.colRange(45, 55).setTo(0.5F);
+  const Eigen::Vector2f a(10, 30), b(90, 30);
+  // Without edges, Eq. 6 catches it: the strip is outside [1.0 - t, 1.0 + t].
+  EXPECT_EQ(CheckSegment(view, a, 1.0F, b, 1.0F, {}).verdict, SegmentVerdict::kOutsideDepthBand);
+  // With the Canny-Deriche edges, the first edge pixel stops it.
+  AddEdges(view);
+  EXPECT_GT(cv::countNonZero(view.edges.colRange(40, 60)), 2 * 50) << "both sides of the strip are edges";
+  EXPECT_EQ(cv::countNonZero(view.edges.colRange(0, 35)), 0) << "no edges on the flat part or the border";
+  EXPECT_EQ(CheckSegment(view, a, 1.0F, b, 1.0F, {}).verdict, SegmentVerdict::kCrossesEdge);
+  // A segment on one side of the strip is still linked.
+  EXPECT_TRUE(CheckSegment(view, {5, 10}, 1.0F, {35, 50}, 1.0F, {}).Linked());
+}
+
+TEST(DepthClusterSegment, SegmentAlongAnEdgeIsLinkedAcrossItIsNot) {
+  // A near block (0.6 m) in the top-left corner of a 1.0 m plane. Keypoints on the depth image sit
+  // right at such boundaries; a segment running along the block's bottom edge, on either side of
+  // it, follows the edge (the seed's preferred path) and is linked; one going across it is not.
+  DepthView view;
+  view.depth = ConstantDepth(1.0F);
+  view.depth(cv::Rect(0, 0, 60, 30)).setTo(0.6F);
+  AddEdges(view);
+  ASSERT_GT(cv::countNonZero(view.edges.row(29)) + cv::countNonZero(view.edges.row(30)), 40);
+  EXPECT_TRUE(CheckSegment(view, {5, 29}, 0.6F, {55, 29}, 0.6F, {}).Linked()) << "block side";
+  EXPECT_TRUE(CheckSegment(view, {5, 30}, 1.0F, {55, 30}, 1.0F, {}).Linked()) << "plane side";
+  EXPECT_FALSE(CheckSegment(view, {30, 20}, 0.6F, {30, 45}, 1.0F, {}).Linked());
+  // The edge alone stops it (depth tests widened until they would pass it).
+  SegmentCheckOptions edges_only;
+  edges_only.depth_threshold_m = 10.0F;
+  edges_only.step_threshold_m = 10.0F;
+  edges_only.rms_threshold_m = 10.0F;
+  EXPECT_EQ(CheckSegment(view, {30, 20}, 0.6F, {30, 45}, 1.0F, edges_only).verdict, SegmentVerdict::kCrossesEdge);
+  EXPECT_EQ(CheckSegment(view, {30, 20}, 0.6F, {38, 45}, 1.0F, edges_only).verdict, SegmentVerdict::kCrossesEdge);
+  // Adjacent pixels across the boundary: nothing to sample, the end depths decide.
+  EXPECT_EQ(CheckSegment(view, {30, 29}, 0.6F, {30, 30}, 1.0F, {}).verdict, SegmentVerdict::kOutsideDepthBand);
+}
+
+TEST(DepthClusterSegment, StepBetweenEndDepthsIsNotLinked) {
+  // Left 1.0 m, right 1.3 m: every sample is inside Eq. 6's band [1.0, 1.3], but the depth jumps
+  // away from the interpolation between the two ends.
+  DepthView view;
+  view.depth = ConstantDepth(1.0F);
+  view.depth.colRange(50, 100).setTo(1.3F);
+  EXPECT_EQ(CheckSegment(view, {10, 30}, 1.0F, {90, 30}, 1.3F, {}).verdict, SegmentVerdict::kDepthStep);
+  SegmentCheckOptions band_only;
+  band_only.step_threshold_m = band_only.step_threshold_relative = 0.0F;
+  band_only.rms_threshold_m = band_only.rms_threshold_relative = 0.0F;
+  EXPECT_TRUE(CheckSegment(view, {10, 30}, 1.0F, {90, 30}, 1.3F, band_only).Linked())
+      << "Eq. 6 alone cannot see a step between the end depths";
+}
+
+TEST(DepthClusterSegment, FoldBetweenTwoSurfacesIsRough) {
+  // A shallow ridge (two planes meeting 8 mm above the chord, as where two objects rest against
+  // each other): no sample leaves Eq. 6's band or steps beyond the step threshold, but the samples'
+  // RMS deviation from the interpolation (the seed's "variation in depth") is 4.6 mm.
+  DepthView view;
+  view.depth = ConstantDepth(1.0F);
+  for (int u = 0; u < 100; ++u)
+    view.depth.col(u).setTo(1.0F - 0.008F * (1.0F - std::abs(static_cast<float>(u) - 50.0F) / 40.0F) *
+                                       (std::abs(static_cast<float>(u) - 50.0F) <= 40.0F ? 1.0F : 0.0F));
+  const SegmentCheck check = CheckSegment(view, {10, 30}, 1.0F, {90, 30}, 1.0F, {});
+  EXPECT_EQ(check.verdict, SegmentVerdict::kRoughPath);
+  EXPECT_NEAR(check.rms_deviation_m, 0.008 / std::sqrt(3.0), 5e-4);
+  SegmentCheckOptions no_rms;
+  no_rms.rms_threshold_m = no_rms.rms_threshold_relative = 0.0F;
+  EXPECT_TRUE(CheckSegment(view, {10, 30}, 1.0F, {90, 30}, 1.0F, no_rms).Linked());
+}
+
+TEST(DepthClusterSegment, DiagonalEdgeLineCannotBeSlippedThrough) {
+  // A one-pixel anti-diagonal edge line (8-connected); the segment along the main diagonal passes
+  // between two of its pixels without landing on one.
+  DepthView view;
+  view.depth = ConstantDepth(1.0F);
+  view.edges = cv::Mat(60, 100, CV_8UC1, cv::Scalar(0));
+  for (int k = 0; k < 60; ++k) view.edges.at<unsigned char>(k, 59 - k) = 255;
+  EXPECT_EQ(CheckSegment(view, {10, 10}, 1.0F, {50, 50}, 1.0F, {}).verdict, SegmentVerdict::kCrossesEdge);
+}
+
+TEST(DepthClusterSegment, HolesAndEndpointMargins) {
+  // A hole as wide as half the segment hides what is between the ends; a narrow one is tolerated
+  // (max_missing_fraction), its rim being an edge in the full pipeline anyway.
+  DepthView view;
+  view.depth = ConstantDepth(1.0F);
+  view.depth.colRange(30, 70).setTo(0.0F);
+  EXPECT_EQ(CheckSegment(view, {10, 30}, 1.0F, {90, 30}, 1.0F, {}).verdict, SegmentVerdict::kMissingDepth);
+  view.depth = ConstantDepth(1.0F);
+  view.depth.colRange(48, 52).setTo(0.0F);
+  EXPECT_TRUE(CheckSegment(view, {10, 30}, 1.0F, {90, 30}, 1.0F, {}).Linked());
+  view.valid = cv::Mat(60, 100, CV_8UC1, cv::Scalar(255));
+  AddEdges(view);
+  EXPECT_EQ(CheckSegment(view, {10, 30}, 1.0F, {90, 30}, 1.0F, {}).verdict, SegmentVerdict::kCrossesEdge);
+  // Edges next to an end point are not tested: a keypoint sits on the discontinuity that made it.
+  view = DepthView{};
+  view.depth = ConstantDepth(1.0F);
+  view.depth.colRange(0, 12).setTo(2.0F);
+  AddEdges(view);
+  EXPECT_TRUE(CheckSegment(view, {12, 30}, 1.0F, {60, 30}, 1.0F, {}).Linked());
+  EXPECT_EQ(CheckSegment(view, {-5, 30}, 1.0F, {60, 30}, 1.0F, {}).verdict, SegmentVerdict::kOutsideImage);
+}
+
+// ---- clustering on synthetic frames ------------------------------------------------------------
+
+TEST(DepthClusters, NeverSpanTwoObjectsSeparatedByADepthStep) {
+  const Frame frame = TwoBoxFrame();
+  DepthClusterOptions options;
+  const Detected d = DetectFeatures(frame, options);
+  ClusteringReport report;
+  const std::vector<LandmarkCluster> clusters = ClusterLandmarks(frame, d.depth, d.intensity, options, &report);
+  ExpectReportAddsUp(report, clusters, d);
+  std::printf("two boxes: %d depth keypoints (%d background), %d intensity; %d clusters, kept %d dropped %d\n",
+              report.depth_keypoints, report.background_removed, static_cast<int>(d.intensity.size()),
+              report.clusters, report.keypoints_kept, report.keypoints_dropped);
+  std::set<int> objects_with_landmarks;
+  for (const LandmarkCluster& c : clusters) {
+    const std::set<int> members = MemberObjects(frame, c, d.depth);
+    const std::set<int> keypoints = KeypointObjects(frame, c, d.intensity);
+    // Zero tolerance: the objects are bounded by depth steps of 0.5 m and more.
+    EXPECT_EQ(members.size(), 1U) << "cluster " << c.id << " has members on " << members.size() << " objects";
+    EXPECT_EQ(keypoints.size(), 1U) << "cluster " << c.id << " has keypoints on " << keypoints.size() << " objects";
+    if (keypoints.size() == 1) objects_with_landmarks.insert(*keypoints.begin());
+    EXPECT_GE(static_cast<int>(c.keypoints.size()), options.min_cluster_keypoints);
+  }
+  EXPECT_TRUE(objects_with_landmarks.count(2) == 1 && objects_with_landmarks.count(3) == 1)
+      << "both boxes give a landmark";
+  // The wall fills most of the view: it is the support plane, i.e. background.
+  EXPECT_EQ(objects_with_landmarks.count(1), 0U);
+}
+
+TEST(DepthClusters, LandmarkGeometryMatchesItsKeypoints) {
+  const Frame frame = TwoBoxFrame();
+  const Detected d = DetectFeatures(frame);
+  const std::vector<LandmarkCluster> clusters = ClusterLandmarks(frame, d.depth, d.intensity);
+  ASSERT_FALSE(clusters.empty());
+  for (const LandmarkCluster& c : clusters) {
+    ASSERT_GE(c.boundary.size(), 3U);
+    // Every landmark keypoint lies inside (or on) the boundary; the centroid is the keypoints' mean.
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (int k : c.keypoints) {
+      const Keypoint& kp = d.intensity.keypoints[k];
+      EXPECT_GE(cv::pointPolygonTest(c.boundary, cv::Point2f(kp.pixel.x(), kp.pixel.y()), true), -1e-3);
+      ASSERT_TRUE(kp.has_depth);
+      mean += kp.point_camera;
+    }
+    mean /= static_cast<double>(c.keypoints.size());
+    EXPECT_LT((mean - c.centroid_camera).norm(), 1e-9);
+    EXPECT_GT(c.centroid_camera.z(), 0.9);
+    EXPECT_LT(c.centroid_camera.z(), 2.2);  // on a box, not on the wall at 3 m
+    EXPECT_TRUE((c.extent.array() >= 0.0).all());
+    EXPECT_LT(c.extent.maxCoeff(), 0.6);    // within one box (the larger is 0.5 m)
+  }
+}
+
+TEST(DepthClusters, MembersHaveMinConnectionsAndReportAddsUp) {
+  const Frame frame = TwoBoxFrame();
+  const Detected d = DetectFeatures(frame);
+  const DepthView view = ViewOf(frame);
+  for (int min_connections : {2, 3}) {
+    DepthClusterOptions options;
+    options.min_connections = min_connections;
+    ClusteringReport report;
+    const std::vector<LandmarkCluster> clusters = ClusterLandmarks(frame, d.depth, d.intensity, options, &report);
+    ExpectReportAddsUp(report, clusters, d);
+    // Public output: every member reaches at least min_connections other members of its cluster
+    // (at other pixels) along depth-continuous segments; its links are among those.
+    for (const LandmarkCluster& c : clusters)
+      for (int m : c.depth_members) {
+        Eigen::Vector2f a;
+        const float za = clusters::DepthUnder(view, d.depth.keypoints[m].pixel, &a);
+        std::set<std::pair<float, float>> reached;
+        for (int o : c.depth_members) {
+          Eigen::Vector2f b;
+          const float zb = clusters::DepthUnder(view, d.depth.keypoints[o].pixel, &b);
+          if ((a - b).norm() > DepthClusterOptions{}.merge_radius_px && CheckSegment(view, a, za, b, zb, {}).Linked())
+            reached.insert({b.x(), b.y()});
+        }
+        EXPECT_GE(static_cast<int>(reached.size()), min_connections) << "member " << m << " of cluster " << c.id;
+      }
+  }
+  // The link graph itself: every clustered node has >= min_connections links, all inside its
+  // cluster and mutual.
+  std::vector<clusters::DepthNode> nodes;
+  for (std::size_t k = 0; k < d.depth.size(); ++k) {
+    Eigen::Vector2f at;
+    const float z = clusters::DepthUnder(view, d.depth.keypoints[k].pixel, &at);
+    if (z > 0.0F) nodes.push_back({static_cast<int>(k), at, z, {}});
+  }
+  nodes = clusters::MergeCloseNodes(nodes, 4.0F, 0.01F);
+  const clusters::LinkGraph graph = clusters::LinkDepthKeypoints(nodes, view, clusters::LinkOptions{});
+  ASSERT_FALSE(graph.clusters.empty());
+  for (const std::vector<int>& cluster : graph.clusters)
+    for (int i : cluster) {
+      EXPECT_GE(graph.links[i].size(), 2U);
+      for (int j : graph.links[i]) {
+        EXPECT_TRUE(std::binary_search(cluster.begin(), cluster.end(), j));
+        EXPECT_TRUE(std::binary_search(graph.links[j].begin(), graph.links[j].end(), i)) << "links are mutual";
+      }
+    }
+  std::printf("link graph: %zu nodes, %d segments tested, %d continuous, %d pruned, %zu clusters\n", nodes.size(),
+              graph.segments_tested, graph.segments_linked, graph.pruned, graph.clusters.size());
+}
+
+TEST(DepthClusters, BackgroundSubtractionRemovesKeypointsBeyondMaxDepth) {
+  // The wall at 3 m is background once the working range ends at 2.5 m (the support plane is left
+  // out here, to see the range rule alone).
+  const Frame frame = TwoBoxFrame();
+  DepthClusterOptions detection;
+  detection.remove_support_plane = false;
+  const Detected d = DetectFeatures(frame, detection);  // over 0.3-4 m: the wall has keypoints
+  DepthClusterOptions options = detection;
+  options.max_depth_m = 2.5F;
+  DepthView all;
+  all.depth = frame.depth;
+  int beyond = 0;
+  for (const Keypoint& kp : d.depth.keypoints) {
+    const float z = clusters::DepthUnder(all, kp.pixel);
+    if (!(z >= options.min_depth_m && z <= options.max_depth_m)) ++beyond;
+  }
+  ASSERT_GT(beyond, 10) << "the test needs depth keypoints on the wall";
+  ClusteringReport report;
+  const std::vector<LandmarkCluster> clusters = ClusterLandmarks(frame, d.depth, d.intensity, options, &report);
+  EXPECT_EQ(report.background_removed, beyond);
+  ExpectReportAddsUp(report, clusters, d);
+  ASSERT_FALSE(clusters.empty());
+  for (const LandmarkCluster& c : clusters) {
+    for (int m : c.depth_members) EXPECT_LE(clusters::DepthUnder(all, d.depth.keypoints[m].pixel), 2.5F);
+    for (int k : c.keypoints) EXPECT_NE(ObjectAt(frame, d.intensity.keypoints[k].pixel), 1) << "wall keypoint kept";
+  }
+  // The mask: nothing of the wall, all of the boxes; the grey image paints the wall far (white)
+  // and the nearer box darker than the farther one.
+  const cv::Mat foreground = DepthForegroundMask(frame, options);
+  EXPECT_EQ(cv::countNonZero(foreground & (frame.object_ids == 1)), 0);
+  EXPECT_EQ(cv::countNonZero(foreground & (frame.object_ids > 1)), cv::countNonZero(frame.object_ids > 1));
+  const cv::Mat grey = ForegroundDepthGrey(frame, options);
+  EXPECT_EQ(cv::countNonZero((grey == 255) & (frame.object_ids == 1)), cv::countNonZero(frame.object_ids == 1));
+  EXPECT_LT(cv::mean(grey, frame.object_ids == 2)[0], cv::mean(grey, frame.object_ids == 3)[0]);
+}
+
+TEST(DepthClusters, SupportPlaneIsBackground) {
+  // Boxes standing on a floor, seen from above: the floor is in the working range and touches every
+  // box; removed as the support plane, it leaves the boxes bounded by background.
+  const Frame frame = RenderFrame(BoxesOnFloorScene(), synthetic::LookPose({0.0, 0.0, 1.0}, 0.0, 50.0 * M_PI / 180.0));
+  const cv::Mat floor = frame.object_ids == 1, boxes = frame.object_ids > 1;
+  ASSERT_GT(cv::countNonZero(floor), 100000);
+  const cv::Mat foreground = DepthForegroundMask(frame);
+  EXPECT_LT(cv::countNonZero(foreground & floor), cv::countNonZero(floor) / 100) << "floor left in the foreground";
+  EXPECT_GT(cv::countNonZero(foreground & boxes), cv::countNonZero(boxes) * 95 / 100) << "boxes removed";
+
+  const Detected d = DetectFeatures(frame);
+  ClusteringReport report;
+  const std::vector<LandmarkCluster> clusters = ClusterLandmarks(frame, d.depth, d.intensity, {}, &report);
+  ExpectReportAddsUp(report, clusters, d);
+  std::printf("boxes on a floor: %d clusters, kept %d dropped %d\n", report.clusters, report.keypoints_kept,
+              report.keypoints_dropped);
+  ASSERT_GE(clusters.size(), 2U);
+  for (const LandmarkCluster& c : clusters) {
+    const std::set<int> ids = KeypointObjects(frame, c, d.intensity);
+    EXPECT_EQ(ids.size(), 1U) << "cluster " << c.id;
+    EXPECT_EQ(ids.count(1), 0U) << "floor keypoints in cluster " << c.id;
+  }
+  // Without the plane rule the floor links the boxes' bases together.
+  DepthClusterOptions keep_floor;
+  keep_floor.remove_support_plane = false;
+  EXPECT_GT(cv::countNonZero(DepthForegroundMask(frame, keep_floor) & floor), cv::countNonZero(floor) * 9 / 10);
+}
+
+// ---- bad input -----------------------------------------------------------------------------------
+
+std::string ErrorOf(const Frame& frame, const FeatureSet& depth, const FeatureSet& intensity,
+                    const DepthClusterOptions& options = {}) {
+  try {
+    ClusterLandmarks(frame, depth, intensity, options);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+Frame SmallFrame() {
+  Frame frame;
+  frame.image = cv::Mat(40, 60, CV_8UC1, cv::Scalar(100));
+  frame.depth = cv::Mat(40, 60, CV_32FC1, cv::Scalar(1.0F));
+  return frame;
+}
+
+FeatureSet KeypointsAt(const std::vector<Eigen::Vector2f>& pixels) {
+  FeatureSet set;
+  for (const Eigen::Vector2f& p : pixels) {
+    Keypoint kp;
+    kp.pixel = p;
+    set.keypoints.push_back(kp);
+  }
+  return set;
+}
+
+TEST(DepthClusterInput, BadInputThrowsWithAMessageNamingTheProblem) {
+  const FeatureSet none;
+  EXPECT_NE(ErrorOf(Frame{}, none, none).find("no image"), std::string::npos);
+  Frame wrong_type = SmallFrame();
+  wrong_type.depth = cv::Mat(40, 60, CV_16UC1, cv::Scalar(1000));
+  EXPECT_NE(ErrorOf(wrong_type, none, none).find("CV_32FC1"), std::string::npos);
+  Frame wrong_size = SmallFrame();
+  wrong_size.depth = cv::Mat(20, 30, CV_32FC1, cv::Scalar(1.0F));
+  EXPECT_NE(ErrorOf(wrong_size, none, none).find("depth is 30x20 but the image is 60x40"), std::string::npos);
+  Frame wrong_mask = SmallFrame();
+  wrong_mask.valid = cv::Mat(40, 61, CV_8UC1, cv::Scalar(255));
+  EXPECT_NE(ErrorOf(wrong_mask, none, none).find("validity mask"), std::string::npos);
+  // Keypoints from another image, descriptors that do not match the keypoints.
+  const FeatureSet outside = KeypointsAt({{10, 10}, {70, 10}});
+  EXPECT_NE(ErrorOf(SmallFrame(), outside, none).find("depth keypoint 1"), std::string::npos);
+  EXPECT_NE(ErrorOf(SmallFrame(), none, outside).find("intensity keypoint 1"), std::string::npos);
+  FeatureSet rows = KeypointsAt({{10, 10}, {20, 10}});
+  rows.descriptors = cv::Mat(3, 128, CV_32F, cv::Scalar(0));
+  EXPECT_NE(ErrorOf(SmallFrame(), rows, none).find("2 keypoints but 3 descriptor rows"), std::string::npos);
+  DepthClusterOptions bad_range;
+  bad_range.min_depth_m = 5.0F;
+  EXPECT_NE(ErrorOf(SmallFrame(), none, none, bad_range).find("min_depth_m"), std::string::npos);
+  DepthClusterOptions bad_window;
+  bad_window.window_initial_px = 1000.0F;
+  EXPECT_NE(ErrorOf(SmallFrame(), none, none, bad_window).find("window_initial_px"), std::string::npos);
+  EXPECT_THROW(DepthForegroundMask(wrong_type), InputError);
+}
+
+TEST(DepthClusterInput, NoDepthGivesNoClustersAndAFullReport) {
+  const FeatureSet depth = KeypointsAt({{10, 10}, {20, 10}, {15, 20}, {30, 30}});
+  const FeatureSet intensity = KeypointsAt({{12, 12}, {18, 14}, {40, 30}});
+  for (bool empty_depth : {true, false}) {
+    Frame frame = SmallFrame();
+    if (empty_depth)
+      frame.depth.release();
+    else
+      frame.depth.setTo(0.0F);  // all invalid
+    ClusteringReport report;
+    EXPECT_TRUE(ClusterLandmarks(frame, depth, intensity, {}, &report).empty());
+    EXPECT_EQ(report.depth_keypoints, 4);
+    EXPECT_EQ(report.background_removed, 4);
+    EXPECT_EQ(report.clusters, 0);
+    EXPECT_EQ(report.linked, 0);
+    EXPECT_EQ(report.keypoints_kept, 0);
+    EXPECT_EQ(report.keypoints_dropped, 3);
+    EXPECT_EQ(cv::countNonZero(DepthForegroundMask(frame)), 0);
+    EXPECT_EQ(cv::countNonZero(ForegroundDepthGrey(frame) != 255), 0);
+  }
+  // NaN depth is invalid too.
+  Frame nan_frame = SmallFrame();
+  nan_frame.depth.setTo(std::nanf(""));
+  EXPECT_TRUE(ClusterLandmarks(nan_frame, depth, intensity).empty());
+}
+
+TEST(DepthClusterInput, HandPlacedKeypointsOnTwoPlanes) {
+  // Left half at 1.0 m, right half at 2.0 m; a triangle of depth keypoints on each side and
+  // intensity keypoints among them: two clusters, none across the step. (Either half could pass
+  // for a support plane, so the plane rule is off.)
+  Frame frame;
+  frame.image = cv::Mat(120, 200, CV_8UC1, cv::Scalar(100));
+  frame.depth = cv::Mat(120, 200, CV_32FC1, cv::Scalar(1.0F));
+  frame.depth.colRange(100, 200).setTo(2.0F);
+  const FeatureSet depth = KeypointsAt({{20, 20}, {70, 20}, {45, 70}, {120, 20}, {170, 20}, {145, 70}});
+  const FeatureSet intensity =
+      KeypointsAt({{45, 35}, {40, 45}, {50, 50}, {145, 35}, {140, 45}, {150, 50}, {100, 110}});
+  DepthClusterOptions options;
+  options.remove_support_plane = false;
+  ClusteringReport report;
+  const std::vector<LandmarkCluster> clusters = ClusterLandmarks(frame, depth, intensity, options, &report);
+  ASSERT_EQ(clusters.size(), 2U);
+  EXPECT_EQ(clusters[0].depth_members, (std::vector<int>{0, 1, 2}));
+  EXPECT_EQ(clusters[1].depth_members, (std::vector<int>{3, 4, 5}));
+  EXPECT_EQ(clusters[0].keypoints, (std::vector<int>{0, 1, 2}));
+  EXPECT_EQ(clusters[1].keypoints, (std::vector<int>{3, 4, 5}));
+  EXPECT_EQ(report.keypoints_kept, 6);
+  EXPECT_EQ(report.keypoints_dropped, 1);
+  EXPECT_NEAR(clusters[1].centroid_camera.z(), 2.0, 1e-6);
+}
+
+// ---- the rubble scene ------------------------------------------------------------------------------
+
+struct RubbleStats {
+  int frames = 0;
+  int intensity = 0;
+  int clusters = 0;
+  int pure = 0;           // every landmark keypoint on one object (at its rounded pixel)
+  int pure_within_2px = 0;  // one object within 2 px of every landmark keypoint
+  int kept = 0;
+  int dropped = 0;
+  int on_majority = 0;    // landmark keypoints on their cluster's most frequent object
+  std::vector<double> ms;  // ClusterLandmarks per frame
+
+  void Add(const Frame& frame, const Detected& d, const std::vector<LandmarkCluster>& landmarks,
+           const ClusteringReport& report, double milliseconds) {
+    ++frames;
+    intensity += static_cast<int>(d.intensity.size());
+    clusters += report.clusters;
+    kept += report.keypoints_kept;
+    dropped += report.keypoints_dropped;
+    ms.push_back(milliseconds);
+    for (const LandmarkCluster& c : landmarks) {
+      std::map<int, int> count, near;
+      for (int k : c.keypoints) {
+        ++count[ObjectAt(frame, d.intensity.keypoints[k].pixel)];
+        for (int id : ObjectsNear(frame, d.intensity.keypoints[k].pixel, 2)) ++near[id];
+      }
+      pure += count.size() == 1 ? 1 : 0;
+      int most = 0;
+      for (const auto& [id, n] : count) most = std::max(most, n);
+      on_majority += most;
+      bool shared = false;
+      for (const auto& [id, n] : near) shared = shared || n == static_cast<int>(c.keypoints.size());
+      pure_within_2px += shared ? 1 : 0;
+    }
+  }
+  double Purity() const { return clusters > 0 ? static_cast<double>(pure) / clusters : 0.0; }
+  double PurityWithin2px() const { return clusters > 0 ? static_cast<double>(pure_within_2px) / clusters : 0.0; }
+  double MedianMs() {
+    std::sort(ms.begin(), ms.end());
+    return ms.empty() ? 0.0 : ms[ms.size() / 2];
+  }
+  void Print(const char* name) {
+    std::printf("%s: %d frames 640x480, %d clusters (%.1f per frame), purity %.3f (%d/%d), within 2 px %.3f, "
+                "keypoints on their cluster's main object %.3f; kept %d dropped %d of %d; "
+                "ClusterLandmarks median %.1f ms per frame\n",
+                name, frames, clusters, static_cast<double>(clusters) / std::max(frames, 1), Purity(), pure, clusters,
+                PurityWithin2px(), kept > 0 ? static_cast<double>(on_majority) / kept : 0.0, kept, dropped, intensity,
+                MedianMs());
+  }
+};
+
+RubbleStats RunRubble(const Trajectory& poses, synthetic::SensorModel model) {
+  RubbleStats stats;
+  for (const StampedPose& pose : poses) {
+    const Frame frame = RenderFrame(RubbleScene(), pose.T_world_body, model);
+    const Detected d = DetectFeatures(frame);
+    ClusteringReport report;
+    const auto start = std::chrono::steady_clock::now();
+    const std::vector<LandmarkCluster> landmarks = ClusterLandmarks(frame, d.depth, d.intensity, {}, &report);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    ExpectReportAddsUp(report, landmarks, d);
+    stats.Add(frame, d, landmarks, report, ms);
+  }
+  return stats;
+}
+
+// Eight views round the default rubble scene (the loop trajectory every 30 frames: camera 1.05 m
+// high looking down 65 degrees at the rubble band), with exact depth. A cluster is pure when all its
+// keypoints lie on one object. Strictly, at their rounded pixel; the keypoints whose pixel is on a
+// neighbouring object sit on the contact line of two touching objects (a keypoint's position is
+// good to a pixel or two, and its descriptor spans both), so purity is also counted with one
+// object within 2 px of every keypoint, and the 0.9 bar is asserted on that.
+TEST(DepthClusters, RubbleScenePurity) {
+  synthetic::TrajectoryOptions options;
+  options.frames = 240;
+  const Trajectory loop = synthetic::LoopTrajectory(6.0, options);
+  Trajectory views;
+  for (std::size_t i = 0; i < loop.size(); i += 30) views.push_back(loop[i]);
+  RubbleStats exact = RunRubble(views, synthetic::SensorModel::kNone);
+  exact.Print("rubble, exact depth");
+  EXPECT_GE(exact.clusters, 4 * exact.frames);
+  EXPECT_GE(exact.PurityWithin2px(), 0.9);
+  EXPECT_GE(exact.Purity(), 0.85);
+  // The Kinect model's noise, quantisation and holes at edges cost some purity (reported, and
+  // guarded against regressions).
+  RubbleStats kinect = RunRubble(views, synthetic::SensorModel::kKinect);
+  kinect.Print("rubble, kinect depth");
+  EXPECT_GE(kinect.clusters, 4 * kinect.frames);
+  EXPECT_GE(kinect.PurityWithin2px(), 0.85);
+  EXPECT_GE(kinect.Purity(), 0.75);
+}
+
+TEST(DepthClusters, RubbleTraverseFrameAndTiming) {
+  // The first frame of the default traverse (the harder view: debris heaps against the big boxes).
+  synthetic::TrajectoryOptions options;
+  options.frames = 1;
+  RubbleStats stats = RunRubble(synthetic::TraverseTrajectory(6.0, options), synthetic::SensorModel::kNone);
+  const Frame frame = RenderFrame(RubbleScene(), synthetic::TraverseTrajectory(6.0, options).front().T_world_body);
+  const Detected d = DetectFeatures(frame);
+  for (int run = 0; run < 4; ++run) {
+    ClusteringReport report;
+    const auto start = std::chrono::steady_clock::now();
+    ClusterLandmarks(frame, d.depth, d.intensity, {}, &report);
+    stats.ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  }
+  stats.Print("rubble traverse frame 0, exact depth");
+  EXPECT_GE(stats.clusters, 3);
+  EXPECT_LT(stats.MedianMs(), 250.0);  // generous: the machine is shared
+}
+
+}  // namespace
+}  // namespace cairn

@@ -1,0 +1,156 @@
+// Keypoints on intensity and depth grey images; cluster matching with the seed's three-match rule.
+
+#include <cmath>
+#include <set>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "cairn/frontend/cluster_matching.h"
+#include "cairn/frontend/features.h"
+#include "cairn/frontend/synthetic/sensor_models.h"
+#include "cairn/frontend/synthetic/trajectories.h"
+#include "cairn/graph/error.h"
+
+namespace cairn {
+namespace {
+
+const synthetic::Scene& DefaultScene() {
+  static const synthetic::Scene scene = synthetic::GenerateRubbleScene(synthetic::SceneOptions{});
+  return scene;
+}
+
+Frame RubbleFrame(std::size_t index) {
+  synthetic::TrajectoryOptions to;
+  to.frames = 40;
+  static const Trajectory trajectory = synthetic::TraverseTrajectory(6, to);
+  synthetic::SensorConfig sensor;
+  sensor.model = synthetic::SensorModel::kNone;
+  return synthetic::SimulateFrame(DefaultScene(), PinholeCamera{}, trajectory[index].T_world_body,
+                                  trajectory[index].timestamp, sensor, 1);
+}
+
+TEST(DepthToGrey, MapsTheRangeLinearlyAndInvalidToZero) {
+  cv::Mat depth(1, 4, CV_32FC1);
+  depth.at<float>(0, 0) = 1.0F;
+  depth.at<float>(0, 1) = 2.0F;
+  depth.at<float>(0, 2) = 3.0F;
+  depth.at<float>(0, 3) = 0.0F;
+  const cv::Mat grey = DepthToGrey(depth, cv::Mat(), 1.0F, 3.0F);
+  EXPECT_EQ(grey.at<unsigned char>(0, 0), 1);
+  EXPECT_EQ(grey.at<unsigned char>(0, 1), 128);
+  EXPECT_EQ(grey.at<unsigned char>(0, 2), 255);
+  EXPECT_EQ(grey.at<unsigned char>(0, 3), 0);
+  const cv::Mat automatic = DepthToGrey(depth, cv::Mat());  // range of the valid depths
+  EXPECT_EQ(automatic.at<unsigned char>(0, 0), 1);
+  EXPECT_EQ(automatic.at<unsigned char>(0, 2), 255);
+}
+
+TEST(FeatureDetector, SiftKeypointsCarryTheirDepthPoint) {
+  const Frame frame = RubbleFrame(0);
+  const FeatureDetector detector;
+  const FeatureSet f = detector.Detect(IntensityImage(frame), cv::Mat(), frame.depth, cv::Mat(), frame.camera);
+  ASSERT_GT(f.size(), 200u) << "the textured rubble scene must give SIFT plenty of keypoints";
+  EXPECT_EQ(f.descriptors.rows, static_cast<int>(f.size()));
+  EXPECT_EQ(f.descriptors.cols, 128);
+  EXPECT_FALSE(f.BinaryDescriptors());
+  int with_depth = 0;
+  for (const Keypoint& k : f.keypoints) {
+    if (!k.has_depth) continue;
+    ++with_depth;
+    // The point re-projects onto its pixel (within the 3x3 neighbourhood the depth may come from).
+    const Eigen::Vector2d uv = frame.camera.Project(k.point_camera);
+    EXPECT_NEAR(uv.x(), k.pixel.x(), 1.5);
+    EXPECT_NEAR(uv.y(), k.pixel.y(), 1.5);
+  }
+  EXPECT_GT(with_depth, static_cast<int>(0.8 * f.size()));
+}
+
+TEST(FeatureDetector, OrbAndAkazeGiveBinaryDescriptors) {
+  const Frame frame = RubbleFrame(0);
+  for (DetectorKind kind : {DetectorKind::kOrb, DetectorKind::kAkaze}) {
+    FeatureOptions o;
+    o.detector = kind;
+    o.max_features = 500;
+    const FeatureSet f = FeatureDetector(o).Detect(IntensityImage(frame), cv::Mat(), frame.depth,
+                                                   cv::Mat(), frame.camera);
+    EXPECT_GT(f.size(), 100u) << DetectorName(kind);
+    EXPECT_LE(f.size(), 500u) << DetectorName(kind);
+    EXPECT_TRUE(f.BinaryDescriptors()) << DetectorName(kind);
+  }
+}
+
+TEST(FeatureDetector, BadImagesAreClearErrors) {
+  const FeatureDetector detector;
+  const PinholeCamera cam;
+  const cv::Mat grey(480, 640, CV_8UC1, cv::Scalar(0));
+  try {
+    detector.Detect(grey, cv::Mat(), cv::Mat(240, 320, CV_32FC1), cv::Mat(), cam);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("depth image is 320x240"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(detector.Detect(cv::Mat(), cv::Mat(), cv::Mat(), cv::Mat(), cam), InputError);
+  EXPECT_THROW(detector.Detect(cv::Mat(480, 640, CV_32FC1), cv::Mat(), cv::Mat(), cv::Mat(), cam), InputError);
+  EXPECT_THROW(ParseDetectorKind("surf"), InputError);
+  // A black image has no keypoints, and that is not an error.
+  EXPECT_TRUE(detector.Detect(grey, cv::Mat(), cv::Mat(), cv::Mat(), cam).empty());
+}
+
+// Two clusters per frame: the left and right halves of the image.
+std::vector<LandmarkCluster> HalvesClusters(const FeatureSet& f, int width) {
+  std::vector<LandmarkCluster> clusters(2);
+  for (std::size_t i = 0; i < f.size(); ++i)
+    clusters[f.keypoints[i].pixel.x() < width / 2 ? 0 : 1].keypoints.push_back(static_cast<int>(i));
+  clusters[1].id = 1;
+  return clusters;
+}
+
+TEST(ClusterMatching, AssociatesClustersWithAtLeastThreeMatchesAndDropsDisagreeingOnes) {
+  const Frame a = RubbleFrame(0);
+  const Frame b = RubbleFrame(10);  // 10 frames later along the slow traverse
+  const FeatureDetector detector;
+  const FeatureSet fa = detector.Detect(IntensityImage(a), cv::Mat(), a.depth, cv::Mat(), a.camera);
+  const FeatureSet fb = detector.Detect(IntensityImage(b), cv::Mat(), b.depth, cv::Mat(), b.camera);
+  const auto ca = HalvesClusters(fa, a.image.cols);
+  // Frame b's clusters swapped: cluster 0 = right half.
+  auto cb = HalvesClusters(fb, b.image.cols);
+  std::swap(cb[0].keypoints, cb[1].keypoints);
+  const ClusterMatchResult r = MatchClusters(fa, ca, fb, cb);
+  ASSERT_EQ(r.clusters.size(), 2u);
+  for (const ClusterMatch& m : r.clusters) {
+    EXPECT_EQ(m.cluster_b, 1 - m.cluster_a) << "the halves are swapped in frame b";
+    EXPECT_GE(m.matches.size(), 3u);
+  }
+  EXPECT_EQ(r.candidate_matches, static_cast<int>(r.AllMatches().size()) + r.dropped_disagreeing);
+  // Every supporting match is geometrically right: the slow traverse moves pixels by a few px.
+  int far = 0;
+  for (const KeypointMatch& m : r.AllMatches())
+    far += (fa.keypoints[m.a].pixel - fb.keypoints[m.b].pixel).norm() > 40.0F ? 1 : 0;
+  EXPECT_LE(far, static_cast<int>(0.05 * r.AllMatches().size()) + 1);
+}
+
+TEST(ClusterMatching, FewerThanThreeMatchesIsNoAssociation) {
+  const Frame a = RubbleFrame(0);
+  const FeatureDetector detector;
+  const FeatureSet fa = detector.Detect(IntensityImage(a), cv::Mat(), a.depth, cv::Mat(), a.camera);
+  ASSERT_GT(fa.size(), 10u);
+  // Cluster with two keypoints only, matched against the same frame.
+  std::vector<LandmarkCluster> tiny(1);
+  tiny[0].keypoints = {0, 1};
+  const ClusterMatchResult r = MatchClusters(fa, tiny, fa, HalvesClusters(fa, a.image.cols));
+  EXPECT_TRUE(r.clusters.empty());
+  EXPECT_EQ(r.dropped_disagreeing, r.candidate_matches);
+}
+
+TEST(ClusterMatching, DescriptorTypesMustAgree) {
+  const Frame a = RubbleFrame(0);
+  FeatureOptions orb;
+  orb.detector = DetectorKind::kOrb;
+  const FeatureSet sift = FeatureDetector().Detect(IntensityImage(a), cv::Mat(), a.depth, cv::Mat(), a.camera);
+  const FeatureSet binary = FeatureDetector(orb).Detect(IntensityImage(a), cv::Mat(), a.depth, cv::Mat(), a.camera);
+  EXPECT_THROW(MatchKeypoints(sift, {}, binary, {}), InputError);
+}
+
+}  // namespace
+}  // namespace cairn

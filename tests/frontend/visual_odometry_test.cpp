@@ -1,0 +1,179 @@
+// The frontend pipeline on synthetic sequences with exact ground truth: drift, keyframe policy,
+// fallbacks and bad frames.
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "cairn/frontend/synthetic/sensor_models.h"
+#include "cairn/frontend/synthetic/trajectories.h"
+#include "cairn/frontend/visual_odometry.h"
+#include "cairn/graph/error.h"
+
+namespace cairn {
+namespace {
+
+const synthetic::Scene& DefaultScene() {
+  static const synthetic::Scene scene = synthetic::GenerateRubbleScene(synthetic::SceneOptions{});
+  return scene;
+}
+
+Frame SyntheticFrame(const StampedPose& pose, synthetic::SensorModel model, std::uint64_t seed) {
+  synthetic::SensorConfig sensor;
+  sensor.model = model;
+  return synthetic::SimulateFrame(DefaultScene(), PinholeCamera{}, pose.T_world_body, pose.timestamp, sensor, seed);
+}
+
+double PathLength(const Trajectory& t) {
+  double length = 0;
+  for (std::size_t i = 1; i < t.size(); ++i)
+    length += (t[i].T_world_body.translation - t[i - 1].T_world_body.translation).norm();
+  return length;
+}
+
+// Runs the odometry over `truth` and returns the final position error, in the first pose's frame.
+double FinalPositionError(const Trajectory& truth, synthetic::SensorModel model, OdometryOptions options,
+                          int* fallbacks, int* keyframes) {
+  VisualOdometry odometry(options);
+  Pose3 T_world_camera;
+  *fallbacks = 0;
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    const OdometryFrameResult r = odometry.Process(SyntheticFrame(truth[i], model, 100 + i));
+    T_world_camera = r.T_world_camera;
+    if (!r.fallback_reason.empty()) ++*fallbacks;
+  }
+  *keyframes = static_cast<int>(odometry.Keyframes().size());
+  const Pose3 T_first_last_truth = truth.front().T_world_body.inverse() * truth.back().T_world_body;
+  return (T_world_camera.translation - T_first_last_truth.translation).norm();
+}
+
+TEST(VisualOdometry, KinectTraverseDriftsLessThanTwoPercentOfThePath) {
+  synthetic::TrajectoryOptions to;
+  to.frames = 45;
+  to.speed = 0.10;  // faster than the seed's robot, so that keyframes change within the test
+  const Trajectory truth = synthetic::TraverseTrajectory(6, to);
+  int fallbacks = 0, keyframes = 0;
+  const double error = FinalPositionError(truth, synthetic::SensorModel::kKinect, {}, &fallbacks, &keyframes);
+  const double length = PathLength(truth);
+  EXPECT_LT(error, 0.02 * length) << "error " << error << " m over " << length << " m";
+  EXPECT_EQ(fallbacks, 0);
+  EXPECT_GE(keyframes, 1);
+}
+
+TEST(VisualOdometry, StaticCameraStaysOnOneKeyframe) {
+  synthetic::TrajectoryOptions to;
+  to.frames = 1;
+  const StampedPose pose = synthetic::TraverseTrajectory(6, to)[0];
+  VisualOdometry odometry;
+  for (int i = 0; i < 5; ++i) {
+    StampedPose p = pose;
+    p.timestamp = i / 30.0;
+    const OdometryFrameResult r = odometry.Process(SyntheticFrame(p, synthetic::SensorModel::kNone, 1));
+    EXPECT_EQ(r.keyframe_id, 0);
+    EXPECT_LT(r.T_world_camera.translation.norm(), 1e-3);
+    EXPECT_TRUE(r.fallback_reason.empty()) << r.fallback_reason;
+  }
+  EXPECT_EQ(odometry.Keyframes().size(), 1u);
+}
+
+TEST(VisualOdometry, FewMatchesStartANewKeyframeWithAConstraintFromThePreviousOne) {
+  synthetic::TrajectoryOptions to;
+  to.frames = 4;
+  to.speed = 0.2;
+  const Trajectory truth = synthetic::TraverseTrajectory(6, to);
+  OdometryOptions options;
+  options.keyframe_min_matches = 100000;  // every registered frame falls below: always a new keyframe
+  VisualOdometry odometry(options);
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    const OdometryFrameResult r = odometry.Process(SyntheticFrame(truth[i], synthetic::SensorModel::kNone, 1));
+    EXPECT_TRUE(r.is_keyframe);
+    EXPECT_EQ(r.keyframe_id, static_cast<int>(i));
+  }
+  const auto& kfs = odometry.Keyframes();
+  ASSERT_EQ(kfs.size(), truth.size());
+  EXPECT_FALSE(kfs[0].constraint_from_previous.has_value());
+  for (std::size_t i = 1; i < kfs.size(); ++i) {
+    ASSERT_TRUE(kfs[i].constraint_from_previous.has_value());
+    const Constraint3& c = *kfs[i].constraint_from_previous;
+    EXPECT_EQ(c.from, static_cast<VertexId>(i - 1));
+    EXPECT_EQ(c.to, static_cast<VertexId>(i));
+    EXPECT_FALSE(kfs[i].constraint_is_fallback);
+    const Pose3 T_truth = truth[i - 1].T_world_body.inverse() * truth[i].T_world_body;
+    EXPECT_LT((c.T_from_to.translation - T_truth.translation).norm(), 2e-3);
+    EXPECT_GT(c.information.diagonal().minCoeff(), 0.0);
+  }
+}
+
+TEST(VisualOdometry, DepthlessFrameFallsBackToConstantVelocityAndIsMarked) {
+  synthetic::TrajectoryOptions to;
+  to.frames = 3;
+  to.speed = 0.1;
+  const Trajectory truth = synthetic::TraverseTrajectory(6, to);
+  VisualOdometry odometry;
+  odometry.Process(SyntheticFrame(truth[0], synthetic::SensorModel::kNone, 1));
+  odometry.Process(SyntheticFrame(truth[1], synthetic::SensorModel::kNone, 1));
+  Frame dark = SyntheticFrame(truth[2], synthetic::SensorModel::kNone, 1);
+  dark.image.setTo(cv::Scalar::all(0));
+  dark.depth.setTo(cv::Scalar(0));
+  const OdometryFrameResult r = odometry.Process(dark);
+  EXPECT_EQ(r.registration, Registration::kConstantVelocity);
+  EXPECT_FALSE(r.fallback_reason.empty());
+  EXPECT_TRUE(r.is_keyframe);
+  ASSERT_TRUE(odometry.Keyframes().back().constraint_is_fallback);
+  // Constant velocity from frames 0 -> 1 predicts frame 2 of a uniform traverse.
+  const Pose3 T_first_truth = truth[0].T_world_body.inverse() * truth[2].T_world_body;
+  EXPECT_LT((r.T_world_camera.translation - T_first_truth.translation).norm(), 5e-3);
+}
+
+TEST(VisualOdometry, DarkTraverseIsTrackedByDsig) {
+  synthetic::TrajectoryOptions to;
+  to.frames = 12;
+  to.speed = 0.15;
+  const Trajectory truth = synthetic::TraverseTrajectory(6, to);
+  VisualOdometry odometry;  // SIFT mode, dSig fallback on
+  Pose3 T_world_camera;
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    Frame dark = SyntheticFrame(truth[i], synthetic::SensorModel::kKinect, 7 + i);
+    dark.image.setTo(cv::Scalar::all(0));  // no light: only the range image is left
+    const OdometryFrameResult r = odometry.Process(dark);
+    if (i > 0) {
+      EXPECT_TRUE(r.used_dsig) << "frame " << i;
+      EXPECT_NE(r.registration, Registration::kConstantVelocity) << r.fallback_reason;
+      EXPECT_NE(r.fallback_reason.find("registered by dSig"), std::string::npos) << r.fallback_reason;
+    }
+    T_world_camera = r.T_world_camera;
+  }
+  const Pose3 T_first_last = truth.front().T_world_body.inverse() * truth.back().T_world_body;
+  const double length = PathLength(truth);
+  EXPECT_LT((T_world_camera.translation - T_first_last.translation).norm(), 0.02 * length)
+      << "path " << length << " m";
+}
+
+TEST(VisualOdometry, BadFramesAreClearErrors) {
+  VisualOdometry odometry;
+  Frame empty;
+  empty.source = "frame-7.png";
+  try {
+    odometry.Process(empty);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("frame-7.png"), std::string::npos) << e.what();
+  }
+  Frame mismatched;
+  mismatched.image = cv::Mat(480, 640, CV_8UC3, cv::Scalar::all(0));
+  mismatched.depth = cv::Mat(240, 320, CV_32FC1, cv::Scalar(1.0F));
+  try {
+    odometry.Process(mismatched);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("differ in size"), std::string::npos) << e.what();
+  }
+  Frame wrong_type;
+  wrong_type.image = cv::Mat(480, 640, CV_8UC3, cv::Scalar::all(0));
+  wrong_type.depth = cv::Mat(480, 640, CV_16UC1, cv::Scalar(0));
+  EXPECT_THROW(odometry.Process(wrong_type), InputError);
+  EXPECT_TRUE(odometry.Keyframes().empty()) << "a rejected frame changes nothing";
+}
+
+}  // namespace
+}  // namespace cairn
