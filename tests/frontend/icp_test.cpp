@@ -4,10 +4,12 @@
 #include <cstdio>
 #include <limits>
 #include <random>
+#include <thread>
+#include <utility>
 #include <vector>
 
-#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
+#include <Eigen/Eigenvalues>
 
 #include "cairn/graph/error.h"
 
@@ -48,7 +50,8 @@ std::vector<Eigen::Vector3d> SamplePlane(int count, double noise_m, std::mt19937
   return points;
 }
 
-std::vector<Eigen::Vector3d> Transform(const Pose3& T_b_a, const std::vector<Eigen::Vector3d>& p_a) {
+std::vector<Eigen::Vector3d> Transform(const Pose3& T_b_a,
+                                       const std::vector<Eigen::Vector3d>& p_a) {
   std::vector<Eigen::Vector3d> p_b;
   for (const auto& p : p_a) p_b.push_back(T_b_a * p);
   return p_b;
@@ -122,10 +125,11 @@ TEST(Icp, ConvergesOnBoxCornerFromPerturbedStart) {
   EXPECT_GT(result.normalized_eigenvalues(0), 0.1 * result.normalized_eigenvalues(5));
   std::printf("[ Icp ] box corner: unit-free eigenvalues %.3g .. %.3g\n",
               result.normalized_eigenvalues(0), result.normalized_eigenvalues(5));
-  std::printf("[ Icp ] box corner: translation error %.4f mm, rotation error %.5f deg, "
-              "%d iterations, %d correspondences, rmse %.3f mm\n",
-              1e3 * translation_error_m, rotation_error_deg, result.iterations,
-              result.correspondences, 1e3 * result.rmse_m);
+  std::printf(
+      "[ Icp ] box corner: translation error %.4f mm, rotation error %.5f deg, "
+      "%d iterations, %d correspondences, rmse %.3f mm\n",
+      1e3 * translation_error_m, rotation_error_deg, result.iterations, result.correspondences,
+      1e3 * result.rmse_m);
 }
 
 TEST(Icp, SinglePlaneIsDegenerate) {
@@ -161,7 +165,8 @@ TEST(Icp, SinglePlaneIsDegenerate) {
   // Not exactly zero: the constrained directions are tilted by the normals' noise.
   EXPECT_LT(information_along(x_source, zero), 1e-4 * along_normal);
   EXPECT_LT(information_along(y_source, zero), 1e-4 * along_normal);
-  EXPECT_LT(information_along(-normal_source.cross(foot_source), normal_source), 1e-4 * along_normal);
+  EXPECT_LT(information_along(-normal_source.cross(foot_source), normal_source),
+            1e-4 * along_normal);
   EXPECT_GT(information_along(zero, x_source), 1e-3 * along_normal);
   EXPECT_TRUE(IsSymmetricPsd(result.information));
 
@@ -217,8 +222,9 @@ TEST(Icp, InformationMatchesMonteCarloSpread) {
     const double ratio = empirical_covariance(i, i) / predicted_covariance(i, i);
     EXPECT_GT(ratio, 0.5) << "tangent " << i;
     EXPECT_LT(ratio, 2.0) << "tangent " << i;
-    std::printf("[ Icp ] tangent %d: empirical sd %.4g, predicted sd %.4g, variance ratio %.2f\n", i,
-                std::sqrt(empirical_covariance(i, i)), std::sqrt(predicted_covariance(i, i)), ratio);
+    std::printf("[ Icp ] tangent %d: empirical sd %.4g, predicted sd %.4g, variance ratio %.2f\n",
+                i, std::sqrt(empirical_covariance(i, i)), std::sqrt(predicted_covariance(i, i)),
+                ratio);
   }
   // E[e^T Omega e] = 6 for a consistent information.
   const double mean_mahalanobis = mahalanobis_sum / kDraws;
@@ -240,8 +246,8 @@ Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
 TEST(Icp, InformationIsForTheRightPerturbation) {
   const Pose3 T_target_source = TrueTargetSource();
   const Scene scene = MakeBoxScene(T_target_source, 1000, 6000, 0.001, 9);
-  const Pose3 T_source_moved = Pose3::FromRotationVector(Eigen::Vector3d(0.4, -0.3, 0.8),
-                                                         Eigen::Vector3d(0.3, 0.5, -0.2));
+  const Pose3 T_source_moved =
+      Pose3::FromRotationVector(Eigen::Vector3d(0.4, -0.3, 0.8), Eigen::Vector3d(0.3, 0.5, -0.2));
   const std::vector<Eigen::Vector3d> moved = Transform(T_source_moved.inverse(), scene.source);
   const IcpResult original = AlignPointToPlane(scene.source, scene.target, T_target_source);
   const IcpResult in_moved =
@@ -254,8 +260,8 @@ TEST(Icp, InformationIsForTheRightPerturbation) {
   adjoint.topRightCorner<3, 3>() = Skew(T_source_moved.translation) * R;
   adjoint.bottomRightCorner<3, 3>() = R;
   const Matrix6d expected = adjoint.transpose() * original.information * adjoint;
-  EXPECT_TRUE(in_moved.information.isApprox(expected, 1e-6))
-      << in_moved.information << "\nvs\n" << expected;
+  EXPECT_TRUE(in_moved.information.isApprox(expected, 1e-6)) << in_moved.information << "\nvs\n"
+                                                             << expected;
   EXPECT_FALSE(in_moved.information.isApprox(original.information, 1e-2));
 }
 
@@ -265,7 +271,8 @@ TEST(Icp, InformationScalesWithInverseSigmaSquared) {
   IcpOptions floor_2mm;  // rmse ~0.7 mm is below the 2 mm floor
   IcpOptions from_residuals;
   from_residuals.min_sigma_m = 1e-6;
-  const IcpResult floored = AlignPointToPlane(scene.source, scene.target, T_target_source, floor_2mm);
+  const IcpResult floored =
+      AlignPointToPlane(scene.source, scene.target, T_target_source, floor_2mm);
   const IcpResult measured =
       AlignPointToPlane(scene.source, scene.target, T_target_source, from_residuals);
   ASSERT_TRUE(floored.converged && measured.converged);
@@ -282,8 +289,9 @@ TEST(Icp, EmptyCloudsDoNotConverge) {
   const std::vector<Eigen::Vector3d> empty;
   std::mt19937 rng(4);
   const std::vector<Eigen::Vector3d> cloud = SampleBoxCorner(500, 0.001, rng);
-  for (const auto& [source, target] : {std::make_pair(&empty, &cloud), std::make_pair(&cloud, &empty),
-                                       std::make_pair(&empty, &empty)}) {
+  for (const auto& [source, target] :
+       {std::make_pair(&empty, &cloud), std::make_pair(&cloud, &empty),
+        std::make_pair(&empty, &empty)}) {
     IcpResult result;
     ASSERT_NO_THROW(result = AlignPointToPlane(*source, *target, Pose3::Identity()));
     EXPECT_FALSE(result.converged);
@@ -306,7 +314,8 @@ TEST(Icp, NonFinitePointsAreSkipped) {
   }
   for (size_t i = 0; i < clean.target.size(); ++i) {
     if (i % 100 == 0)
-      with_holes.target.push_back(Eigen::Vector3d(0.0, 0.0, std::numeric_limits<double>::infinity()));
+      with_holes.target.push_back(
+          Eigen::Vector3d(0.0, 0.0, std::numeric_limits<double>::infinity()));
     with_holes.target.push_back(clean.target[i]);
   }
   const Pose3 guess = PerturbedGuess(T_target_source);
@@ -320,12 +329,163 @@ TEST(Icp, NonFinitePointsAreSkipped) {
 TEST(Icp, GuessOutsideTheAssociationDistanceFails) {
   const Pose3 T_target_source = TrueTargetSource();
   const Scene scene = MakeBoxScene(T_target_source, 1000, 6000, 0.001, 6);
-  const Pose3 far_away = Pose3(Eigen::Quaterniond::Identity(), Eigen::Vector3d(0, 0, 5.0)) *
-                         T_target_source;
+  const Pose3 far_away =
+      Pose3(Eigen::Quaterniond::Identity(), Eigen::Vector3d(0, 0, 5.0)) * T_target_source;
   IcpResult result;
   ASSERT_NO_THROW(result = AlignPointToPlane(scene.source, scene.target, far_away));
   EXPECT_FALSE(result.converged);
   EXPECT_NE(result.failure.find("correspondences"), std::string::npos) << result.failure;
+}
+
+// Everything the two calls report, to `tolerance` (1e-9 of the information's scale).
+void ExpectSameResult(const IcpResult& actual, const IcpResult& expected, double tolerance) {
+  EXPECT_EQ(actual.converged, expected.converged);
+  EXPECT_EQ(actual.iterations, expected.iterations);
+  EXPECT_EQ(actual.correspondences, expected.correspondences);
+  EXPECT_EQ(actual.degenerate, expected.degenerate);
+  EXPECT_EQ(actual.failure, expected.failure);
+  EXPECT_LT((actual.T_target_source.translation - expected.T_target_source.translation).norm(),
+            tolerance);
+  EXPECT_LT((expected.T_target_source.inverse() * actual.T_target_source).angle(), tolerance);
+  EXPECT_NEAR(actual.rmse_m, expected.rmse_m, tolerance);
+  EXPECT_LE((actual.information - expected.information).norm(),
+            tolerance * expected.information.norm());
+  EXPECT_LE((actual.normalized_eigenvalues - expected.normalized_eigenvalues).norm(), tolerance);
+}
+
+TEST(Icp, PreparedTargetGivesTheResultOfThePointVector) {
+  const Pose3 T_target_source = TrueTargetSource();
+  const Scene box = MakeBoxScene(T_target_source, 2000, 20000, 0.001, 1);
+  const Pose3 guess = PerturbedGuess(T_target_source);
+  const PointToPlaneTarget target(box.target);
+  EXPECT_EQ(target.size(), box.target.size());
+  EXPECT_EQ(target.normal_neighbours(), IcpOptions().normal_neighbours);
+  const IcpResult expected = AlignPointToPlane(box.source, box.target, guess);
+  ASSERT_TRUE(expected.converged) << expected.failure;
+  // Once with the normals still to compute and once with them cached.
+  ExpectSameResult(AlignPointToPlane(box.source, target, guess), expected, 1e-9);
+  ExpectSameResult(AlignPointToPlane(box.source, target, guess), expected, 1e-9);
+
+  // A degenerate case and other options: the single plane, 8 neighbours for the normals.
+  std::mt19937 rng(2);
+  const std::vector<Eigen::Vector3d> plane = SamplePlane(6000, 0.001, rng);
+  const std::vector<Eigen::Vector3d> plane_source =
+      Transform(T_target_source.inverse(), SamplePlane(1000, 0.001, rng));
+  IcpOptions options;
+  options.normal_neighbours = 8;
+  options.max_correspondence_distance_m = 0.1;
+  const IcpResult expected_plane = AlignPointToPlane(plane_source, plane, guess, options);
+  ASSERT_TRUE(expected_plane.degenerate);
+  ExpectSameResult(
+      AlignPointToPlane(plane_source, PointToPlaneTarget(plane, options.normal_neighbours), guess,
+                        options),
+      expected_plane, 1e-9);
+}
+
+TEST(Icp, OnePreparedTargetServesManySources) {
+  const Pose3 T_target_source = TrueTargetSource();
+  std::mt19937 rng(10);
+  const std::vector<Eigen::Vector3d> target_points = SampleBoxCorner(20000, 0.001, rng);
+  const PointToPlaneTarget target(target_points);
+  // Frames of a short sequence: the source pose moves by a few mm and a degree from frame to frame.
+  for (int frame = 0; frame < 4; ++frame) {
+    const Pose3 T_frame =
+        Pose3::FromRotationVector(frame * kDegToRad * Eigen::Vector3d(0.2, 1.0, -0.4).normalized(),
+                                  frame * Eigen::Vector3d(0.004, -0.003, 0.002)) *
+        T_target_source;
+    const std::vector<Eigen::Vector3d> source =
+        Transform(T_frame.inverse(), SampleBoxCorner(1500 + 250 * frame, 0.001, rng));
+    const Pose3 guess = PerturbedGuess(T_frame);
+    const IcpResult result = AlignPointToPlane(source, target, guess);
+    ASSERT_TRUE(result.converged) << "frame " << frame << ": " << result.failure;
+    EXPECT_LT((result.T_target_source.translation - T_frame.translation).norm(), 0.001);
+    EXPECT_LT((T_frame.inverse() * result.T_target_source).angle(), 0.05 * kDegToRad);
+    ExpectSameResult(result, AlignPointToPlane(source, target_points, guess), 1e-9);
+  }
+}
+
+// The target's normal cache is filled from both threads at once; each result must be the one of
+// a target of its own.
+TEST(Icp, PreparedTargetIsSharedAcrossThreads) {
+  const Pose3 T_target_source = TrueTargetSource();
+  const Scene first = MakeBoxScene(T_target_source, 1000, 8000, 0.001, 11);
+  std::mt19937 rng(12);
+  const std::vector<Eigen::Vector3d> second =
+      Transform(T_target_source.inverse(), SampleBoxCorner(1000, 0.001, rng));
+  const Pose3 guess = PerturbedGuess(T_target_source);
+  const PointToPlaneTarget target(first.target);
+  IcpResult result_first, result_second;
+  std::thread thread([&] { result_first = AlignPointToPlane(first.source, target, guess); });
+  result_second = AlignPointToPlane(second, target, guess);
+  thread.join();
+  ExpectSameResult(result_first, AlignPointToPlane(first.source, first.target, guess), 1e-9);
+  ExpectSameResult(result_second, AlignPointToPlane(second, first.target, guess), 1e-9);
+}
+
+TEST(Icp, PreparedTargetEdgeCases) {
+  std::mt19937 rng(13);
+  std::vector<Eigen::Vector3d> points = SampleBoxCorner(500, 0.001, rng);
+  points.push_back(Eigen::Vector3d(std::nan(""), 0.0, 0.0));
+  PointToPlaneTarget target(points, 8);
+  EXPECT_EQ(target.size(), 500u);
+  EXPECT_EQ(target.normal_neighbours(), 8);
+  EXPECT_THROW(PointToPlaneTarget(points, 2), InputError);
+
+  PointToPlaneTarget moved = std::move(target);
+  EXPECT_EQ(moved.size(), 500u);
+  EXPECT_TRUE(target.empty());  // NOLINT(bugprone-use-after-move): moved-from is empty
+  const IcpResult from_moved = AlignPointToPlane(points, target, Pose3::Identity());
+  EXPECT_FALSE(from_moved.converged);
+  EXPECT_EQ(from_moved.failure, "target cloud has no finite points");
+  const IcpResult empty_target =
+      AlignPointToPlane(points, PointToPlaneTarget({}), Pose3::Identity());
+  EXPECT_EQ(empty_target.failure, "target cloud has no finite points");
+  EXPECT_EQ(AlignPointToPlane({}, moved, Pose3::Identity()).failure,
+            "source cloud has no finite points");
+}
+
+// The box corner from 8000 source points, 2000 of them used: the tolerances of the 2000-point case
+// above, and the same points every time.
+TEST(Icp, SubsampledSourceKeepsAccuracy) {
+  const Pose3 T_target_source = TrueTargetSource();
+  const Scene scene = MakeBoxScene(T_target_source, 8000, 20000, 0.001, 14);
+  const PointToPlaneTarget target(scene.target);
+  IcpOptions options;
+  options.max_source_points = 2000;
+  const Pose3 guess = PerturbedGuess(T_target_source);
+  const IcpResult result = AlignPointToPlane(scene.source, target, guess, options);
+  ASSERT_TRUE(result.converged) << result.failure;
+  EXPECT_FALSE(result.degenerate);
+  const double translation_error_m =
+      (result.T_target_source.translation - T_target_source.translation).norm();
+  const double rotation_error_deg =
+      (T_target_source.inverse() * result.T_target_source).angle() / kDegToRad;
+  EXPECT_LT(translation_error_m, 0.001);
+  EXPECT_LT(rotation_error_deg, 0.05);
+  EXPECT_LE(result.correspondences, 2000);
+  EXPECT_GT(result.correspondences, 1500);
+  EXPECT_GT(result.normalized_eigenvalues(0), 0.1 * result.normalized_eigenvalues(5));
+  // Every 4th point (the faces alternate with the index, so each keeps its share).
+  std::vector<Eigen::Vector3d> every_fourth;
+  for (size_t i = 0; i < scene.source.size(); i += 4) every_fourth.push_back(scene.source[i]);
+  ExpectSameResult(result, AlignPointToPlane(every_fourth, target, guess), 1e-9);
+
+  // Fewer points used, less information: about a quarter of the full cloud's.
+  const IcpResult full = AlignPointToPlane(scene.source, target, guess);
+  ASSERT_TRUE(full.converged);
+  const double information_ratio = result.information.trace() / full.information.trace();
+  EXPECT_GT(information_ratio, 0.2);
+  EXPECT_LT(information_ratio, 0.3);
+  std::printf(
+      "[ Icp ] 2000 of 8000 source points: translation error %.4f mm, rotation error "
+      "%.5f deg (all points: %.4f mm, %.5f deg)\n",
+      1e3 * translation_error_m, rotation_error_deg,
+      1e3 * (full.T_target_source.translation - T_target_source.translation).norm(),
+      (T_target_source.inverse() * full.T_target_source).angle() / kDegToRad);
+
+  // More points allowed than there are: all of them.
+  options.max_source_points = 100000;
+  ExpectSameResult(AlignPointToPlane(scene.source, target, guess, options), full, 1e-9);
 }
 
 TEST(Icp, BadOptionsThrow) {
@@ -337,6 +497,11 @@ TEST(Icp, BadOptionsThrow) {
   bad = IcpOptions();
   bad.normal_neighbours = 2;
   EXPECT_THROW(AlignPointToPlane(cloud, cloud, Pose3::Identity(), bad), InputError);
+  bad = IcpOptions();
+  bad.max_source_points = -1;
+  EXPECT_THROW(AlignPointToPlane(cloud, cloud, Pose3::Identity(), bad), InputError);
+  EXPECT_THROW(AlignPointToPlane(cloud, PointToPlaneTarget(cloud), Pose3::Identity(), bad),
+               InputError);
 }
 
 }  // namespace

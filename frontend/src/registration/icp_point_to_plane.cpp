@@ -120,7 +120,8 @@ class PointToPlaneSurface {
       neighbours = heap_indices.data();
       distances_sq = heap_distances_sq.data();
     }
-    const size_t found = tree_.knnSearch(query.data(), normal_neighbours_, neighbours, distances_sq);
+    const size_t found =
+        tree_.knnSearch(query.data(), normal_neighbours_, neighbours, distances_sq);
     if (found < 3) return false;
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
     for (size_t k = 0; k < found; ++k) mean += points_[neighbours[k]];
@@ -133,7 +134,8 @@ class PointToPlaneSurface {
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
     solver.computeDirect(covariance);  // closed form: several times faster than the QR iteration
     const Eigen::Vector3d& variances = solver.eigenvalues();  // ascending
-    if (!(variances(2) > 0.0) || variances(1) < kMinNeighbourhoodAspect * variances(2)) return false;
+    if (!(variances(2) > 0.0) || variances(1) < kMinNeighbourhoodAspect * variances(2))
+      return false;
     *normal = solver.eigenvectors().col(0);
     return true;
   }
@@ -219,12 +221,12 @@ uint32_t NearestWithin(const PointToPlaneSurface& target, const Eigen::Vector3d&
     }
   }
   std::array<double, kCandidates> distances_sq;
-  candidates->count = target.Nearest(x, kCandidates, candidates->indices.data(), distances_sq.data());
+  candidates->count =
+      target.Nearest(x, kCandidates, candidates->indices.data(), distances_sq.data());
   candidates->at = x;
   candidates->nearest_m = std::sqrt(distances_sq[0]);
-  candidates->beyond_m = candidates->count == kCandidates
-                             ? std::sqrt(distances_sq[kCandidates - 1])
-                             : std::numeric_limits<double>::infinity();
+  candidates->beyond_m = candidates->count == kCandidates ? std::sqrt(distances_sq[kCandidates - 1])
+                                                          : std::numeric_limits<double>::infinity();
   return distances_sq[0] <= max_distance_sq ? candidates->indices[0] : Associations::kNone;
 }
 
@@ -268,8 +270,7 @@ NormalEquations Linearize(const std::vector<Correspondence>& pairs, const Pose3&
   NormalEquations equations;
   for (const Correspondence& c : pairs) {
     const Eigen::Vector3d p_rotated = R_target_source * c.p_source;
-    const double residual =
-        c.n_target.dot(p_rotated + T_target_source.translation - c.q_target);
+    const double residual = c.n_target.dot(p_rotated + T_target_source.translation - c.q_target);
     const Eigen::Vector3d moment = p_rotated.cross(c.n_target);
     const double J[6] = {c.n_target.x(), c.n_target.y(), c.n_target.z(),
                          moment.x(),     moment.y(),     moment.z()};
@@ -351,8 +352,8 @@ Pose3 SolveForCorrespondences(const std::vector<Correspondence>& pairs, Pose3 T_
                               const IcpOptions& options) {
   constexpr int kMaxSteps = 10;
   for (int step_count = 0; step_count < kMaxSteps; ++step_count) {
-    const Vector6d step = SolveConstrainedStep(Linearize(pairs, T_target_source),
-                                               options.degeneracy_ratio);
+    const Vector6d step =
+        SolveConstrainedStep(Linearize(pairs, T_target_source), options.degeneracy_ratio);
     const Pose3 increment = Pose3::FromRotationVector(step.tail<3>(), step.head<3>());
     T_target_source = T_target_source * increment;
     T_target_source.rotation.normalize();
@@ -457,8 +458,8 @@ int PointToPlaneTarget::normal_neighbours() const {
 }
 
 IcpResult AlignPointToPlane(const std::vector<Eigen::Vector3d>& source,
-                            const PointToPlaneTarget& target,
-                            const Pose3& T_target_source_guess, const IcpOptions& options) {
+                            const PointToPlaneTarget& target, const Pose3& T_target_source_guess,
+                            const IcpOptions& options) {
   CheckOptions(options);
   IcpResult result;
   result.T_target_source = T_target_source_guess;
@@ -487,7 +488,8 @@ IcpResult AlignPointToPlane(const std::vector<Eigen::Vector3d>& source,
       result.failure = TooFewCorrespondences(static_cast<int>(associations.pairs.size()), options);
       return result;
     }
-    for (const auto& earlier : seen_associations) settled = settled || earlier == associations.nearest;
+    for (const auto& earlier : seen_associations)
+      settled = settled || earlier == associations.nearest;
     if (settled || result.iterations == options.max_iterations) break;
     const Pose3 T_previous = T_target_source;
     T_target_source = SolveForCorrespondences(associations.pairs, T_target_source, options);

@@ -1,6 +1,7 @@
 #pragma once
-// Point-to-plane ICP with a maximum association distance d_max (seed 000 Eq. 8, seed 002 Sect. 4.1),
-// nearest neighbours from nanoflann, and an information matrix from the normal equations.
+// Point-to-plane ICP with a maximum association distance d_max (seed 000 Eq. 8, seed 002
+// Sect. 4.1), nearest neighbours from nanoflann, and an information matrix from the normal
+// equations.
 #include <cstddef>
 #include <memory>
 #include <string>
@@ -22,39 +23,40 @@ struct IcpOptions {
   // neighbours a plane sampled every 7 mm with 1 mm noise has ~3 degree normal errors.
   int normal_neighbours = 12;
   int min_correspondences = 12;
-  // A direction is unconstrained (aperture problem, seed 002 Sect. 4.2.2) when its eigenvalue of the
-  // unit-free Hessian (IcpResult::normalized_eigenvalues) is below this fraction of the largest; the
-  // Gauss-Newton step leaves such directions at the guess. A plane's in-plane eigenvalues are not
-  // zero but the mean squared error of the normals (~3e-3 in the example above, ~1e-2 with 8
-  // neighbours), so the ratio must sit above that; three orthogonal planes give ~0.25.
+  // A direction is unconstrained (aperture problem, seed 002 Sect. 4.2.2) when its eigenvalue of
+  // the unit-free Hessian (IcpResult::normalized_eigenvalues) is below this fraction of the
+  // largest; the Gauss-Newton step leaves such directions at the guess. A plane's in-plane
+  // eigenvalues are not zero but the mean squared error of the normals (~3e-3 in the example above,
+  // ~1e-2 with 8 neighbours), so the ratio must sit above that; three orthogonal planes give ~0.25.
   double degeneracy_ratio = 0.03;
   // Floor of the residual standard deviation used for the information, metres (sensor noise).
   double min_sigma_m = 0.002;
-  // Use at most this many source points: an evenly spread, deterministic subset of the finite
-  // source points (every (n / max)-th in input order); 0 uses all. The cost of ICP is about linear
-  // in the source points; the information then counts only the points used.
+  // Use at most this many source points; 0 uses all. Of n finite source points, those at
+  // floor(k n / max_source_points), k = 0 .. max_source_points - 1, in input order: deterministic
+  // and evenly spread over a depth image's rows. The cost of ICP is about linear in the source
+  // points; the information counts only the points used (about max_source_points / n of it).
   int max_source_points = 0;
 };
 
 struct IcpResult {
   bool converged = false;
-  Pose3 T_target_source;  // target_point ~ T_target_source * source_point
+  Pose3 T_target_source;    // target_point ~ T_target_source * source_point
   int iterations = 0;       // association rounds, each solved to convergence by Gauss-Newton
   int correspondences = 0;  // at the solution
-  double rmse_m = 0.0;  // point-to-plane residual RMS at the solution
-  // Information of T_target_source in graph/'s tangent order [translation, rotation]: J^T J / sigma^2
-  // at the solution (sigma from the residuals, at least min_sigma_m). The tangent is the right
-  // perturbation T_target_source * Pose3(Exp(omega), dt), [dt, omega] in the source frame: the error
-  // the backend weighs for an edge from the target pose to the source pose. When `degenerate`, the
-  // unconstrained directions (left at the guess) get zero information instead of the little the
-  // normals' noise puts into J^T J there.
+  double rmse_m = 0.0;      // point-to-plane residual RMS at the solution
+  // Information of T_target_source in graph/'s tangent order [translation, rotation]: J^T J /
+  // sigma^2 at the solution (sigma from the residuals, at least min_sigma_m). The tangent is the
+  // right perturbation T_target_source * Pose3(Exp(omega), dt), [dt, omega] in the source frame:
+  // the error the backend weighs for an edge from the target pose to the source pose. When
+  // `degenerate`, the unconstrained directions (left at the guess) get zero information instead of
+  // the little the normals' noise puts into J^T J there.
   Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();
   // Eigenvalues of the Hessian J^T J in the tangent above, ascending (units m^-2 and rad^-2 mixed).
   Eigen::Matrix<double, 6, 1> hessian_eigenvalues = Eigen::Matrix<double, 6, 1>::Zero();
   // Eigenvalues of J^T J / correspondences in a unit-free tangent (translation of the source
-  // centroid, rotation about it times the source's RMS radius: both point displacements), ascending;
-  // ~1 for a direction every residual sees fully, ~0 for one none sees. `degenerate` when the
-  // smallest is below degeneracy_ratio of the largest.
+  // centroid, rotation about it times the source's RMS radius: both point displacements),
+  // ascending; ~1 for a direction every residual sees fully, ~0 for one none sees. `degenerate`
+  // when the smallest is below degeneracy_ratio of the largest.
   Eigen::Matrix<double, 6, 1> normalized_eigenvalues = Eigen::Matrix<double, 6, 1>::Zero();
   bool degenerate = false;
   std::string failure;  // why not converged
@@ -67,13 +69,15 @@ const PointToPlaneSurface* SurfaceOf(const PointToPlaneTarget& target);
 }  // namespace internal
 
 /// A target cloud prepared for point-to-plane ICP against many sources (the odometry registers
-/// every frame to the same keyframe): a kd-tree over its finite points, built once, and their PCA
-/// normals (k nearest neighbours), each computed on its first use and then kept.
+/// every frame to the same keyframe): a kd-tree over its finite points, built on construction, and
+/// their PCA normals (normal_neighbours nearest points), each computed on its first use and kept
+/// for the next source. Aligning to a prepared target gives exactly the result of aligning to its
+/// points; the first alignments pay for the normals they touch, the later ones mostly not.
 ///
-/// Thread safety: the const interface, including AlignPointToPlane with this target, may be used
-/// from several threads at once; a normal is written once, by the thread that first claims it, and
-/// the others compute their own copy meanwhile. Movable, not copyable; a moved-from target is
-/// empty.
+/// Thread safety: the const interface, AlignPointToPlane with this target included, may be used
+/// from several threads at once (a normal is stored once, by the thread that first claims it;
+/// others meanwhile compute their own copy). Moving or assigning is not thread-safe. Movable, not
+/// copyable; a moved-from target is empty.
 class PointToPlaneTarget {
  public:
   /// Non-finite points are dropped. Throws InputError when normal_neighbours < 3.
@@ -85,7 +89,7 @@ class PointToPlaneTarget {
 
   std::size_t size() const;  // finite points
   bool empty() const { return size() == 0; }
-  int normal_neighbours() const;
+  int normal_neighbours() const;  // 0 when moved from
 
  private:
   friend const internal::PointToPlaneSurface* internal::SurfaceOf(const PointToPlaneTarget& target);
