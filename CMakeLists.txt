@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.16)
-project(cairn VERSION 0.1.0 DESCRIPTION "Factor-graph SLAM backend service" LANGUAGES CXX)
+project(cairn VERSION 0.1.0 DESCRIPTION "Factor-graph SLAM backend service" LANGUAGES C CXX)  # C: the idlc-generated type support
 
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -19,6 +19,8 @@ find_package(Ceres 2.1 REQUIRED COMPONENTS SuiteSparse)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(SQLite3 REQUIRED)                  # backend graph store
+find_package(CycloneDDS 0.10 REQUIRED CONFIG)   # idl/ and the DDS nodes in services/
 
 # Where the tests and benchmarks look for the shared benchmark data (never copied into the tree).
 set(CAIRN_SHARED_DATASETS "${CMAKE_CURRENT_SOURCE_DIR}/../shared/datasets" CACHE PATH

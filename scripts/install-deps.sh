@@ -12,6 +12,8 @@ PACKAGES=(
   libopencv-dev libopencv-contrib-dev   # OpenCV 4.6 with contrib (ximgproc, rgbd)
   libopengv-dev           # three-point RANSAC (threept_arun)
   libnanoflann-dev        # kd-tree for ICP
+  cyclonedds-dev cyclonedds-tools  # Cyclone DDS 0.10 C API and idlc (the DDS nodes)
+  libsqlite3-dev          # durable graph storage of the backend service
   libcli11-dev            # argument parsing
   nlohmann-json3-dev      # JSON
   libgtest-dev libgmock-dev
