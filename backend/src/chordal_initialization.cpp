@@ -28,7 +28,8 @@ class VertexIndex {
   VertexIndex(const BasicPoseGraph<PoseT>& graph, const std::set<VertexId>& anchors) {
     ids_.reserve(graph.vertices.size());
     for (const auto& entry : graph.vertices) ids_.push_back(entry.first);
-    contiguous_ = ids_.empty() || ids_.back() - ids_.front() + 1 == static_cast<VertexId>(ids_.size());
+    contiguous_ =
+        ids_.empty() || ids_.back() - ids_.front() + 1 == static_cast<VertexId>(ids_.size());
     unknown_.resize(ids_.size());
     for (std::size_t s = 0; s < ids_.size(); ++s)
       unknown_[s] = anchors.count(ids_[s]) ? -1 : num_unknowns_++;
@@ -74,6 +75,29 @@ std::vector<EdgeEnds> ResolveEdges(const BasicPoseGraph<PoseT>& graph,
   return ends;
 }
 
+// Throws InputError naming a vertex whose connected component holds no anchor (its systems would be
+// singular; rounding can hide that from the factorisation).
+template <class PoseT>
+void CheckAnchored(const BasicPoseGraph<PoseT>& graph, const VertexIndex<PoseT>& index,
+                   const std::vector<EdgeEnds>& edges) {
+  std::vector<int> parent(index.NumSlots());
+  for (std::size_t s = 0; s < parent.size(); ++s) parent[s] = static_cast<int>(s);
+  auto find = [&](int v) {
+    while (parent[v] != v) v = parent[v] = parent[parent[v]];
+    return v;
+  };
+  for (const EdgeEnds& e : edges) parent[find(e.slot_i)] = find(e.slot_j);
+  std::vector<char> anchored(parent.size(), 0);
+  for (std::size_t s = 0; s < parent.size(); ++s)
+    if (index.Unknown(static_cast<int>(s)) < 0) anchored[find(static_cast<int>(s))] = 1;
+  std::size_t s = 0;
+  for (const auto& entry : graph.vertices) {
+    if (!anchored[find(static_cast<int>(s++))])
+      throw InputError("chordal initialisation: vertex " + std::to_string(entry.first) +
+                       " is in a connected component without an anchor");
+  }
+}
+
 // Lower triangle (diagonal included) of the graph of the unknown vertices, compressed by column:
 // column j holds row j first, then its neighbours i > j in increasing order. offdiag[k] is the
 // position of edge k's entry (max(i, j), min(i, j)), -1 if an end is an anchor or i == j.
@@ -107,7 +131,8 @@ VertexPattern BuildPattern(int m, const std::vector<EdgeEnds>& edges) {
     const EdgeEnds& e = edges[k];
     if (e.i < 0 || e.j < 0 || e.i == e.j) continue;
     const int col = std::min(e.i, e.j), row = std::max(e.i, e.j);
-    const auto first = p.rows.begin() + p.colptr[col] + 1, last = p.rows.begin() + p.colptr[col + 1];
+    const auto first = p.rows.begin() + p.colptr[col] + 1,
+               last = p.rows.begin() + p.colptr[col + 1];
     p.offdiag[k] = static_cast<int>(std::lower_bound(first, last, row) - p.rows.begin());
   }
   return p;
@@ -181,8 +206,8 @@ class Cholmod {
     } else {
       common_.nmethods = 0;
     }
-    cholmod_factor* f = cholmod_analyze_p(A, perm != nullptr ? perm->data() : nullptr, nullptr, 0,
-                                          &common_);
+    cholmod_factor* f =
+        cholmod_analyze_p(A, perm != nullptr ? perm->data() : nullptr, nullptr, 0, &common_);
     if (f == nullptr)
       throw InputError("chordal initialisation: CHOLMOD's analysis failed (status " +
                        std::to_string(common_.status) + ")");
@@ -209,8 +234,8 @@ class Cholmod {
     if (x == nullptr)
       throw InputError(std::string("chordal initialisation: solving the ") + what +
                        " system failed");
-    Eigen::MatrixXd X = Eigen::Map<const Eigen::MatrixXd>(static_cast<const double*>(x->x),
-                                                          B.rows(), B.cols());
+    Eigen::MatrixXd X =
+        Eigen::Map<const Eigen::MatrixXd>(static_cast<const double*>(x->x), B.rows(), B.cols());
     cholmod_free_dense(&x, &common_);
     if (!X.allFinite())
       throw InputError(std::string("chordal initialisation: solving the ") + what +
@@ -263,6 +288,7 @@ void InitializeChordalImpl(BasicPoseGraph<PoseT>& graph, const std::set<VertexId
   const std::vector<EdgeEnds> edges = ResolveEdges(graph, index);
   const int m = index.NumUnknowns();
   if (m == 0) return;
+  CheckAnchored(graph, index, edges);
 
   std::vector<PoseT*> pose_of_slot;
   pose_of_slot.reserve(index.NumSlots());

@@ -23,14 +23,16 @@ void ValidateGraph(const BasicPoseGraph<PoseT>& graph) {
       throw InputError("vertex " + std::to_string(id) + " has a non-finite pose");
   for (std::size_t k = 0; k < graph.constraints.size(); ++k) {
     const auto& c = graph.constraints[k];
-    const std::string name = "constraint " + std::to_string(k) + " (" + std::to_string(c.from) +
-                             " -> " + std::to_string(c.to) + ")";
+    auto name = [&] {
+      return "constraint " + std::to_string(k) + " (" + std::to_string(c.from) + " -> " +
+             std::to_string(c.to) + ")";
+    };
     if (!graph.hasVertex(c.from) || !graph.hasVertex(c.to))
-      throw InputError(name + " refers to a missing vertex");
-    if (c.from == c.to) throw InputError(name + " connects a vertex to itself");
+      throw InputError(name() + " refers to a missing vertex");
+    if (c.from == c.to) throw InputError(name() + " connects a vertex to itself");
     if (!PoseParameters<PoseT>::AllFinite(c.T_from_to))
-      throw InputError(name + " has a non-finite measurement");
-    if (!c.information.allFinite()) throw InputError(name + " has non-finite information");
+      throw InputError(name() + " has a non-finite measurement");
+    if (!c.information.allFinite()) throw InputError(name() + " has non-finite information");
   }
 }
 template void ValidateGraph(const PoseGraph3&);
@@ -103,7 +105,7 @@ OptimizationSummary OptimizeImpl(BasicPoseGraph<PoseT>& graph, const OptimizerOp
   summary.initial_objective = data.Objective();
 
   ceres::Problem problem(data.ProblemOptions());
-  for (std::size_t k = 0; k < data.NumConstraints(); ++k) data.AddResidualTo(problem, k);
+  data.AddAllResidualsTo(problem);
   for (VertexId id : gauge)
     if (problem.HasParameterBlock(data.Block(id)))
       problem.SetParameterBlockConstant(data.Block(id));

@@ -72,8 +72,7 @@ inline std::unique_ptr<ceres::CostFunction> MakeCostFunction(const Constraint3& 
   }
   const auto sqrt_info = ComputeSqrtInformation<6>(c.information);
   *repaired = sqrt_info.repaired;
-  return std::make_unique<RelativePose3Cost>(c.T_from_to, sqrt_info.U,
-                                             kind == ObjectiveKind::kG2o);
+  return std::make_unique<RelativePose3Cost>(c.T_from_to, sqrt_info.U, kind == ObjectiveKind::kG2o);
 }
 
 inline std::unique_ptr<ceres::CostFunction> MakeCostFunction(const Constraint2& c,

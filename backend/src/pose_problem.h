@@ -69,6 +69,22 @@ class PoseProblemData {
                              b);
   }
 
+  // Adds every constraint's residual block to `problem`, parameter blocks in order of first use (as
+  // repeated AddResidualTo would, without its look-ups).
+  void AddAllResidualsTo(ceres::Problem& problem) {
+    std::vector<char> added(blocks_.size(), 0);
+    for (std::size_t k = 0; k < costs_.size(); ++k) {
+      const auto [a, b] = ends_[k];
+      for (int slot : {a, b})
+        if (!added[slot]) {
+          problem.AddParameterBlock(blocks_[slot].get(), Params::kSize, manifold_.get());
+          added[slot] = 1;
+        }
+      problem.AddResidualBlock(costs_[k].get(), loss_by_kind_[static_cast<int>(kinds_[k])].get(),
+                               blocks_[a].get(), blocks_[b].get());
+    }
+  }
+
   // Sum of squared weighted residuals of every constraint (no robust loss, no 1/2).
   double Objective() const {
     double total = 0.0;

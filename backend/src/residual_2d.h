@@ -1,8 +1,8 @@
 #pragma once
 // Relative-pose residuals between two SE(2) poses: templated functors (the reference, usable with
 // Ceres autodiff) and cost functions with analytic Jacobians (what the optimiser uses). 2D graphs
-// are solved natively: parameter block per pose (3 doubles) [x, y, theta] = T_world_pose, Euclidean;
-// theta is free and wrapped only when written back.
+// are solved natively: parameter block per pose (3 doubles) [x, y, theta] = T_world_pose,
+// Euclidean; theta is free and wrapped only when written back.
 
 #include <cmath>
 
@@ -175,8 +175,8 @@ class ChordalPose2Cost final : public ceres::SizedCostFunction<6, 3, 3> {
     if (jacobians == nullptr) return true;
     if (jacobians[0] != nullptr) {
       double* J = jacobians[0];  // 6 x 3, row-major; d c / dth_i = -s, d s / dth_i = c
-      const double rows[6][3] = {{0.0, 0.0, k * s},   {0.0, 0.0, -k * c}, {0.0, 0.0, k * c},
-                                 {0.0, 0.0, k * s},   {-w, 0.0, w * rty}, {0.0, -w, -w * rtx}};
+      const double rows[6][3] = {{0.0, 0.0, k * s}, {0.0, 0.0, -k * c}, {0.0, 0.0, k * c},
+                                 {0.0, 0.0, k * s}, {-w, 0.0, w * rty}, {0.0, -w, -w * rtx}};
       for (int a = 0; a < 6; ++a)
         for (int b = 0; b < 3; ++b) J[3 * a + b] = rows[a][b];
     }

@@ -8,8 +8,8 @@
 // squares (twice Ceres' cost).
 //
 // Analytic Jacobians. Ceres perturbs a pose as t <- t + dt, q <- exp(dq) * q with
-// exp(dq) = [cos|dq|, sin|dq| dq/|dq|], i.e. R <- Exp(2 dq) R (a rotation of twice the angle, in the
-// world frame), and multiplies the Jacobian w.r.t. the 7 ambient parameters by the manifold's
+// exp(dq) = [cos|dq|, sin|dq| dq/|dq|], i.e. R <- Exp(2 dq) R (a rotation of twice the angle, in
+// the world frame), and multiplies the Jacobian w.r.t. the 7 ambient parameters by the manifold's
 // PlusJacobian P = d(t, q)/d(dt, dq) (7 x 6). The cost functions below derive the tangent Jacobian
 // J_tan = d r / d(dt, dq) in closed form and return the ambient Jacobian J_tan diag(I, Pq^T) with
 // Pq the quaternion block of P (4 x 3): Pq^T Pq = |q|^2 I = I, so Ceres' product gives back J_tan.
@@ -99,7 +99,8 @@ class ChordalPose3Residual {
     const Eigen::Matrix<T, 3, 3> R_diff = R_j - R_i * R_measured_.template cast<T>();
     for (int c = 0; c < 3; ++c)
       for (int r = 0; r < 3; ++r) residual_ptr[3 * c + r] = T(sqrt_kappa_) * R_diff(r, c);
-    const Eigen::Matrix<T, 3, 1> t_diff = j.t_world - i.t_world - R_i * t_measured_.template cast<T>();
+    const Eigen::Matrix<T, 3, 1> t_diff =
+        j.t_world - i.t_world - R_i * t_measured_.template cast<T>();
     for (int k = 0; k < 3; ++k) residual_ptr[9 + k] = T(sqrt_tau_) * t_diff(k);
     return true;
   }
@@ -178,7 +179,8 @@ class RelativePose3Cost final : public ceres::SizedCostFunction<6, 7, 7> {
     if (half_angle_) {
       K = sign * (q_err.w() * Eigen::Matrix3d::Identity() + Hat(q_err.vec()));
     } else {
-      K = 2.0 * InverseRightJacobianSO3(Eigen::Vector3d(angle_axis[0], angle_axis[1], angle_axis[2]));
+      K = 2.0 *
+          InverseRightJacobianSO3(Eigen::Vector3d(angle_axis[0], angle_axis[1], angle_axis[2]));
     }
     const Eigen::Matrix3d K_Rj_T = K * j.q_world.conjugate().toRotationMatrix();
     // d r / dt_j and d r / dq_j; pose i's are -J_t and 2 (U_t A) [d]_x - J_q.

@@ -1,11 +1,11 @@
 #pragma once
 // Square root of an information matrix with the factor on the correct side: Omega = U^T U, so that
 // |U e|^2 = e^T Omega e for every e. Positive definite Omega (the usual case): U = L^T from the
-// Cholesky factorisation Omega = L L^T. Otherwise from the eigen-decomposition Omega = V diag(l) V^T,
-// U = diag(sqrt(max(l, 0))) V^T; negative eigenvalues (indefinite input) are clamped to zero, which
-// is the nearest positive semi-definite matrix in the Frobenius norm. Any two such U differ by an
-// orthogonal factor on the left, so the objective, J^T J and J^T r (hence every Gauss-Newton and
-// Levenberg-Marquardt step) do not depend on which one is used.
+// Cholesky factorisation Omega = L L^T. Otherwise from the eigen-decomposition Omega = V diag(l)
+// V^T, U = diag(sqrt(max(l, 0))) V^T; negative eigenvalues (indefinite input) are clamped to zero,
+// which is the nearest positive semi-definite matrix in the Frobenius norm. Any two such U differ
+// by an orthogonal factor on the left, so the objective, J^T J and J^T r (hence every Gauss-Newton
+// and Levenberg-Marquardt step) do not depend on which one is used.
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
