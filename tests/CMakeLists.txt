@@ -22,6 +22,7 @@ endfunction()
 cairn_add_test_suite(graph LIBS cairn::graph)
 cairn_add_test_suite(backend LIBS cairn::backend cairn::graph)
 cairn_add_test_suite(frontend LIBS cairn::frontend cairn::graph nlohmann_json::nlohmann_json)
+cairn_add_test_suite(dds LIBS cairn::dds cairn::graph)
 cairn_add_test_suite(cli LIBS cairn::backend cairn::graph nlohmann_json::nlohmann_json)
 foreach(suite cairn_cli_tests cairn_frontend_tests)  # they run the built programs
   if(TARGET ${suite})
@@ -29,8 +30,20 @@ foreach(suite cairn_cli_tests cairn_frontend_tests)  # they run the built progra
   endif()
 endforeach()
 
-# The backend tests exercise internal residual headers and need Ceres directly.
+# The DDS tests start a helper process (tests/dds/helper/) for their cross-process cases.
+if(TARGET cairn_dds_tests)
+  add_executable(cairn_dds_test_helper dds/helper/dds_test_helper.cpp)
+  target_include_directories(cairn_dds_test_helper PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(cairn_dds_test_helper PRIVATE cairn::dds)
+  cairn_target_options(cairn_dds_test_helper)
+  add_dependencies(cairn_dds_tests cairn_dds_test_helper)
+  target_compile_definitions(cairn_dds_tests PRIVATE
+    CAIRN_DDS_TEST_HELPER="$<TARGET_FILE:cairn_dds_test_helper>")
+endif()
+
+# The backend tests exercise internal residual headers and need Ceres directly; the graph store
+# tests write foreign and future-version database files with SQLite itself.
 if(TARGET cairn_backend_tests)
-  target_link_libraries(cairn_backend_tests PRIVATE Ceres::ceres)
+  target_link_libraries(cairn_backend_tests PRIVATE Ceres::ceres SQLite::SQLite3)
   target_include_directories(cairn_backend_tests PRIVATE ${PROJECT_SOURCE_DIR})
 endif()
