@@ -29,6 +29,7 @@ set(CAIRN_SHARED_DATASETS "${CMAKE_CURRENT_SOURCE_DIR}/../shared/datasets" CACHE
 add_subdirectory(graph)
 add_subdirectory(backend)
 add_subdirectory(frontend)
+add_subdirectory(idl)
 add_subdirectory(services)
 
 if(CAIRN_BUILD_TESTS)

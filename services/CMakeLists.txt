@@ -1,10 +1,12 @@
 # services: the `cairn` command-line program (and, later, the DDS nodes).
 #   cairn         graph tools (optimize, graph-sim, eval, demo): graph + backend, no OpenCV
 #   cairn-sensor  sensor tools (synth, decode): + frontend/OpenCV; `cairn synth` execs it
+add_subdirectory(dds)  # cairn::dds, the C++ layer over Cyclone DDS
 set(CAIRN_CLI_COMMON cli/terminal.cpp cli/run_app.cpp)
 add_executable(cairn cli/main.cpp ${CAIRN_CLI_COMMON} cli/optimize_command.cpp
   cli/graph_sim_command.cpp cli/eval_command.cpp cli/demo_command.cpp cli/svg_plot.cpp
-  cli/trajectory_plots.cpp)
+  cli/trajectory_plots.cpp cli/report_command.cpp cli/report_model.cpp cli/report_html.cpp
+  cli/report_markdown.cpp)
 target_link_libraries(cairn PRIVATE cairn::backend cairn::graph CLI11::CLI11
                       nlohmann_json::nlohmann_json Threads::Threads)
 

@@ -15,6 +15,7 @@ void AddOptimizeCommand(CLI::App& app);  // optimize_command.cpp
 void AddGraphSimCommand(CLI::App& app);  // graph_sim_command.cpp
 void AddEvalCommand(CLI::App& app);      // eval_command.cpp  (eval ate, eval rpe)
 void AddDemoCommand(CLI::App& app);      // demo_command.cpp
+void AddReportCommand(CLI::App& app);    // report_command.cpp (accuracy report of run folders)
 // In the cairn-sensor program (sensor_main.cpp), which links OpenCV:
 void AddSynthCommand(CLI::App& app);     // synth_command.cpp   (synthetic rubble sequences)
 void AddDecodeCommand(CLI::App& app);    // decode_command.cpp  (fringe sequences -> depth)

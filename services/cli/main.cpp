@@ -45,6 +45,7 @@ int main(int argc, char** argv) {
   cairn::cli::AddGraphSimCommand(app);
   cairn::cli::AddEvalCommand(app);
   cairn::cli::AddDemoCommand(app);
+  cairn::cli::AddReportCommand(app);
   // Listed for --help; `cairn synth ...` runs cairn-sensor before parsing gets here.
   app.add_subcommand("synth", "Synthetic rubble RGB-D sequences (run `cairn synth --help`)");
   app.add_subcommand("decode", "Decode a fringe sequence into depth (run `cairn decode --help`)");

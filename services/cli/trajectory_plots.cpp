@@ -18,6 +18,10 @@ std::string Fixed(double value, int decimals) {
   return buffer;
 }
 
+// The top-view plot that WriteAtePlot and RenderAtePlot output (defined below).
+SvgPlot AtePlot(const Trajectory& groundtruth, const Trajectory& estimate, const AteResult& ate,
+                double scale, const std::string& description);
+
 }  // namespace
 
 // Inserts NaN breaks where consecutive stamps are more than `factor` median intervals apart
@@ -46,6 +50,18 @@ std::vector<Eigen::Vector2d> WithGaps(const std::vector<double>& stamps,
 
 void WriteAtePlot(const Trajectory& groundtruth, const Trajectory& estimate, const AteResult& ate,
                   double scale, const std::string& description, const std::string& path) {
+  AtePlot(groundtruth, estimate, ate, scale, description).Write(path);
+}
+
+std::string RenderAtePlot(const Trajectory& groundtruth, const Trajectory& estimate,
+                          const AteResult& ate, double scale, const std::string& description) {
+  return AtePlot(groundtruth, estimate, ate, scale, description).Render();
+}
+
+namespace {
+
+SvgPlot AtePlot(const Trajectory& groundtruth, const Trajectory& estimate, const AteResult& ate,
+                double scale, const std::string& description) {
   // Top view: the two axes along which the ground truth extends most, in x, y, z order.
   std::array<double, 3> extent{};
   {
@@ -99,7 +115,9 @@ void WriteAtePlot(const Trajectory& groundtruth, const Trajectory& estimate, con
   plot.AddLine(WithGaps(est_stamps, est_points, 2.0), {"#1f77b4", 1.4, 0.95, false},
                "estimate (aligned)");
   plot.AddMarker(gt_points.front(), 4.5, {"#2ca02c", 1.0, 1.0, false}, "ground-truth start");
-  plot.Write(path);
+  return plot;
 }
+
+}  // namespace
 
 }  // namespace cairn::cli

@@ -21,5 +21,8 @@ std::vector<Eigen::Vector2d> WithGaps(const std::vector<double>& stamps,
 // `description` goes into the subtitle (e.g. "est.txt vs gt.txt").
 void WriteAtePlot(const Trajectory& groundtruth, const Trajectory& estimate, const AteResult& ate,
                   double scale, const std::string& description, const std::string& path);
+// The same picture as an SVG document string (for embedding, e.g. in `cairn report`).
+std::string RenderAtePlot(const Trajectory& groundtruth, const Trajectory& estimate,
+                          const AteResult& ate, double scale, const std::string& description);
 
 }  // namespace cairn::cli
