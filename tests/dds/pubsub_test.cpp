@@ -40,7 +40,6 @@ TEST_F(DdsPubSub, ConstraintsArriveInOrderWithEveryField) {
     ConstraintRecord r = test::SomeConstraint();
     r.sequence = static_cast<SequenceNumber>(seq);
     r.to.keyframe = 100 + static_cast<VertexId>(seq);
-    r.sequence = static_cast<SequenceNumber>(seq);
     writer.Write(ToIdl(r).msg);
     sent.push_back(r);
   }
@@ -158,6 +157,35 @@ TEST_F(DdsPubSub, LoansAreReturnedAndTakeNeverBlocks) {
   ASSERT_EQ(got.size(), kCount);
   EXPECT_EQ(got.back().sequence, static_cast<SequenceNumber>(kCount));
   EXPECT_EQ(got.back().clusters.size(), 2u);
+}
+
+// Cyclone 0.10 keeps a reader's loan and, when a Take asks for fewer samples than an earlier one,
+// writes a pointer per sample of the larger loan: Reader::Take must give it room (a heap overrun,
+// then a double free, before the fix; AddressSanitizer reports it at once).
+TEST_F(DdsPubSub, ASmallerTakeAfterALargerOneIsSafe) {
+  const Topic<msg::Keyframe> topic(participant_, TopicName(topics::kKeyframes));
+  const Reader<msg::Keyframe> reader(participant_, topic);
+  const Writer<msg::Keyframe> writer(participant_, topic);
+  ASSERT_TRUE(writer.WaitForReaders(1, kTimeout));
+  KeyframeRecord r;
+  auto write = [&](SequenceNumber first, SequenceNumber count) {
+    for (SequenceNumber s = first; s < first + count; ++s) {
+      r.sequence = s;
+      writer.Write(ToIdl(r).msg);
+    }
+  };
+  std::vector<SequenceNumber> got;
+  auto take = [&](std::uint32_t max_samples) {
+    reader.Take(max_samples).ForEachValid([&](const msg::Keyframe& m) {
+      got.push_back(FromIdl(m).sequence);
+    });
+  };
+  write(1, 3);
+  ASSERT_TRUE(PollUntil([&] { take(256); return got.size() == 3; }, kTimeout));
+  got.clear();
+  write(4, 5);
+  ASSERT_TRUE(PollUntil([&] { take(2); return got.size() == 5; }, kTimeout));
+  EXPECT_EQ(got, (std::vector<SequenceNumber>{4, 5, 6, 7, 8}));
 }
 
 }  // namespace

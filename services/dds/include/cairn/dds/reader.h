@@ -1,6 +1,7 @@
 #pragma once
 // A typed DDS data reader that takes samples on loan.
 
+#include <algorithm>
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
@@ -92,7 +93,11 @@ class Reader {
   // Takes up to `max_samples` samples (removing them from the reader) without copying them.
   // Returns an empty Loan when none is available; never blocks.
   Loan<Msg> Take(std::uint32_t max_samples = 64) const {
-    std::vector<void*> buffers(max_samples, nullptr);  // null buffers: Cyclone lends its own
+    // Null buffers: Cyclone lends its own. Cyclone 0.10 keeps that loan on the reader and, when
+    // it is larger than this request (an earlier Take asked for more), fills in one pointer per
+    // sample of the whole loan, so the pointer array must be as long as the largest request yet.
+    loan_capacity_ = std::max(loan_capacity_, max_samples);
+    std::vector<void*> buffers(loan_capacity_, nullptr);
     std::vector<dds_sample_info_t> infos(max_samples);
     const dds_return_t n =
         Check(dds_take(reader_.get(), buffers.data(), infos.data(), max_samples, max_samples),
@@ -131,6 +136,7 @@ class Reader {
   std::string topic_name_;
   Entity reader_;
   Entity condition_;
+  mutable std::uint32_t loan_capacity_ = 0;  // the largest Take so far (see Take)
 };
 
 }  // namespace cairn::dds
