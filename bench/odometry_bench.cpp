@@ -6,13 +6,20 @@
 //    accumulated position error against the distance travelled (no loop closure), keyframes, fallbacks,
 //    cluster and keypoint recall.
 //
-//   cairn_odometry_bench [TUM_DIR] [--repeats N] [--synthetic N] [--no-real]
+//   cairn_odometry_bench [TUM_DIR] [--repeats N] [--synthetic N] [--no-real] [--only SUBSTRING]
+//                        [--detection-scale S] [--icp-source-points N]
+//                        [--trajectory traverse|loop] [--sensor MODEL]
+//
+// Times are wall-clock and process CPU time per frame (median over the repeats); the cairn methods
+// also report the per-stage wall times of OdometryStageTimes (mean per frame, from the median run).
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -39,7 +46,28 @@ using Clock = std::chrono::steady_clock;
 struct RunResult {
   cairn::Trajectory trajectory;
   double ms_per_frame = 0;
+  double cpu_ms_per_frame = 0;
+  std::optional<cairn::OdometryStageTimes> stages;  // mean per frame (cairn only)
 };
+
+double CpuMilliseconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
+}
+
+nlohmann::json StagesJson(const cairn::OdometryStageTimes& t) {
+  return {{"detect_intensity", t.detect_intensity}, {"detect_depth", t.detect_depth}, {"cluster", t.cluster},
+          {"match", t.match}, {"ransac", t.ransac}, {"icp", t.icp}, {"total", t.total},
+          {"evaluation", t.evaluation}};
+}
+
+cairn::OdometryStageTimes Scaled(cairn::OdometryStageTimes t, double factor) {
+  for (double* v : {&t.detect_intensity, &t.detect_depth, &t.cluster, &t.match, &t.ransac, &t.icp, &t.total,
+                    &t.evaluation})
+    *v *= factor;
+  return t;
+}
 
 cairn::Pose3 PoseFromRt(const cv::Mat& Rt) {
   Eigen::Matrix4d m;
@@ -52,6 +80,7 @@ cairn::Pose3 PoseFromRt(const cv::Mat& Rt) {
 RunResult RunOpenCv(const std::vector<cairn::Frame>& frames, cv::Ptr<cv::rgbd::Odometry> odometry) {
   RunResult r;
   const auto start = Clock::now();
+  const double cpu_start = CpuMilliseconds();
   cairn::Pose3 T_world_camera;
   cv::Mat previous_grey, previous_depth;
   for (const cairn::Frame& f : frames) {
@@ -69,20 +98,29 @@ RunResult RunOpenCv(const std::vector<cairn::Frame>& frames, cv::Ptr<cv::rgbd::O
     previous_depth = depth;
   }
   r.ms_per_frame = std::chrono::duration<double, std::milli>(Clock::now() - start).count() / frames.size();
+  r.cpu_ms_per_frame = (CpuMilliseconds() - cpu_start) / frames.size();
   return r;
 }
 
-RunResult RunCairn(const std::vector<cairn::Frame>& frames, cairn::OdometryMode mode) {
+RunResult RunCairn(const std::vector<cairn::Frame>& frames, cairn::OdometryMode mode, double detection_scale,
+                   int icp_source_points) {
   cairn::OdometryOptions options;
   options.mode = mode;
+  if (detection_scale > 0) options.features.detection_scale = detection_scale;
+  if (icp_source_points >= 0) options.icp.max_source_points = icp_source_points;
   cairn::VisualOdometry odometry(options);
   RunResult r;
+  cairn::OdometryStageTimes stages;
   const auto start = Clock::now();
+  const double cpu_start = CpuMilliseconds();
   for (const cairn::Frame& f : frames) {
     const cairn::OdometryFrameResult out = odometry.Process(f);
+    stages += out.times;
     r.trajectory.push_back({out.timestamp, out.T_world_camera});
   }
   r.ms_per_frame = std::chrono::duration<double, std::milli>(Clock::now() - start).count() / frames.size();
+  r.cpu_ms_per_frame = (CpuMilliseconds() - cpu_start) / frames.size();
+  r.stages = Scaled(stages, 1.0 / static_cast<double>(frames.size()));
   return r;
 }
 
@@ -93,21 +131,28 @@ double PathLength(const cairn::Trajectory& t) {
   return length;
 }
 
-void RunSynthetic(std::size_t frames) {
+void RunSynthetic(std::size_t frames, const std::string& only_trajectory, const std::string& only_sensor,
+                  double detection_scale, int icp_source_points) {
   using namespace cairn::synthetic;
   const Scene scene = GenerateRubbleScene(SceneOptions{});
   for (const char* trajectory_name : {"traverse", "loop"}) {
+    if (!only_trajectory.empty() && only_trajectory != trajectory_name) continue;
     for (SensorModel model : {SensorModel::kKinect, SensorModel::kStructuredLight}) {
+      if (!only_sensor.empty() && only_sensor != ToString(model)) continue;
       TrajectoryOptions to;
       to.frames = frames;
       const cairn::Trajectory truth = MakeTrajectory(trajectory_name, scene.room_size, to);
       const cairn::PinholeCamera camera = SyntheticCamera(640, 480, model);
       SensorConfig sensor;
       sensor.model = model;
-      cairn::VisualOdometry odometry;
+      cairn::OdometryOptions options;
+      if (detection_scale > 0) options.features.detection_scale = detection_scale;
+      if (icp_source_points >= 0) options.icp.max_source_points = icp_source_points;
+      cairn::VisualOdometry odometry(options);
       double max_error = 0, odometry_ms = 0;
       int fallbacks = 0;
       cairn::RecallCounts cluster_recall, keypoint_recall;
+      cairn::OdometryStageTimes stages;
       cairn::Pose3 T_world_camera;
       double clusters = 0;
       for (std::size_t i = 0; i < truth.size(); ++i) {
@@ -115,6 +160,7 @@ void RunSynthetic(std::size_t frames) {
                                                  MixSeed(scene.seed, i));
         const cairn::OdometryFrameResult r = odometry.Process(frame);
         odometry_ms += r.times.total;
+        stages += r.times;
         fallbacks += r.fallback_reason.empty() ? 0 : 1;
         clusters += r.clusters;
         if (r.cluster_recall) cluster_recall += *r.cluster_recall;
@@ -143,7 +189,8 @@ void RunSynthetic(std::size_t frames) {
                                   {"cluster_precision", cluster_recall.Precision()},
                                   {"keypoint_recall", keypoint_recall.Recall()},
                                   {"keypoint_precision", keypoint_recall.Precision()},
-                                  {"odometry_ms_per_frame", odometry_ms / truth.size()}}
+                                  {"odometry_ms_per_frame", odometry_ms / truth.size()},
+                                  {"stages_ms_per_frame", StagesJson(Scaled(stages, 1.0 / truth.size()))}}
                        .dump()
                 << std::endl;
     }
@@ -157,16 +204,25 @@ int main(int argc, char** argv) {
   int repeats = 3;
   std::size_t synthetic_frames = 0;
   bool real = true;
+  double detection_scale = 0;  // > 0: OdometryOptions::features.detection_scale of the cairn methods
+  int icp_source_points = -1;  // >= 0: OdometryOptions::icp.max_source_points (0 = all)
+  std::string only;  // run only the real-frame methods whose name contains this
+  std::string only_trajectory, only_sensor;  // synthetic: "traverse" | "loop", a sensor model name
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--repeats" && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
     else if (a == "--synthetic" && i + 1 < argc) synthetic_frames = static_cast<std::size_t>(std::atol(argv[++i]));
     else if (a == "--no-real") real = false;
+    else if (a == "--only" && i + 1 < argc) only = argv[++i];
+    else if (a == "--detection-scale" && i + 1 < argc) detection_scale = std::atof(argv[++i]);
+    else if (a == "--icp-source-points" && i + 1 < argc) icp_source_points = std::atoi(argv[++i]);
+    else if (a == "--trajectory" && i + 1 < argc) only_trajectory = argv[++i];
+    else if (a == "--sensor" && i + 1 < argc) only_sensor = argv[++i];
     else folder = a;
   }
   if (synthetic_frames > 0) {
     try {
-      RunSynthetic(synthetic_frames);
+      RunSynthetic(synthetic_frames, only_trajectory, only_sensor, detection_scale, icp_source_points);
     } catch (const std::exception& e) {
       std::cerr << "odometry_bench: synthetic: " << e.what() << "\n";
       return 1;
@@ -192,27 +248,29 @@ int main(int argc, char** argv) {
       std::function<RunResult()> run;
     };
     const std::vector<Method> methods = {
-        {"cairn sift", [&] { return RunCairn(frames, cairn::OdometryMode::kSift); }},
-        {"cairn orb", [&] { return RunCairn(frames, cairn::OdometryMode::kOrb); }},
+        {"cairn sift", [&] { return RunCairn(frames, cairn::OdometryMode::kSift, detection_scale, icp_source_points); }},
+        {"cairn orb", [&] { return RunCairn(frames, cairn::OdometryMode::kOrb, detection_scale, icp_source_points); }},
         {"opencv RgbdOdometry", [&] { return RunOpenCv(frames, cv::rgbd::RgbdOdometry::create(K)); }},
         {"opencv ICPOdometry", [&] { return RunOpenCv(frames, cv::rgbd::ICPOdometry::create(K)); }},
     };
     for (const Method& m : methods) {
-      std::vector<double> times;
-      double ate = 0;
-      for (int k = 0; k < repeats; ++k) {
-        const RunResult r = m.run();
-        times.push_back(r.ms_per_frame);
-        ate = cairn::ComputeAte(truth, r.trajectory).error.rmse;
-      }
-      std::sort(times.begin(), times.end());
-      std::cout << nlohmann::json{{"method", m.name},
-                                  {"frames", frames.size()},
-                                  {"ate_rmse_m", ate},
-                                  {"ms_per_frame_median", times[times.size() / 2]},
-                                  {"repeats", repeats}}
-                       .dump()
-                << std::endl;
+      if (!only.empty() && m.name.find(only) == std::string::npos) continue;
+      std::vector<RunResult> runs;
+      for (int k = 0; k < repeats; ++k) runs.push_back(m.run());
+      std::vector<double> cpu;
+      for (const RunResult& r : runs) cpu.push_back(r.cpu_ms_per_frame);
+      std::sort(cpu.begin(), cpu.end());
+      std::sort(runs.begin(), runs.end(),
+                [](const RunResult& x, const RunResult& y) { return x.ms_per_frame < y.ms_per_frame; });
+      const RunResult& median = runs[runs.size() / 2];
+      nlohmann::json line{{"method", m.name},
+                          {"frames", frames.size()},
+                          {"ate_rmse_m", cairn::ComputeAte(truth, median.trajectory).error.rmse},
+                          {"ms_per_frame_median", median.ms_per_frame},
+                          {"cpu_ms_per_frame_median", cpu[cpu.size() / 2]},
+                          {"repeats", repeats}};
+      if (median.stages) line["stages_ms_per_frame"] = StagesJson(*median.stages);
+      std::cout << line.dump() << std::endl;
     }
   } catch (const std::exception& e) {
     std::cerr << "odometry_bench: " << e.what() << "\n";

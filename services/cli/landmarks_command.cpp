@@ -85,8 +85,8 @@ void RunLandmarks(const LandmarksArgs& args) {
   DrawClusters(canvas, {0, 0}, detail.features, detail.clusters);
   const cv::Point2f right_offset(static_cast<float>(left.cols), 0);
   std::string caption = "frame " + std::to_string(args.frame) + ": " + std::to_string(detail.clusters.size()) +
-                        " clusters, " + std::to_string(last.clustering.keypoints_kept) + " keypoints kept, " +
-                        std::to_string(last.clustering.keypoints_dropped) + " dropped";
+                        " clusters, " + std::to_string(detail.clustering.keypoints_kept) + " keypoints kept, " +
+                        std::to_string(detail.clustering.keypoints_dropped) + " dropped";
   if (detail.reference_keyframe >= 0 && keyframe_frame.count(detail.reference_keyframe) != 0) {
     const Frame reference = source.Load(keyframe_frame.at(detail.reference_keyframe));
     ColourImage(reference).copyTo(canvas(cv::Rect(left.cols, 0, left.cols, left.rows)));

@@ -30,7 +30,6 @@ namespace {
 using clusters::CheckSegment;
 using clusters::DepthView;
 using clusters::SegmentCheck;
-using clusters::SegmentCheckOptions;
 using clusters::SegmentVerdict;
 using clusters::ToString;
 
@@ -174,7 +173,7 @@ cv::Mat ConstantDepth(float z) { return cv::Mat(60, 100, CV_32FC1, cv::Scalar(z)
 TEST(DepthClusterSegment, FlatSurfaceIsContinuous) {
   DepthView view;
   view.depth = ConstantDepth(1.0F);
-  const SegmentCheck check = CheckSegment(view, {10, 30}, 1.0F, {90, 30}, 1.0F, SegmentCheckOptions{});
+  const SegmentCheck check = CheckSegment(view, {10, 30}, 1.0F, {90, 30}, 1.0F, SegmentTestOptions{});
   EXPECT_TRUE(check.Linked()) << ToString(check.verdict);
   EXPECT_GT(check.samples, 70);
   EXPECT_LT(check.mean_deviation_m, 1e-6F);
@@ -188,7 +187,7 @@ TEST(DepthClusterSegment, SlantedPlaneIsContinuousWhateverItsSlant) {
     for (int u = 0; u < view.depth.cols; ++u)
       view.depth.at<float>(v, u) = 1.0F / (1.25F - 0.00833F * static_cast<float>(u));
   const float za = view.depth.at<float>(30, 5), zb = view.depth.at<float>(30, 95);
-  const SegmentCheck check = CheckSegment(view, {5, 30}, za, {95, 30}, zb, SegmentCheckOptions{});
+  const SegmentCheck check = CheckSegment(view, {5, 30}, za, {95, 30}, zb, SegmentTestOptions{});
   EXPECT_TRUE(check.Linked()) << ToString(check.verdict);
   EXPECT_LT(check.rms_deviation_m, 1e-4F);
 }
@@ -223,7 +222,7 @@ TEST(DepthClusterSegment, SegmentAlongAnEdgeIsLinkedAcrossItIsNot) {
   EXPECT_TRUE(CheckSegment(view, {5, 30}, 1.0F, {55, 30}, 1.0F, {}).Linked()) << "plane side";
   EXPECT_FALSE(CheckSegment(view, {30, 20}, 0.6F, {30, 45}, 1.0F, {}).Linked());
   // The edge alone stops it (depth tests widened until they would pass it).
-  SegmentCheckOptions edges_only;
+  SegmentTestOptions edges_only;
   edges_only.depth_threshold_m = 10.0F;
   edges_only.step_threshold_m = 10.0F;
   edges_only.rms_threshold_m = 10.0F;
@@ -240,7 +239,7 @@ TEST(DepthClusterSegment, StepBetweenEndDepthsIsNotLinked) {
   view.depth = ConstantDepth(1.0F);
   view.depth.colRange(50, 100).setTo(1.3F);
   EXPECT_EQ(CheckSegment(view, {10, 30}, 1.0F, {90, 30}, 1.3F, {}).verdict, SegmentVerdict::kDepthStep);
-  SegmentCheckOptions band_only;
+  SegmentTestOptions band_only;
   band_only.step_threshold_m = band_only.step_threshold_relative = 0.0F;
   band_only.rms_threshold_m = band_only.rms_threshold_relative = 0.0F;
   EXPECT_TRUE(CheckSegment(view, {10, 30}, 1.0F, {90, 30}, 1.3F, band_only).Linked())
@@ -259,7 +258,7 @@ TEST(DepthClusterSegment, FoldBetweenTwoSurfacesIsRough) {
   const SegmentCheck check = CheckSegment(view, {10, 30}, 1.0F, {90, 30}, 1.0F, {});
   EXPECT_EQ(check.verdict, SegmentVerdict::kRoughPath);
   EXPECT_NEAR(check.rms_deviation_m, 0.008 / std::sqrt(3.0), 5e-4);
-  SegmentCheckOptions no_rms;
+  SegmentTestOptions no_rms;
   no_rms.rms_threshold_m = no_rms.rms_threshold_relative = 0.0F;
   EXPECT_TRUE(CheckSegment(view, {10, 30}, 1.0F, {90, 30}, 1.0F, no_rms).Linked());
 }

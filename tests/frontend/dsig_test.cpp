@@ -89,6 +89,18 @@ TEST(Dsig, ViewRolledBy180DegreesHasTheSameSignaturesAndIsRegistered) {
   const Pose3 truth = Pose3::FromRotationVector({0, 0, M_PI}, Eigen::Vector3d::Zero());
   EXPECT_LT((truth.inverse() * r.T_a_b).angle(), 1.0 * M_PI / 180);
   EXPECT_LT(r.T_a_b.translation.norm(), 0.01);
+
+  // A prepared index of a, reused: the rolled twins again, and a's own keypoints (EMD 0).
+  const DsigIndex index(a);
+  EXPECT_EQ(index.size(), static_cast<int>(a.points.size()));
+  EXPECT_EQ(index.bins(), 64);
+  const std::vector<KeypointMatch> again = MatchDsig(b, index, options);
+  EXPECT_GT(again.size(), 100u);
+  const std::vector<KeypointMatch> self = MatchDsig(a, index, options);
+  ASSERT_GT(self.size(), a.points.size() / 2);
+  int identical = 0;
+  for (const KeypointMatch& m : self) identical += (m.a == m.b && m.distance == 0.0F) ? 1 : 0;
+  EXPECT_GT(identical, static_cast<int>(0.9 * static_cast<double>(self.size())));
 }
 
 TEST(Dsig, BadInputIsAClearError) {

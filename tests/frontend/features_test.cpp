@@ -1,7 +1,10 @@
 // Keypoints on intensity and depth grey images; cluster matching with the seed's three-match rule.
 
+#include <algorithm>
 #include <cmath>
 #include <set>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -150,6 +153,48 @@ TEST(ClusterMatching, DescriptorTypesMustAgree) {
   const FeatureSet sift = FeatureDetector().Detect(IntensityImage(a), cv::Mat(), a.depth, cv::Mat(), a.camera);
   const FeatureSet binary = FeatureDetector(orb).Detect(IntensityImage(a), cv::Mat(), a.depth, cv::Mat(), a.camera);
   EXPECT_THROW(MatchKeypoints(sift, {}, binary, {}), InputError);
+  EXPECT_THROW(DescriptorIndex(sift, {0, 1, 2}).Match(binary, {0, 1}), InputError);
+}
+
+TEST(DescriptorIndex, ReusedForManyViewsMatchesLikeMatchKeypoints) {
+  const Frame a = RubbleFrame(0);
+  const FeatureDetector detector;
+  const FeatureSet fa = detector.Detect(IntensityImage(a), cv::Mat(), a.depth, cv::Mat(), a.camera);
+  ASSERT_GT(fa.size(), 100u);
+  std::vector<int> even, odd;
+  for (int i = 0; i < static_cast<int>(fa.size()); ++i) (i % 2 == 0 ? even : odd).push_back(i);
+  // The index over the even keypoints, reused for two queries.
+  const DescriptorIndex index(fa, even);
+  EXPECT_EQ(index.size(), even.size());
+  for (int round = 0; round < 2; ++round) {
+    const std::vector<KeypointMatch> self = index.Match(fa, even);
+    // A keypoint's own descriptor is its nearest neighbour (distance 0): matched to itself unless a
+    // duplicate (SIFT repeats a keypoint per dominant orientation) fails the ratio test.
+    ASSERT_GT(self.size(), even.size() / 2);
+    for (const KeypointMatch& m : self) {
+      EXPECT_EQ(m.a, m.b);
+      EXPECT_FLOAT_EQ(m.distance, 0.0F);
+    }
+  }
+  // Indices refer to the full feature set on both sides, as MatchKeypoints' do.
+  const std::vector<KeypointMatch> cross = index.Match(fa, odd);
+  const std::vector<KeypointMatch> reference = MatchKeypoints(fa, odd, fa, even);
+  for (const KeypointMatch& m : cross) {
+    EXPECT_EQ(m.a % 2, 1);
+    EXPECT_EQ(m.b % 2, 0);
+  }
+  // Approximate search with randomised trees: the two runs agree on nearly every match.
+  std::set<std::pair<int, int>> pairs;
+  for (const KeypointMatch& m : reference) pairs.insert({m.a, m.b});
+  int common = 0;
+  for (const KeypointMatch& m : cross) common += pairs.count({m.a, m.b}) > 0 ? 1 : 0;
+  EXPECT_GE(common, static_cast<int>(0.9 * static_cast<double>(std::min(cross.size(), reference.size()))));
+  // Explicit subsets: empty is nothing, out of range is an error.
+  EXPECT_TRUE(index.Match(fa, {}).empty());
+  EXPECT_EQ(DescriptorIndex(fa, {}).size(), 0u);
+  EXPECT_TRUE(DescriptorIndex(fa, {}).Match(fa, even).empty());
+  EXPECT_THROW(DescriptorIndex(fa, {static_cast<int>(fa.size())}), InputError);
+  EXPECT_THROW(index.Match(fa, {-1}), InputError);
 }
 
 }  // namespace

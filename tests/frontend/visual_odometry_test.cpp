@@ -149,6 +149,51 @@ TEST(VisualOdometry, DarkTraverseIsTrackedByDsig) {
       << "path " << length << " m";
 }
 
+// Clusters are extracted where they are used (keyframes, frames with truth for the recall), and
+// for the frame the detail describes; the registration does not depend on them.
+TEST(VisualOdometry, ClustersOnKeyframesAndInTheDetailOfAnyFrame) {
+  synthetic::TrajectoryOptions to;
+  to.frames = 4;
+  to.speed = 0.05;
+  const Trajectory truth = synthetic::TraverseTrajectory(6, to);
+  OdometryOptions options;
+  options.evaluate_recall = false;  // no truth-driven clustering: only keyframes need clusters
+  VisualOdometry lazy(options);
+  options.clusters_every_frame = true;
+  VisualOdometry eager(options);
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    const Frame frame = SyntheticFrame(truth[i], synthetic::SensorModel::kNone, 1);
+    const OdometryFrameResult a = lazy.Process(frame);
+    const OdometryFrameResult b = eager.Process(frame);
+    EXPECT_GT(b.clusters, 0) << "frame " << i;
+    if (a.is_keyframe) {
+      EXPECT_EQ(a.clusters, b.clusters) << "frame " << i;
+      EXPECT_FALSE(lazy.Keyframes().back().clusters.empty());
+    } else {
+      EXPECT_EQ(a.clusters, 0) << "frame " << i;
+      EXPECT_EQ(a.matched_clusters, 0);
+      EXPECT_GT(b.matched_clusters, 0);
+    }
+    EXPECT_EQ(a.is_keyframe, b.is_keyframe);
+    EXPECT_LT((a.T_world_camera.translation - b.T_world_camera.translation).norm(), 1e-3);
+    // The detail has the frame's clusters either way, and its matches to the keyframe.
+    const OdometryFrameDetail& detail = lazy.LastFrameDetail();
+    EXPECT_EQ(detail.clusters.size(), static_cast<std::size_t>(b.clusters)) << "frame " << i;
+    EXPECT_EQ(detail.clustering.keypoints_kept, b.clustering.keypoints_kept);
+    if (i == 0) {
+      EXPECT_EQ(detail.reference_keyframe, -1);
+      continue;
+    }
+    const std::vector<KeypointMatch> matches = detail.cluster_matches.AllMatches();
+    EXPECT_GE(matches.size(), 3u) << "frame " << i;  // at least one cluster association
+    EXPECT_GT(detail.inlier_matches.size(), matches.size() / 2) << "frame " << i;
+    for (int k : detail.inlier_matches) {
+      ASSERT_GE(k, 0);
+      ASSERT_LT(k, static_cast<int>(matches.size()));
+    }
+  }
+}
+
 TEST(VisualOdometry, BadFramesAreClearErrors) {
   VisualOdometry odometry;
   Frame empty;

@@ -29,6 +29,18 @@ std::string SizeText(const cv::Mat& m) { return std::to_string(m.cols) + "x" + s
 
 [[noreturn]] void Fail(const std::string& message) { throw InputError("depth clustering: " + message); }
 
+void CheckSegmentOptions(const SegmentTestOptions& o) {
+  if (!(o.sample_spacing_px > 0.0F)) Fail("options: segment.sample_spacing_px must be > 0");
+  if (o.endpoint_margin_px < 0.0F) Fail("options: segment.endpoint_margin_px must be >= 0");
+  if (!(o.crossing_angle_deg >= 0.0F && o.crossing_angle_deg <= 90.0F))
+    Fail("options: segment.crossing_angle_deg must be in [0, 90]");
+  if (o.depth_threshold_m < 0.0F || o.depth_threshold_relative < 0.0F || o.step_threshold_m < 0.0F ||
+      o.step_threshold_relative < 0.0F || o.max_missing_fraction < 0.0F || o.rms_threshold_m < 0.0F ||
+      o.rms_threshold_relative < 0.0F)
+    Fail("options: segment depth and step thresholds and max_missing_fraction must be >= 0");
+  if (o.min_violation_run < 1) Fail("options: segment.min_violation_run must be >= 1");
+}
+
 void CheckOptions(const DepthClusterOptions& o) {
   if (!(o.min_depth_m >= 0.0F && o.min_depth_m < o.max_depth_m))
     Fail("options: need 0 <= min_depth_m < max_depth_m (got " + std::to_string(o.min_depth_m) + ", " +
@@ -40,18 +52,10 @@ void CheckOptions(const DepthClusterOptions& o) {
   if (!(o.window_initial_px > 0.0F && o.window_step_px > 0.0F && o.window_initial_px <= o.window_max_px))
     Fail("options: need window_initial_px > 0, window_step_px > 0, window_initial_px <= window_max_px");
   if (o.links_per_keypoint < 1) Fail("options: links_per_keypoint must be >= 1");
-  if (!(o.sample_spacing_px > 0.0F)) Fail("options: sample_spacing_px must be > 0");
-  if (o.endpoint_margin_px < 0.0F) Fail("options: endpoint_margin_px must be >= 0");
-  if (!(o.crossing_angle_deg >= 0.0F && o.crossing_angle_deg <= 90.0F))
-    Fail("options: crossing_angle_deg must be in [0, 90]");
-  if (o.depth_threshold_m < 0.0F || o.depth_threshold_relative < 0.0F || o.step_threshold_m < 0.0F ||
-      o.step_threshold_relative < 0.0F || o.max_missing_fraction < 0.0F || o.rms_threshold_m < 0.0F ||
-      o.rms_threshold_relative < 0.0F)
-    Fail("options: depth and step thresholds and max_missing_fraction must be >= 0");
+  CheckSegmentOptions(o.segment);
   if (o.support_plane_distance_m < 0.0F || o.support_plane_distance_relative < 0.0F ||
       !(o.support_plane_min_fraction > 0.0F && o.support_plane_min_fraction <= 1.0F))
     Fail("options: support plane distances must be >= 0 and support_plane_min_fraction in (0, 1]");
-  if (o.min_violation_run < 1) Fail("options: min_violation_run must be >= 1");
   if (o.merge_radius_px < 0.0F) Fail("options: merge_radius_px must be >= 0");
   if (o.min_connections < 0) Fail("options: min_connections must be >= 0");
   if (o.min_cluster_members < 1) Fail("options: min_cluster_members must be >= 1");
@@ -91,22 +95,6 @@ void CheckInputs(const Frame& frame, const FeatureSet& depth_features, const Fea
   CheckFeatures(intensity_features, "intensity", frame.image);
 }
 
-clusters::SegmentCheckOptions SegmentOptions(const DepthClusterOptions& o) {
-  clusters::SegmentCheckOptions s;
-  s.sample_spacing_px = o.sample_spacing_px;
-  s.endpoint_margin_px = o.endpoint_margin_px;
-  s.crossing_angle_deg = o.crossing_angle_deg;
-  s.depth_threshold_m = o.depth_threshold_m;
-  s.depth_threshold_relative = o.depth_threshold_relative;
-  s.step_threshold_m = o.step_threshold_m;
-  s.step_threshold_relative = o.step_threshold_relative;
-  s.max_missing_fraction = o.max_missing_fraction;
-  s.min_violation_run = o.min_violation_run;
-  s.rms_threshold_m = o.rms_threshold_m;
-  s.rms_threshold_relative = o.rms_threshold_relative;
-  return s;
-}
-
 clusters::LinkOptions LinkOptionsFrom(const DepthClusterOptions& o) {
   clusters::LinkOptions l;
   l.window_initial_px = o.window_initial_px;
@@ -115,7 +103,7 @@ clusters::LinkOptions LinkOptionsFrom(const DepthClusterOptions& o) {
   l.links_per_keypoint = o.links_per_keypoint;
   l.min_connections = o.min_connections;
   l.min_cluster_members = o.min_cluster_members;
-  l.segment = SegmentOptions(o);
+  l.segment = o.segment;
   return l;
 }
 
@@ -187,7 +175,7 @@ constexpr float kNoMatch = std::numeric_limits<float>::infinity();
 // or kNoMatch when it is outside the boundary or reaches none.
 float FitToCluster(const ClusterShape& shape, const std::vector<DepthNode>& nodes, const DepthView& view,
                    const Eigen::Vector2f& pixel, const Eigen::Vector2f& sample_pixel, float z,
-                   const DepthClusterOptions& options, const clusters::SegmentCheckOptions& segment) {
+                   const DepthClusterOptions& options) {
   const cv::Point2f p(pixel.x(), pixel.y());
   // The hull's vertices are keypoint positions; a keypoint on the boundary counts as inside.
   const cv::Rect2f grown(shape.box.x - 0.5F, shape.box.y - 0.5F, shape.box.width + 1.0F,
@@ -205,7 +193,10 @@ float FitToCluster(const ClusterShape& shape, const std::vector<DepthNode>& node
   float best = kNoMatch;
   for (std::size_t i = 0; i < k; ++i) {
     const DepthNode& member = nodes[by_distance[i].second];
-    if (clusters::CheckSegment(view, member.pixel, member.z, sample_pixel, z, segment).Linked())
+    // b is the intensity keypoint: no end-point margin there.
+    if (clusters::CheckSegment(view, member.pixel, member.z, sample_pixel, z, options.segment,
+                               clusters::MarginAtB::kNo)
+            .Linked())
       best = std::min(best, std::abs(member.z - z));
   }
   return best;
@@ -252,8 +243,6 @@ std::vector<int> AssignKeypoints(const std::vector<ClusterShape>& shapes, const 
                                  const std::vector<DepthNode>& nodes, const DepthView& view,
                                  const FeatureSet& intensity, const KeypointDepths& depths,
                                  const DepthClusterOptions& options) {
-  clusters::SegmentCheckOptions segment = SegmentOptions(options);
-  segment.margin_at_b = false;  // b is the intensity keypoint
   std::vector<int> owner(intensity.size(), -1);
   for (std::size_t k = 0; k < intensity.size(); ++k) {
     if (depths.z[k] <= 0.0F) continue;
@@ -262,7 +251,7 @@ std::vector<int> AssignKeypoints(const std::vector<ClusterShape>& shapes, const 
       if (!alive[c]) continue;
       const float fit =
           FitToCluster(shapes[c], nodes, view, intensity.keypoints[k].pixel, depths.source[k], depths.z[k],
-                       options, segment);
+                       options);
       if (fit < best) {
         best = fit;
         owner[k] = static_cast<int>(c);
@@ -348,7 +337,7 @@ std::vector<LandmarkCluster> ClusterLandmarks(const Frame& frame, const FeatureS
   // Step 1.
   const std::vector<DepthNode> nodes = clusters::MergeCloseNodes(
       ForegroundDepthKeypoints(depth_features, view, &out.background_removed), options.merge_radius_px,
-      options.depth_threshold_m);
+      options.segment.depth_threshold_m);
   // Step 2.
   clusters::DepthEdgeOptions edge_options;
   edge_options.alpha = options.deriche_alpha;

@@ -30,7 +30,7 @@ struct LinkOptions {
   int links_per_keypoint = 3;
   int min_connections = 2;
   int min_cluster_members = 3;
-  SegmentCheckOptions segment;
+  SegmentTestOptions segment;
 };
 
 struct LinkGraph {

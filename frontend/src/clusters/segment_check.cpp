@@ -95,7 +95,8 @@ float DepthUnder(const DepthView& view, const Eigen::Vector2f& pixel, Eigen::Vec
 }
 
 SegmentCheck CheckSegment(const DepthView& view, const Eigen::Vector2f& a, float z_a,
-                          const Eigen::Vector2f& b, float z_b, const SegmentCheckOptions& options) {
+                          const Eigen::Vector2f& b, float z_b, const SegmentTestOptions& options,
+                          MarginAtB margin_at_b) {
   SegmentCheck result;
   const cv::Point pa = RoundPixel(a), pb = RoundPixel(b);
   if (!Inside(view.depth, pa.x, pa.y) || !Inside(view.depth, pb.x, pb.y)) {
@@ -122,7 +123,7 @@ SegmentCheck CheckSegment(const DepthView& view, const Eigen::Vector2f& a, float
     const cv::Point p = RoundPixel(a + t * (b - a));
     if (p == previous || p == pb) continue;  // short steps revisit pixels
     const bool near_end = t * length < options.endpoint_margin_px ||
-                          (options.margin_at_b && (1.0F - t) * length < options.endpoint_margin_px);
+                          (margin_at_b == MarginAtB::kYes && (1.0F - t) * length < options.endpoint_margin_px);
     if (!near_end && !view.edges.empty() &&
         (CrossesEdgeAt(view, p.x, p.y, direction, min_cos) ||
          DiagonalStepCrossesEdge(view, previous, p, direction, min_cos))) {

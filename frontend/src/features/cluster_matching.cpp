@@ -42,31 +42,76 @@ void CheckCompatible(const FeatureSet& a, const FeatureSet& b) {
 
 }  // namespace
 
-std::vector<KeypointMatch> MatchKeypoints(const FeatureSet& features_a, const std::vector<int>& subset_a_in,
-                                          const FeatureSet& features_b, const std::vector<int>& subset_b_in,
-                                          float ratio, int flann_checks) {
-  CheckCompatible(features_a, features_b);
-  const std::vector<int> subset_a = subset_a_in.empty() ? AllIndices(features_a) : subset_a_in;
-  const std::vector<int> subset_b = subset_b_in.empty() ? AllIndices(features_b) : subset_b_in;
-  std::vector<KeypointMatch> matches;
-  if (subset_a.empty() || subset_b.size() < 2) return matches;
+struct DescriptorIndex::Impl {
+  std::vector<int> subset;  // row i of the index is keypoint subset[i]
+  cv::Mat descriptors;      // the indexed rows
+  bool binary = false;
+  int type = -1, cols = 0;
+  DetectorKind kind = DetectorKind::kSift;
+  std::unique_ptr<cv::FlannBasedMatcher> matcher;  // trained on `descriptors`; empty when < 2 rows
+};
 
-  const cv::Mat query = Rows(features_a.descriptors, subset_a);
-  const cv::Mat train = Rows(features_b.descriptors, subset_b);
+DescriptorIndex::DescriptorIndex(const FeatureSet& features, std::vector<int> subset, int flann_checks)
+    : impl_(std::make_unique<Impl>()) {
+  if (static_cast<int>(features.size()) != features.descriptors.rows)
+    throw InputError("matching: a feature set has a different number of keypoints and descriptors");
+  for (int k : subset)
+    if (k < 0 || k >= static_cast<int>(features.size()))
+      throw InputError("matching: keypoint index " + std::to_string(k) + " out of range");
+  impl_->subset = std::move(subset);
+  impl_->binary = features.BinaryDescriptors();
+  impl_->type = features.descriptors.type();
+  impl_->cols = features.descriptors.cols;
+  impl_->kind = features.kind;
+  if (impl_->subset.size() < 2) return;  // the ratio test needs two neighbours
+  impl_->descriptors = Rows(features.descriptors, impl_->subset);
   cv::Ptr<cv::flann::IndexParams> index_params;
-  if (features_a.BinaryDescriptors())
+  if (impl_->binary)
     index_params = cv::makePtr<cv::flann::LshIndexParams>(6, 12, 1);
   else
     index_params = cv::makePtr<cv::flann::KDTreeIndexParams>(4);
-  cv::FlannBasedMatcher matcher(index_params, cv::makePtr<cv::flann::SearchParams>(flann_checks));
+  impl_->matcher =
+      std::make_unique<cv::FlannBasedMatcher>(index_params, cv::makePtr<cv::flann::SearchParams>(flann_checks));
+  impl_->matcher->add(std::vector<cv::Mat>{impl_->descriptors});
+  impl_->matcher->train();
+}
+DescriptorIndex::DescriptorIndex(DescriptorIndex&&) noexcept = default;
+DescriptorIndex& DescriptorIndex::operator=(DescriptorIndex&&) noexcept = default;
+DescriptorIndex::~DescriptorIndex() = default;
+
+std::size_t DescriptorIndex::size() const { return impl_ && impl_->matcher ? impl_->subset.size() : 0; }
+
+std::vector<KeypointMatch> DescriptorIndex::Match(const FeatureSet& features_a, const std::vector<int>& subset_a,
+                                                  float ratio) const {
+  if (static_cast<int>(features_a.size()) != features_a.descriptors.rows)
+    throw InputError("matching: a feature set has a different number of keypoints and descriptors");
+  std::vector<KeypointMatch> matches;
+  if (features_a.empty() || size() == 0) return matches;
+  if (features_a.descriptors.type() != impl_->type || features_a.descriptors.cols != impl_->cols)
+    throw InputError(std::string("matching: descriptor types differ (") + DetectorName(features_a.kind) + " vs " +
+                     DetectorName(impl_->kind) + ")");
+  if (subset_a.empty()) return matches;
+  for (int k : subset_a)
+    if (k < 0 || k >= static_cast<int>(features_a.size()))
+      throw InputError("matching: keypoint index " + std::to_string(k) + " out of range");
+  const cv::Mat query = Rows(features_a.descriptors, subset_a);
   std::vector<std::vector<cv::DMatch>> knn;
-  matcher.knnMatch(query, train, knn, 2);
+  impl_->matcher->knnMatch(query, knn, 2);
   for (const auto& pair : knn) {
     if (pair.size() < 2) continue;  // LSH may return fewer neighbours
     if (pair[0].distance >= ratio * pair[1].distance) continue;
-    matches.push_back({subset_a[pair[0].queryIdx], subset_b[pair[0].trainIdx], pair[0].distance});
+    matches.push_back({subset_a[static_cast<std::size_t>(pair[0].queryIdx)],
+                       impl_->subset[static_cast<std::size_t>(pair[0].trainIdx)], pair[0].distance});
   }
   return matches;
+}
+
+std::vector<KeypointMatch> MatchKeypoints(const FeatureSet& features_a, const std::vector<int>& subset_a,
+                                          const FeatureSet& features_b, const std::vector<int>& subset_b,
+                                          float ratio, int flann_checks) {
+  CheckCompatible(features_a, features_b);
+  return DescriptorIndex(features_b, subset_b.empty() ? AllIndices(features_b) : subset_b, flann_checks)
+      .Match(features_a, subset_a.empty() ? AllIndices(features_a) : subset_a, ratio);
 }
 
 ClusterMatchResult MatchClusters(const FeatureSet& features_a,

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <string>
 
 #include <opencv2/flann.hpp>
@@ -138,14 +139,40 @@ DsigFeatures ComputeDsig(const cv::Mat& depth, const cv::Mat& valid, const Pinho
   return out;
 }
 
-std::vector<KeypointMatch> MatchDsig(const DsigFeatures& a, const DsigFeatures& b, const DsigOptions& options) {
+struct DsigIndex::Impl {
+  cv::Mat signatures;  // kept alive: FLANN searches the data it was built on
+  std::unique_ptr<cv::flann::Index> index;
+};
+
+DsigIndex::DsigIndex(const DsigFeatures& features) : impl_(std::make_unique<Impl>()) {
+  impl_->signatures = features.signatures;
+  if (!impl_->signatures.empty())
+    impl_->index = std::make_unique<cv::flann::Index>(impl_->signatures, cv::flann::KDTreeIndexParams(4),
+                                                      cvflann::FLANN_DIST_L1);
+}
+DsigIndex::DsigIndex(DsigIndex&&) noexcept = default;
+DsigIndex& DsigIndex::operator=(DsigIndex&&) noexcept = default;
+DsigIndex::~DsigIndex() = default;
+
+int DsigIndex::size() const { return impl_ ? impl_->signatures.rows : 0; }
+int DsigIndex::bins() const { return impl_ && !impl_->signatures.empty() ? impl_->signatures.cols : 0; }
+
+void DsigIndex::Nearest(const cv::Mat& queries, int k, cv::Mat* indices, cv::Mat* distances) const {
+  if (size() == 0 || queries.empty() || k < 1) {
+    *indices = cv::Mat();
+    *distances = cv::Mat();
+    return;
+  }
+  impl_->index->knnSearch(queries, *indices, *distances, k, cv::flann::SearchParams(64));
+}
+
+std::vector<KeypointMatch> MatchDsig(const DsigFeatures& a, const DsigIndex& b, const DsigOptions& options) {
   std::vector<KeypointMatch> matches;
-  if (a.signatures.empty() || b.signatures.empty()) return matches;
-  if (a.signatures.cols != b.signatures.cols) throw InputError("dSig: signatures of different lengths");
-  const int k = std::min(options.candidates, b.signatures.rows);
-  cv::flann::Index index(b.signatures, cv::flann::KDTreeIndexParams(4), cvflann::FLANN_DIST_L1);
+  if (a.signatures.empty() || b.size() == 0) return matches;
+  if (a.signatures.cols != b.bins()) throw InputError("dSig: signatures of different lengths");
+  const int k = std::min(options.candidates, b.size());
   cv::Mat indices, distances;
-  index.knnSearch(a.signatures, indices, distances, k, cv::flann::SearchParams(64));
+  b.Nearest(a.signatures, k, &indices, &distances);
   struct Candidate {
     int a, b;
     float emd;
@@ -161,13 +188,19 @@ std::vector<KeypointMatch> MatchDsig(const DsigFeatures& a, const DsigFeatures& 
     }
   std::sort(candidates.begin(), candidates.end(), [](const Candidate& x, const Candidate& y) { return x.emd < y.emd; });
   std::vector<bool> used_a(static_cast<std::size_t>(a.signatures.rows), false);
-  std::vector<bool> used_b(static_cast<std::size_t>(b.signatures.rows), false);
+  std::vector<bool> used_b(static_cast<std::size_t>(b.size()), false);
   for (const Candidate& c : candidates) {
     if (used_a[static_cast<std::size_t>(c.a)] || used_b[static_cast<std::size_t>(c.b)]) continue;
     used_a[static_cast<std::size_t>(c.a)] = used_b[static_cast<std::size_t>(c.b)] = true;
     matches.push_back({c.a, c.b, c.emd});
   }
   return matches;
+}
+
+std::vector<KeypointMatch> MatchDsig(const DsigFeatures& a, const DsigFeatures& b, const DsigOptions& options) {
+  if (a.signatures.empty() || b.signatures.empty()) return {};
+  if (a.signatures.cols != b.signatures.cols) throw InputError("dSig: signatures of different lengths");
+  return MatchDsig(a, DsigIndex(b), options);
 }
 
 }  // namespace cairn

@@ -2,7 +2,11 @@
 
 #include <chrono>
 #include <cmath>
+#include <memory>
+#include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "cairn/graph/error.h"
 #include "point_cloud_sampling.h"
@@ -61,20 +65,32 @@ double MillisecondsSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-// What the pipeline extracts from one frame.
+// What the pipeline extracts from one frame. Owned through a shared pointer: the same data is the
+// previous frame, the keyframe and the last frame at once, never copied. Everything past the
+// intensity keypoints is computed when first needed (VisualOdometry::Impl's accessors).
 struct FrameData {
-  double timestamp = 0;
+  Frame frame;    // the input, shallow (images, depth, camera, truth): for the lazy stages
+  cv::Mat valid;  // frame.ValidMask()
+  bool has_truth = false;  // object ids and true poses, and the recall is evaluated
   Pose3 T_world_camera;
+  // Once the frame is a keyframe, its features, depth features and clusters have moved into
+  // keyframes[record] (read them through Impl::Features and friends, never directly).
+  int record = -1;
   FeatureSet features;
+  bool clustered = false;  // depth_features, clusters and clustering are computed
   FeatureSet depth_features;
   std::vector<LandmarkCluster> clusters;
-  std::vector<Eigen::Vector3d> icp_cloud;            // camera frame, every valid pixel in range
-  std::vector<Eigen::Vector3d> icp_cloud_landmarks;  // only inside the cluster boundaries
   ClusteringReport clustering;
-  Frame truth;  // object ids, depth and true pose (shallow copies), for the recall evaluation
-  cv::Mat depth, valid;                 // for dSig, computed when first needed
-  PinholeCamera camera;
-  mutable std::optional<DsigFeatures> dsig;
+  // ICP: the frame's sampled cloud as a source (every frame), then, once it is a reference, the
+  // prepared target built from it (kd-tree and normals, reused by every frame registered to it).
+  std::optional<std::vector<Eigen::Vector3d>> cloud, landmark_cloud;
+  std::optional<PointToPlaneTarget> target, landmark_target;
+  // As a reference: the descriptor index over its keypoints with depth, built once.
+  std::optional<DescriptorIndex> keypoint_index;
+  // dSig: the features, and as a reference their kd-tree and the ICP target of their cloud.
+  std::optional<DsigFeatures> dsig;
+  std::optional<DsigIndex> dsig_index;
+  std::optional<PointToPlaneTarget> dsig_target;
 };
 
 // A registration of the current frame to a reference frame.
@@ -89,6 +105,11 @@ struct RegistrationResult {
   bool used_dsig = false;
   bool single_keypoints = false;  // the clusters gave too few matches: all keypoints were matched
   std::string failure;
+  // What the matching computed, for the recall evaluation and the frame detail (not recomputed).
+  std::optional<ClusterMatchResult> cluster_matches;     // when both frames had clusters
+  std::optional<std::vector<KeypointMatch>> single_matches;  // keypoints with depth on both sides
+  // RANSAC's inliers as indices into cluster_matches->AllMatches(), when it ran on those matches.
+  std::optional<std::vector<int>> cluster_inliers;
 };
 
 void CheckFrame(const Frame& frame) {
@@ -110,15 +131,29 @@ void CheckFrame(const Frame& frame) {
 }  // namespace
 
 struct VisualOdometry::Impl {
+  using FramePtr = std::shared_ptr<FrameData>;
+
   OdometryOptions options;
   FeatureDetector detector;
+  FeatureDetector depth_detector;  // on the depth grey image: low contrast, no cap (little texture)
   std::vector<OdometryKeyframe> keyframes;
-  std::optional<FrameData> keyframe;  // the last keyframe's data
-  std::optional<FrameData> previous;  // the previous frame's data
+  FramePtr keyframe;  // the last keyframe's data
+  FramePtr previous;  // the previous frame's data
   std::optional<Pose3> T_previous_current_velocity;  // last inter-frame motion, for the fallback
   int frames = 0;
+  int frames_since_keyframe = 0;
 
-  FeatureDetector depth_detector;  // on the depth grey image: low contrast, no cap (little texture)
+  // The last frame and how it matched its keyframe; LastFrameDetail() assembles the detail from
+  // them on request (copies only then).
+  struct LastFrame {
+    FramePtr frame;
+    FramePtr reference;  // the keyframe matched against
+    int reference_keyframe = -1;
+    std::optional<ClusterMatchResult> cluster_matches;
+    std::optional<std::vector<int>> cluster_inliers;
+    std::optional<Pose3> T_reference_current;  // when the registration to the keyframe succeeded
+  } last;
+  mutable std::optional<OdometryFrameDetail> detail;
 
   explicit Impl(const OdometryOptions& o)
       : options(o), detector(DetectorOptions(o)), depth_detector(DepthDetectorOptions(o)) {}
@@ -127,6 +162,7 @@ struct VisualOdometry::Impl {
     FeatureOptions f = DetectorOptions(o);
     f.sift_contrast_threshold = o.depth_sift_contrast_threshold;
     f.max_features = 0;
+    f.detection_scale = 1.0;  // the depth silhouettes are thin: full resolution
     return f;
   }
 
@@ -136,84 +172,137 @@ struct VisualOdometry::Impl {
     return f;
   }
 
+  // ---- the frame's data, through its keyframe record once it is a keyframe -------------------
+
+  const FeatureSet& Features(const FrameData& d) const {
+    return d.record >= 0 ? keyframes[static_cast<std::size_t>(d.record)].features : d.features;
+  }
+  const FeatureSet& DepthFeatures(const FrameData& d) const {
+    return d.record >= 0 ? keyframes[static_cast<std::size_t>(d.record)].depth_features : d.depth_features;
+  }
+  const std::vector<LandmarkCluster>& Clusters(const FrameData& d) const {
+    return d.record >= 0 ? keyframes[static_cast<std::size_t>(d.record)].clusters : d.clusters;
+  }
+
+  bool NeedsClustersEveryFrame() const {
+    return options.use_clusters && (options.clusters_every_frame || options.register_with_clusters);
+  }
+
+  // Depth keypoints and landmark clusters (seed 000 Sect. 3.2), once per frame when first needed:
+  // keyframes, cluster registration, recall evaluation, the frame detail.
+  void Cluster(FrameData& d, OdometryStageTimes* times) const {
+    if (d.clustered || !options.use_clusters || options.mode == OdometryMode::kDsig) return;
+    auto start = Clock::now();
+    // The seed's depth keypoints: on the foreground's depth grey image (background subtracted).
+    const cv::Mat depth_grey = ForegroundDepthGrey(d.frame, options.clusters);
+    d.depth_features = depth_detector.Detect(depth_grey, cv::Mat(), d.frame.depth, d.valid, d.frame.camera);
+    times->detect_depth += MillisecondsSince(start);
+    start = Clock::now();
+    d.clusters = ClusterLandmarks(d.frame, d.depth_features, d.features, options.clusters, &d.clustering);
+    times->cluster += MillisecondsSince(start);
+    d.clustered = true;
+  }
+
+  // The ICP cloud of a frame (every icp_pixel_stride-th valid pixel, or only those inside the
+  // landmark clusters), sampled once.
+  const std::vector<Eigen::Vector3d>& Cloud(FrameData& d, bool landmarks, OdometryStageTimes* times) const {
+    std::optional<std::vector<Eigen::Vector3d>>& cloud = landmarks ? d.landmark_cloud : d.cloud;
+    if (!cloud) {
+      if (landmarks) Cluster(d, times);
+      const auto start = Clock::now();
+      cloud = internal::SampleCloud(d.frame, d.valid, options.icp_pixel_stride, landmarks ? &Clusters(d) : nullptr,
+                                    options.clusters.min_depth_m, options.clusters.max_depth_m);
+      times->icp += MillisecondsSince(start);
+    }
+    return *cloud;
+  }
+
+  // A reference frame's cloud prepared for point-to-plane ICP, built the first time a frame is
+  // registered to it and reused by the later ones. A reference is never a source again: its
+  // sampled cloud moves into the target.
+  const PointToPlaneTarget& Target(FrameData& d, bool landmarks, OdometryStageTimes* times) const {
+    std::optional<PointToPlaneTarget>& target = landmarks ? d.landmark_target : d.target;
+    if (!target) {
+      Cloud(d, landmarks, times);
+      const auto start = Clock::now();
+      std::optional<std::vector<Eigen::Vector3d>>& cloud = landmarks ? d.landmark_cloud : d.cloud;
+      target.emplace(std::move(*cloud), options.icp.normal_neighbours);
+      cloud.reset();
+      times->icp += MillisecondsSince(start);
+    }
+    return *target;
+  }
+
+  std::size_t LandmarkPoints(FrameData& d, OdometryStageTimes* times) const {
+    return d.landmark_target ? d.landmark_target->size() : Cloud(d, true, times).size();
+  }
+
   FrameData Extract(const Frame& frame, OdometryStageTimes* times) const {
     FrameData data;
-    data.timestamp = frame.timestamp;
-    if (options.evaluate_recall && HasRecallTruth(frame)) {
-      data.truth.object_ids = frame.object_ids;
-      data.truth.depth = frame.depth;
-      data.truth.depth_truth = frame.depth_truth;
-      data.truth.camera = frame.camera;
-      data.truth.T_world_camera_truth = frame.T_world_camera_truth;
-    }
-    const cv::Mat valid = frame.ValidMask();
-    data.depth = frame.depth;
-    data.valid = valid;
-    data.camera = frame.camera;
+    // What the later stages read (headers only; the sensor's raw fringe and amplitude images are
+    // not kept alive).
+    data.frame.timestamp = frame.timestamp;
+    data.frame.image = frame.image;
+    data.frame.depth = frame.depth;
+    data.frame.valid = frame.valid;
+    data.frame.camera = frame.camera;
+    data.frame.T_world_camera_truth = frame.T_world_camera_truth;
+    data.frame.depth_truth = frame.depth_truth;
+    data.frame.object_ids = frame.object_ids;
+    data.frame.face_ids = frame.face_ids;
+    data.frame.source = frame.source;
+    data.valid = frame.ValidMask();
+    data.has_truth = options.evaluate_recall && options.mode != OdometryMode::kDsig && HasRecallTruth(frame);
     if (options.mode == OdometryMode::kDsig) return data;
-    auto start = Clock::now();
-    data.features = detector.Detect(IntensityImage(frame), cv::Mat(), frame.depth, valid, frame.camera);
+    const auto start = Clock::now();
+    data.features = detector.Detect(IntensityImage(frame), cv::Mat(), frame.depth, data.valid, frame.camera);
     times->detect_intensity = MillisecondsSince(start);
-    const DepthClusterOptions& c = options.clusters;
-    if (options.use_clusters) {
-      start = Clock::now();
-      // The seed's depth keypoints: on the foreground's depth grey image (background subtracted).
-      const cv::Mat depth_grey = ForegroundDepthGrey(frame, c);
-      data.depth_features = depth_detector.Detect(depth_grey, cv::Mat(), frame.depth, valid, frame.camera);
-      times->detect_depth = MillisecondsSince(start);
-      start = Clock::now();
-      data.clusters = ClusterLandmarks(frame, data.depth_features, data.features, c, &data.clustering);
-      times->cluster = MillisecondsSince(start);
-    } else {
-      for (const Keypoint& k : data.features.keypoints) {
+    if (!options.use_clusters) {
+      for (const Keypoint& k : data.features.keypoints)
         (k.has_depth ? data.clustering.keypoints_kept : data.clustering.keypoints_dropped)++;
-      }
+    } else if (NeedsClustersEveryFrame() || data.has_truth) {
+      Cluster(data, times);
     }
-    start = Clock::now();
-    const bool landmarks_only = options.use_clusters && options.icp_on_landmarks_only;
-    if (landmarks_only)
-      data.icp_cloud_landmarks = internal::SampleCloud(frame, valid, options.icp_pixel_stride, &data.clusters,
-                                                       c.min_depth_m, c.max_depth_m);
-    data.icp_cloud = internal::SampleCloud(frame, valid, options.icp_pixel_stride, nullptr,
-                                           c.min_depth_m, c.max_depth_m);
-    times->icp += MillisecondsSince(start);
     return data;
   }
 
-  // Keypoint matches (index into current, index into reference) with depth on both sides.
-  std::vector<KeypointMatch> Match(const FrameData& current, const FrameData& reference,
-                                   int* matched_clusters, ClusterMatchResult* cluster_result,
-                                   bool* single_keypoints) const {
+  // Keypoint matches (index into current, index into reference) with depth on both sides. The
+  // clusters are matched when both frames have them (for the registration, the statistics and the
+  // recall); the registration uses every keypoint with depth unless register_with_clusters.
+  std::vector<KeypointMatch> Match(const FrameData& current, FrameData& reference,
+                                   RegistrationResult* result) const {
     std::vector<KeypointMatch> matches;
-    *single_keypoints = false;
-    if (options.use_clusters) {
-      *cluster_result = MatchClusters(current.features, current.clusters, reference.features,
-                                      reference.clusters, options.matching);
-      *matched_clusters = static_cast<int>(cluster_result->clusters.size());
-      matches = cluster_result->AllMatches();
+    const FeatureSet& features_current = Features(current);
+    const FeatureSet& features_reference = Features(reference);
+    if (options.use_clusters && current.clustered && reference.clustered) {
+      result->cluster_matches = MatchClusters(features_current, Clusters(current), features_reference,
+                                              Clusters(reference), options.matching);
+      result->matched_clusters = static_cast<int>(result->cluster_matches->clusters.size());
+      if (options.register_with_clusters) matches = result->cluster_matches->AllMatches();
     }
-    if (!options.use_clusters || !options.register_with_clusters ||
+    const bool with_clusters = options.use_clusters && options.register_with_clusters;
+    if (!with_clusters ||
         (options.single_keypoint_fallback && static_cast<int>(matches.size()) < options.min_inliers)) {
-      *single_keypoints = options.use_clusters && options.register_with_clusters;
-      std::vector<int> with_depth_current, with_depth_reference;
-      for (std::size_t i = 0; i < current.features.size(); ++i)
-        if (current.features.keypoints[i].has_depth) with_depth_current.push_back(static_cast<int>(i));
-      for (std::size_t i = 0; i < reference.features.size(); ++i)
-        if (reference.features.keypoints[i].has_depth) with_depth_reference.push_back(static_cast<int>(i));
-      if (!with_depth_current.empty() && with_depth_reference.size() >= 2)
-        matches = MatchKeypoints(current.features, with_depth_current, reference.features,
-                                 with_depth_reference, options.matching.ratio,
-                                 options.matching.flann_checks);
+      result->single_keypoints = with_clusters;
+      std::vector<int> with_depth_current;
+      for (std::size_t i = 0; i < features_current.size(); ++i)
+        if (features_current.keypoints[i].has_depth) with_depth_current.push_back(static_cast<int>(i));
+      if (!reference.keypoint_index) {  // once per reference: every frame registered to it reuses it
+        std::vector<int> with_depth_reference;
+        for (std::size_t i = 0; i < features_reference.size(); ++i)
+          if (features_reference.keypoints[i].has_depth) with_depth_reference.push_back(static_cast<int>(i));
+        reference.keypoint_index.emplace(features_reference, std::move(with_depth_reference),
+                                         options.matching.flann_checks);
+      }
+      matches = reference.keypoint_index->Match(features_current, with_depth_current, options.matching.ratio);
+      result->single_matches = matches;
     }
     return matches;
   }
 
-  RegistrationResult Register(const FrameData& current, const FrameData& reference,
-                              const Pose3& T_reference_current_guess, OdometryStageTimes* times,
-                              OdometryFrameDetail* detail = nullptr) const {
+  RegistrationResult Register(FrameData& current, FrameData& reference, OdometryStageTimes* times) const {
     if (options.mode == OdometryMode::kDsig) return RegisterDsig(current, reference, times);
-    RegistrationResult keypoints =
-        RegisterKeypoints(current, reference, T_reference_current_guess, times, detail);
+    RegistrationResult keypoints = RegisterKeypoints(current, reference, times);
     if (keypoints.ok || !options.dsig_fallback) return keypoints;
     RegistrationResult dsig = RegisterDsig(current, reference, times);
     if (!dsig.ok) {
@@ -221,26 +310,30 @@ struct VisualOdometry::Impl {
       return keypoints;
     }
     dsig.failure = keypoints.failure;  // why the keypoints were not enough
+    // The keypoint matching stays available to the recall evaluation and the frame detail.
+    dsig.matched_clusters = keypoints.matched_clusters;
+    dsig.cluster_matches = std::move(keypoints.cluster_matches);
+    dsig.single_matches = std::move(keypoints.single_matches);
     return dsig;
   }
 
-  const DsigFeatures& Dsig(const FrameData& data, OdometryStageTimes* times) const {
+  const DsigFeatures& Dsig(FrameData& data, OdometryStageTimes* times) const {
     if (!data.dsig) {
       const auto start = Clock::now();
-      data.dsig = ComputeDsig(data.depth, data.valid, data.camera, options.dsig);
+      data.dsig = ComputeDsig(data.frame.depth, data.valid, data.frame.camera, options.dsig);
       times->detect_depth += MillisecondsSince(start);
     }
     return *data.dsig;
   }
 
-  RegistrationResult RegisterDsig(const FrameData& current, const FrameData& reference,
-                                  OdometryStageTimes* times) const {
+  RegistrationResult RegisterDsig(FrameData& current, FrameData& reference, OdometryStageTimes* times) const {
     RegistrationResult result;
     result.used_dsig = true;
     const DsigFeatures& a = Dsig(current, times);
     const DsigFeatures& b = Dsig(reference, times);
     auto start = Clock::now();
-    const std::vector<KeypointMatch> matches = MatchDsig(a, b, options.dsig);
+    if (!reference.dsig_index) reference.dsig_index.emplace(b);  // once per reference
+    const std::vector<KeypointMatch> matches = MatchDsig(a, *reference.dsig_index, options.dsig);
     times->match += MillisecondsSince(start);
     result.keypoint_matches = static_cast<int>(matches.size());
     if (result.keypoint_matches < options.dsig_ransac.min_inliers) {
@@ -262,7 +355,8 @@ struct VisualOdometry::Impl {
       return result;
     }
     start = Clock::now();
-    const IcpResult icp = AlignPointToPlane(a.cloud, b.cloud, ransac.T_a_b, options.dsig_icp);
+    if (!reference.dsig_target) reference.dsig_target.emplace(b.cloud, options.dsig_icp.normal_neighbours);
+    const IcpResult icp = AlignPointToPlane(a.cloud, *reference.dsig_target, ransac.T_a_b, options.dsig_icp);
     times->icp += MillisecondsSince(start);
     if (!icp.converged) {
       result.failure = "dSig ICP: " + icp.failure;
@@ -275,20 +369,10 @@ struct VisualOdometry::Impl {
     return result;
   }
 
-  RegistrationResult RegisterKeypoints(const FrameData& current, const FrameData& reference,
-                              const Pose3& T_reference_current_guess, OdometryStageTimes* times,
-                              OdometryFrameDetail* detail = nullptr) const {
+  RegistrationResult RegisterKeypoints(FrameData& current, FrameData& reference, OdometryStageTimes* times) const {
     RegistrationResult result;
     auto start = Clock::now();
-    ClusterMatchResult cluster_result;
-    bool single_keypoints = false;
-    const std::vector<KeypointMatch> matches =
-        Match(current, reference, &result.matched_clusters, &cluster_result, &single_keypoints);
-    result.single_keypoints = single_keypoints;
-    if (detail != nullptr) {
-      detail->cluster_matches = cluster_result;
-      detail->inlier_matches.clear();
-    }
+    const std::vector<KeypointMatch> matches = Match(current, reference, &result);
     result.keypoint_matches = static_cast<int>(matches.size());
     times->match += MillisecondsSince(start);
     if (result.keypoint_matches < options.min_inliers) {
@@ -297,46 +381,47 @@ struct VisualOdometry::Impl {
       return result;
     }
     start = Clock::now();
+    const FeatureSet& features_current = Features(current);
+    const FeatureSet& features_reference = Features(reference);
     std::vector<Eigen::Vector3d> points_reference, points_current;
     for (const KeypointMatch& m : matches) {
-      points_current.push_back(current.features.keypoints[m.a].point_camera);
-      points_reference.push_back(reference.features.keypoints[m.b].point_camera);
+      points_current.push_back(features_current.keypoints[static_cast<std::size_t>(m.a)].point_camera);
+      points_reference.push_back(features_reference.keypoints[static_cast<std::size_t>(m.b)].point_camera);
     }
     const RigidRansacResult ransac =
         EstimateRigidTransformRansac(points_reference, points_current, options.ransac);
     times->ransac += MillisecondsSince(start);
     result.inliers = static_cast<int>(ransac.inliers.size());
-    if (detail != nullptr && options.use_clusters && !single_keypoints) detail->inlier_matches = ransac.inliers;
+    if (result.cluster_matches && !result.single_matches) result.cluster_inliers = ransac.inliers;
     if (!ransac.ok || result.inliers < options.min_inliers) {
       result.failure = ransac.ok ? std::to_string(result.inliers) + " RANSAC inliers, need " +
                                        std::to_string(options.min_inliers)
                                  : "RANSAC: " + ransac.failure;
       return result;
     }
-    (void)T_reference_current_guess;
     result.ok = true;
     result.T_reference_current = ransac.T_a_b;
     std::vector<Eigen::Vector3d> inlier_points;
-    for (int i : ransac.inliers) inlier_points.push_back(points_current[i]);
+    for (int i : ransac.inliers) inlier_points.push_back(points_current[static_cast<std::size_t>(i)]);
     result.information = internal::PointPairInformation(
         inlier_points, std::max(ransac.inlier_rmse_m, options.icp.min_sigma_m));
 
     if (!options.refine_with_icp) return result;
-    start = Clock::now();
-    // ICP on the landmark points (seed 000 Eq. 8) when both frames have enough of them.
+    // ICP on the landmark points (seed 000 Eq. 8) when both frames have enough of them, from the
+    // RANSAC pose (the constant-velocity guess is only the fallback's).
     const std::size_t min_points = static_cast<std::size_t>(options.min_landmark_icp_points);
-    const bool landmarks = options.register_with_clusters &&
-                           current.icp_cloud_landmarks.size() >= min_points &&
-                           reference.icp_cloud_landmarks.size() >= min_points;
-    const IcpResult icp = AlignPointToPlane(landmarks ? current.icp_cloud_landmarks : current.icp_cloud,
-                                            landmarks ? reference.icp_cloud_landmarks : reference.icp_cloud,
-                                            result.T_reference_current, options.icp);
+    const bool landmarks = options.use_clusters && options.register_with_clusters &&
+                           options.icp_on_landmarks_only && LandmarkPoints(current, times) >= min_points &&
+                           LandmarkPoints(reference, times) >= min_points;
+    const std::vector<Eigen::Vector3d>& source = Cloud(current, landmarks, times);
+    const PointToPlaneTarget& target = Target(reference, landmarks, times);
+    start = Clock::now();
+    const IcpResult icp = AlignPointToPlane(source, target, result.T_reference_current, options.icp);
     times->icp += MillisecondsSince(start);
     if (!icp.converged) return result;  // keep the RANSAC estimate and its information
     // ICP must stay near the keypoint solution: a jump means it locked onto a wrong surface.
     const Pose3 change = result.T_reference_current.inverse() * icp.T_target_source;
-    if (change.translation.norm() > 3.0 * options.ransac.inlier_threshold_m ||
-        change.angle() > 0.05) {
+    if (change.translation.norm() > 3.0 * options.ransac.inlier_threshold_m || change.angle() > 0.05) {
       return result;
     }
     result.T_reference_current = icp.T_target_source;
@@ -352,32 +437,32 @@ struct VisualOdometry::Impl {
     const auto start = Clock::now();
     OdometryFrameResult out;
     out.timestamp = frame.timestamp;
-    FrameData current = Extract(frame, &out.times);
-    last_detail = OdometryFrameDetail{};
-    last_detail.features = current.features;
-    last_detail.depth_features = current.depth_features;
-    last_detail.clusters = current.clusters;
-    out.clustering = current.clustering;
-    out.clusters = static_cast<int>(current.clusters.size());
+    const FramePtr current = std::make_shared<FrameData>(Extract(frame, &out.times));
+    last = LastFrame{};
+    last.frame = current;
+    detail.reset();
 
     if (!keyframe) {
-      current.T_world_camera = Pose3::Identity();
+      current->T_world_camera = Pose3::Identity();
       out.registration = Registration::kFirst;
       MakeKeyframe(current, std::nullopt, Eigen::Matrix<double, 6, 6>::Zero(), false, &out);
-      Finish(std::move(current), &out, start);
+      Finish(current, &out, start);
       return out;
     }
 
     const Pose3 velocity = T_previous_current_velocity.value_or(Pose3::Identity());
     const Pose3 T_world_guess = previous->T_world_camera * velocity;
     const Pose3 T_keyframe_guess = keyframe->T_world_camera.inverse() * T_world_guess;
-    last_detail.reference_keyframe = keyframes.back().id;
-    const RegistrationResult to_keyframe =
-        Register(current, *keyframe, T_keyframe_guess, &out.times, &last_detail);
+    RegistrationResult to_keyframe = Register(*current, *keyframe, &out.times);
     out.matched_clusters = to_keyframe.matched_clusters;
     out.keypoint_matches = to_keyframe.keypoint_matches;
     out.inliers = to_keyframe.inliers;
-    EvaluateRecall(current, *keyframe, &out);
+    EvaluateRecall(*current, *keyframe, to_keyframe, &out);
+    last.reference = keyframe;
+    last.reference_keyframe = keyframes.back().id;
+    last.cluster_matches = std::move(to_keyframe.cluster_matches);
+    last.cluster_inliers = std::move(to_keyframe.cluster_inliers);
+    if (to_keyframe.ok) last.T_reference_current = to_keyframe.T_reference_current;
 
     if (to_keyframe.ok) {
       out.registration = Registration::kKeyframe;
@@ -386,12 +471,12 @@ struct VisualOdometry::Impl {
       if (to_keyframe.used_dsig && options.mode != OdometryMode::kDsig)
         out.fallback_reason = "keypoints: " + to_keyframe.failure + "; registered by dSig";
       out.degenerate = to_keyframe.degenerate;
-      current.T_world_camera = keyframe->T_world_camera * to_keyframe.T_reference_current;
+      current->T_world_camera = keyframe->T_world_camera * to_keyframe.T_reference_current;
       if (to_keyframe.inliers < options.keyframe_min_matches)
         MakeKeyframe(current, to_keyframe.T_reference_current, to_keyframe.information, false, &out);
       else
         out.keyframe_id = keyframes.back().id;
-      Finish(std::move(current), &out, start);
+      Finish(current, &out, start);
       return out;
     }
 
@@ -399,59 +484,61 @@ struct VisualOdometry::Impl {
     // keyframe, its constraint is the chain keyframe -> previous -> current.
     const Pose3 T_keyframe_previous = keyframe->T_world_camera.inverse() * previous->T_world_camera;
     RegistrationResult to_previous;
-    if (frames_since_keyframe_ > 0)
-      to_previous = Register(current, *previous, velocity, &out.times);
+    if (frames_since_keyframe > 0) to_previous = Register(*current, *previous, &out.times);
     if (to_previous.ok) {
       out.registration = Registration::kPreviousFrame;
       out.used_dsig = to_previous.used_dsig;
       out.fallback_reason = "keyframe: " + to_keyframe.failure;
       out.degenerate = to_previous.degenerate;
-      current.T_world_camera = previous->T_world_camera * to_previous.T_reference_current;
+      current->T_world_camera = previous->T_world_camera * to_previous.T_reference_current;
       // Information of the chain: the weaker link dominates (a conservative approximation).
       MakeKeyframe(current, T_keyframe_previous * to_previous.T_reference_current,
                    to_previous.information * 0.5, false, &out);
     } else {
       out.registration = Registration::kConstantVelocity;
       out.fallback_reason = "keyframe: " + to_keyframe.failure +
-                            (frames_since_keyframe_ > 0 ? "; previous frame: " + to_previous.failure : "");
-      current.T_world_camera = T_world_guess;
+                            (frames_since_keyframe > 0 ? "; previous frame: " + to_previous.failure : "");
+      current->T_world_camera = T_world_guess;
       const Eigen::Matrix<double, 6, 6> weak =
           Eigen::Matrix<double, 6, 6>::Identity() * options.fallback_information;
       MakeKeyframe(current, T_keyframe_guess, weak, true, &out);
     }
-    Finish(std::move(current), &out, start);
+    Finish(current, &out, start);
     return out;
   }
 
-  void EvaluateRecall(const FrameData& current, const FrameData& reference, OdometryFrameResult* out) const {
-    if (options.mode == OdometryMode::kDsig) return;  // no keypoints to evaluate
-    if (!HasRecallTruth(current.truth) || !HasRecallTruth(reference.truth)) return;
+  // Recall against the keyframe from the matches the registration made (nothing is matched twice;
+  // the single keypoints only when the registration did not match them).
+  void EvaluateRecall(const FrameData& current, const FrameData& reference, const RegistrationResult& registration,
+                      OdometryFrameResult* out) const {
+    if (!current.has_truth || !reference.has_truth) return;
     const auto start = Clock::now();
-    if (options.use_clusters) {
-      const ClusterMatchResult clusters = MatchClusters(current.features, current.clusters, reference.features,
-                                                        reference.clusters, options.matching);
-      out->cluster_recall = EvaluateClusterRecall(current.truth, current.features, current.clusters,
-                                                  reference.truth, reference.features, reference.clusters,
-                                                  clusters);
+    const FeatureSet& features_current = Features(current);
+    const FeatureSet& features_reference = Features(reference);
+    if (registration.cluster_matches)
+      out->cluster_recall = EvaluateClusterRecall(current.frame, features_current, Clusters(current),
+                                                  reference.frame, features_reference, Clusters(reference),
+                                                  *registration.cluster_matches);
+    if (registration.single_matches) {
+      out->keypoint_recall = EvaluateKeypointRecall(current.frame, features_current, reference.frame,
+                                                    features_reference, *registration.single_matches);
+    } else {
+      const std::vector<KeypointMatch> single =
+          MatchKeypoints(features_current, {}, features_reference, {}, options.matching.ratio,
+                         options.matching.flann_checks);
+      out->keypoint_recall =
+          EvaluateKeypointRecall(current.frame, features_current, reference.frame, features_reference, single);
     }
-    const std::vector<KeypointMatch> single =
-        MatchKeypoints(current.features, {}, reference.features, {}, options.matching.ratio,
-                       options.matching.flann_checks);
-    out->keypoint_recall = EvaluateKeypointRecall(current.truth, current.features, reference.truth,
-                                                  reference.features, single);
     out->times.evaluation += MillisecondsSince(start);
   }
 
-  void MakeKeyframe(const FrameData& current, const std::optional<Pose3>& T_keyframe_current,
-                    const Eigen::Matrix<double, 6, 6>& information, bool fallback,
-                    OdometryFrameResult* out) {
+  void MakeKeyframe(const FramePtr& current, const std::optional<Pose3>& T_keyframe_current,
+                    const Eigen::Matrix<double, 6, 6>& information, bool fallback, OdometryFrameResult* out) {
+    Cluster(*current, &out->times);  // keyframes carry their landmarks
     OdometryKeyframe kf;
     kf.id = keyframes.empty() ? 0 : keyframes.back().id + 1;
-    kf.timestamp = current.timestamp;
-    kf.T_world_camera = current.T_world_camera;
-    kf.features = current.features;
-    kf.depth_features = current.depth_features;
-    kf.clusters = current.clusters;
+    kf.timestamp = current->frame.timestamp;
+    kf.T_world_camera = current->T_world_camera;
     if (T_keyframe_current) {
       Constraint3 c;
       c.from = keyframes.back().id;
@@ -462,24 +549,66 @@ struct VisualOdometry::Impl {
       kf.constraint_from_previous = c;
       kf.constraint_is_fallback = fallback;
     }
+    // The keypoints and clusters move into the record; the frame reads them from there.
+    kf.features = std::move(current->features);
+    kf.depth_features = std::move(current->depth_features);
+    kf.clusters = std::move(current->clusters);
+    current->record = static_cast<int>(keyframes.size());
     keyframes.push_back(std::move(kf));
     out->is_keyframe = true;
     out->keyframe_id = keyframes.back().id;
     keyframe = current;
-    frames_since_keyframe_ = -1;  // Finish() counts this frame
+    frames_since_keyframe = -1;  // Finish() counts this frame
   }
 
-  void Finish(FrameData current, OdometryFrameResult* out, Clock::time_point start) {
-    if (previous) T_previous_current_velocity = previous->T_world_camera.inverse() * current.T_world_camera;
-    out->T_world_camera = current.T_world_camera;
-    previous = std::move(current);
-    ++frames_since_keyframe_;
+  void Finish(const FramePtr& current, OdometryFrameResult* out, Clock::time_point start) {
+    if (previous) T_previous_current_velocity = previous->T_world_camera.inverse() * current->T_world_camera;
+    out->T_world_camera = current->T_world_camera;
+    out->clustering = current->clustering;
+    out->clusters = static_cast<int>(Clusters(*current).size());
+    previous = current;
+    ++frames_since_keyframe;
     ++frames;
     out->times.total = MillisecondsSince(start) - out->times.evaluation;
   }
 
-  int frames_since_keyframe_ = 0;
-  OdometryFrameDetail last_detail;
+  // The last frame's detail: its clusters (extracted now if the frame had none), and its cluster
+  // matches to the keyframe with those consistent with the registered pose.
+  const OdometryFrameDetail& Detail() const {
+    if (detail) return *detail;
+    detail.emplace();
+    if (!last.frame) return *detail;
+    FrameData& frame = *last.frame;
+    OdometryStageTimes unused;
+    Cluster(frame, &unused);
+    detail->features = Features(frame);
+    detail->depth_features = DepthFeatures(frame);
+    detail->clusters = Clusters(frame);
+    detail->clustering = frame.clustering;
+    detail->reference_keyframe = last.reference_keyframe;
+    if (!last.reference) return *detail;
+    const FeatureSet& reference_features = Features(*last.reference);
+    if (last.cluster_matches) {
+      detail->cluster_matches = *last.cluster_matches;
+    } else if (frame.clustered && last.reference->clustered) {
+      detail->cluster_matches = MatchClusters(detail->features, detail->clusters, reference_features,
+                                              Clusters(*last.reference), options.matching);
+    }
+    if (last.cluster_inliers) {
+      detail->inlier_matches = *last.cluster_inliers;
+    } else if (last.T_reference_current) {
+      const std::vector<KeypointMatch> matches = detail->cluster_matches.AllMatches();
+      for (std::size_t i = 0; i < matches.size(); ++i) {
+        const Keypoint& a = detail->features.keypoints[static_cast<std::size_t>(matches[i].a)];
+        const Keypoint& b = reference_features.keypoints[static_cast<std::size_t>(matches[i].b)];
+        if (a.has_depth && b.has_depth &&
+            (*last.T_reference_current * a.point_camera - b.point_camera).norm() <=
+                options.ransac.inlier_threshold_m)
+          detail->inlier_matches.push_back(static_cast<int>(i));
+      }
+    }
+    return *detail;
+  }
 };
 
 VisualOdometry::VisualOdometry(const OdometryOptions& options)
@@ -489,6 +618,6 @@ VisualOdometry::~VisualOdometry() = default;
 OdometryFrameResult VisualOdometry::Process(const Frame& frame) { return impl_->Process(frame); }
 const std::vector<OdometryKeyframe>& VisualOdometry::Keyframes() const { return impl_->keyframes; }
 const OdometryOptions& VisualOdometry::options() const { return impl_->options; }
-const OdometryFrameDetail& VisualOdometry::LastFrameDetail() const { return impl_->last_detail; }
+const OdometryFrameDetail& VisualOdometry::LastFrameDetail() const { return impl_->Detail(); }
 
 }  // namespace cairn

@@ -3,6 +3,7 @@
 // kd-tree (Best-Bin-First, OpenCV's FLANN; LSH for binary descriptors), Lowe's ratio test, and the
 // seed's rule: two clusters are the same landmark when at least three keypoints match between them.
 // Keypoint matches that disagree with their cluster's association are dropped.
+#include <memory>
 #include <vector>
 
 #include "cairn/frontend/features.h"
@@ -45,8 +46,37 @@ ClusterMatchResult MatchClusters(const FeatureSet& features_a,
                                  const std::vector<LandmarkCluster>& clusters_b,
                                  const ClusterMatchOptions& options = {});
 
+/// The approximate nearest-neighbour index (OpenCV FLANN: randomised kd-trees for float
+/// descriptors, LSH for binary ones) over a subset of one view's descriptors, built on
+/// construction: build it once for a view that many others are matched against (the odometry's
+/// keyframe). Keeps its own copy of the indexed descriptor rows; the FeatureSet is not referenced
+/// afterwards. Movable, not copyable, not thread-safe (FLANN's matcher keeps state).
+class DescriptorIndex {
+ public:
+  /// `subset`: the indices into features to index (empty = none); `flann_checks`: leaves visited by
+  /// Best-Bin-First per query. Throws InputError when the keypoint and descriptor counts differ or an
+  /// index is out of range.
+  explicit DescriptorIndex(const FeatureSet& features, std::vector<int> subset = {}, int flann_checks = 64);
+  DescriptorIndex(DescriptorIndex&&) noexcept;
+  DescriptorIndex& operator=(DescriptorIndex&&) noexcept;
+  ~DescriptorIndex();
+
+  std::size_t size() const;  // descriptors indexed
+
+  /// Ratio-test matches of the keypoints `subset_a` of features_a (empty = none) against the
+  /// indexed ones: a = index into features_a, b = index into the indexed view's features. Throws
+  /// InputError when the descriptor types differ or an index is out of range.
+  std::vector<KeypointMatch> Match(const FeatureSet& features_a, const std::vector<int>& subset_a,
+                                   float ratio = 0.8F) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 /// Single-keypoint matching, the seed's baseline: ratio-test matches between the given keypoint
-/// subsets (indices; empty = all keypoints), without clusters.
+/// subsets (indices; empty = all keypoints), without clusters. Builds a DescriptorIndex over
+/// subset_b for this call only.
 std::vector<KeypointMatch> MatchKeypoints(const FeatureSet& features_a, const std::vector<int>& subset_a,
                                           const FeatureSet& features_b, const std::vector<int>& subset_b,
                                           float ratio = 0.8F, int flann_checks = 64);

@@ -24,6 +24,46 @@
 
 namespace cairn {
 
+/// Step 4: when the segment between two keypoints is depth-continuous (Eqs. 4-7). The segment is
+/// sampled for depth; it is a link when it does not cross an edge and its samples pass the tests
+/// below.
+struct SegmentTestOptions {
+  // Distance between depth samples along the segment, px (the seed's N = length / spacing).
+  float sample_spacing_px = 1.0F;
+  // Edge pixels (and missing depth) this close to an end point are ignored: a depth keypoint sits on
+  // the discontinuity that made it (the depth tests still apply to these samples). An intensity
+  // keypoint joining a cluster (Sect. 3.2.2) gets no margin: it must not sit across an edge from the
+  // member it is reached from.
+  float endpoint_margin_px = 3.0F;
+  // An edge pixel is crossed when the segment runs within this angle of the edge's normal; a segment
+  // closer to the edge's tangent runs along the boundary (the seed: "the most optimal path for
+  // clustering would be to follow along the edge"), and the depth tests decide it. Degrees, [0, 90].
+  float crossing_angle_deg = 60.0F;
+  // Eq. 6: every sample lies in [min(z_a, z_b) - t, max(z_a, z_b) + t] with
+  // t = depth_threshold_m + depth_threshold_relative * max(z_a, z_b).
+  float depth_threshold_m = 0.01F;
+  float depth_threshold_relative = 0.01F;
+  // Depth step (Eq. 7's use of the stored sample depths): a sample may differ from the depth
+  // interpolated between the end points by at most step_threshold_m + step_threshold_relative *
+  // z_interpolated. The interpolation is linear in inverse depth, exact on planes (1/z is affine in
+  // the image), so a planar face passes whatever its slant. Both 0 = off.
+  float step_threshold_m = 0.005F;
+  float step_threshold_relative = 0.005F;
+  // Eq. 7 as a test: the RMS deviation of the samples from the interpolated depth at most
+  // rms_threshold_m + rms_threshold_relative * z (z the larger end depth). The seed ranks neighbours
+  // by this "variation in depth"; a fold between two touching surfaces raises it although no single
+  // sample steps far. Both 0 = off. The defaults allow a Kinect-class sensor's noise (about 2 mm at
+  // 1 m) and reject folds of a few millimetres.
+  float rms_threshold_m = 0.0025F;
+  float rms_threshold_relative = 0.0005F;
+  // Eq. 6 and the step test fail on this many consecutive violating samples (a boundary moves a run
+  // of samples, sensor noise single ones).
+  int min_violation_run = 2;
+  // Fraction of the tested samples that may lack depth or lie in the background (a segment along a
+  // silhouette strays out here and there; one across the background crosses its rim, an edge).
+  float max_missing_fraction = 0.25F;
+};
+
 struct DepthClusterOptions {
   // Step 1: background subtraction, the sensor's working range (metres). Pixels outside it (or
   // without valid depth) are background for every later step, keypoints on them are removed.
@@ -47,7 +87,7 @@ struct DepthClusterOptions {
   float edge_low_step_m = 0.02F;
   float edge_high_step_m = 0.04F;
 
-  // Depth keypoints within merge_radius_px of each other (and within depth_threshold_m in depth)
+  // Depth keypoints within merge_radius_px of each other (and within segment.depth_threshold_m in depth)
   // are one node: SIFT finds a corner at several scales, and a clump is one point of the surface.
   float merge_radius_px = 4.0F;
 
@@ -61,34 +101,9 @@ struct DepthClusterOptions {
   float window_max_px = 160.0F;
   int links_per_keypoint = 3;
 
-  // Step 4: sampling the segment between two keypoints.
-  float sample_spacing_px = 1.0F;   // the seed's N samples = length / spacing
-  // Edge pixels (and missing depth) this close to an end point are ignored: a depth keypoint sits
-  // on the discontinuity that made it.
-  float endpoint_margin_px = 3.0F;
-  // An edge is crossed when the segment runs within this angle of the edge's normal; closer to the
-  // tangent it runs along the boundary and only the depth tests apply.
-  float crossing_angle_deg = 60.0F;
-  // Eq. 6 threshold: samples within [min - t, max + t] of the end-point depths,
-  // t = depth_threshold_m + depth_threshold_relative * (larger end-point depth).
-  float depth_threshold_m = 0.01F;
-  float depth_threshold_relative = 0.01F;
-  // Depth step: a sample may differ from the depth interpolated (linearly in 1/z, exact on planes)
-  // between the end points by step_threshold_m + step_threshold_relative * z; both 0 = off.
-  float step_threshold_m = 0.005F;
-  float step_threshold_relative = 0.005F;
-  // Eq. 7 as a test: the RMS deviation of the samples from the interpolated depth at most
-  // rms_threshold_m + rms_threshold_relative * z (a fold between two touching surfaces raises it
-  // although no single sample steps far); both 0 = off. The defaults allow a Kinect-class sensor's
-  // noise (about 2 mm at 1 m) and reject folds of a few millimetres.
-  float rms_threshold_m = 0.0025F;
-  float rms_threshold_relative = 0.0005F;
-  // Eq. 6 and the step test fail on this many consecutive violating samples (a boundary moves a run
-  // of samples, sensor noise single ones).
-  int min_violation_run = 2;
-  // Fraction of a segment's samples that may lack depth or lie in the background (a segment along a
-  // silhouette strays out here and there; one across the background crosses its rim, an edge).
-  float max_missing_fraction = 0.25F;
+  // Step 4: the test of the segment between two keypoints (also used for the assignment of
+  // Sect. 3.2.2, below).
+  SegmentTestOptions segment;
 
   // Membership (Eq. 7): links a member needs inside its cluster, and the smallest cluster kept.
   int min_connections = 2;

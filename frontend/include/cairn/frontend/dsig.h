@@ -4,6 +4,7 @@
 // w2D = f * w3D / d around each keypoint, the 64-bin signature (equal-count bins, bin means) of the
 // distances to the neighbours within a radius, EMD = the L1 distance between signatures, greedy
 // lowest-EMD matching, three-point RANSAC and ICP on the downsampled clouds.
+#include <memory>
 #include <vector>
 
 #include <Eigen/Core>
@@ -46,8 +47,34 @@ std::vector<float> DistanceSignature(const Eigen::Vector3d& keypoint,
 /// EMD between two signatures: the mean absolute difference per bin (metres).
 double SignatureEmd(const float* a, const float* b, int bins);
 
-/// Greedy lowest-EMD matching: candidates from a kd-tree over the signatures (L1, OpenCV FLANN),
-/// then pairs assigned in order of increasing EMD, each keypoint at most once.
+/// The kd-tree (L1, OpenCV FLANN) over one view's signatures, built on construction: build it once
+/// for a view that many others are matched against (the odometry's keyframe). Shares the
+/// signatures' data with the DsigFeatures (cv::Mat reference counting). Movable, not copyable; the
+/// const interface may be used from several threads only if FLANN's search is (it is for k-d trees).
+class DsigIndex {
+ public:
+  explicit DsigIndex(const DsigFeatures& features);
+  DsigIndex(DsigIndex&&) noexcept;
+  DsigIndex& operator=(DsigIndex&&) noexcept;
+  ~DsigIndex();
+
+  int size() const;  // signatures indexed
+  int bins() const;  // signature length (0 when empty)
+  /// The `k` nearest signatures (L1) of each row of `queries`: CV_32S indices (-1 = none) and CV_32F
+  /// L1 distances, one row per query.
+  void Nearest(const cv::Mat& queries, int k, cv::Mat* indices, cv::Mat* distances) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Greedy lowest-EMD matching: candidates from a kd-tree over the signatures of b (L1, OpenCV
+/// FLANN), then pairs assigned in order of increasing EMD, each keypoint at most once.
+std::vector<KeypointMatch> MatchDsig(const DsigFeatures& a, const DsigIndex& b,
+                                     const DsigOptions& options = {});
+
+/// As above with an index of b built for this call only (DsigIndex(b)).
 std::vector<KeypointMatch> MatchDsig(const DsigFeatures& a, const DsigFeatures& b,
                                      const DsigOptions& options = {});
 

@@ -36,10 +36,20 @@ OdometryMode ParseOdometryMode(const std::string& name);
 
 struct OdometryOptions {
   OdometryMode mode = OdometryMode::kSift;
-  FeatureOptions features;         // detector follows `mode` (sift / orb)
+  // The intensity keypoints; the detector follows `mode` (sift / orb). features.detection_scale 0.5
+  // is the fast choice: on the fr1/xyz frames the same ATE (5.37 mm) at about 40 % of the SIFT
+  // mode's time, but on the 300-frame synthetic loop (5 cm per frame) the drift grows from 1.2 % to
+  // 2.1 % of the path (cairn_odometry_bench), so full size stays the default. The depth keypoints are
+  // always detected at full size (thin silhouettes).
+  FeatureOptions features;
   bool depth_keypoints = true;     // SIFT on the depth grey image for the clusters (seed 000)
   double depth_sift_contrast_threshold = 0.005;  // depth grey images have little texture
   bool use_clusters = true;        // extract landmark clusters (keyframes carry them)
+  // The clusters (and the depth keypoints they come from) are extracted where they are used:
+  // keyframes, every frame when register_with_clusters, frames with synthetic truth when
+  // evaluate_recall, and the frame LastFrameDetail() describes. true: on every frame (for the
+  // per-frame cluster statistics of OdometryFrameResult; the registration does not change).
+  bool clusters_every_frame = false;
   // Register with the cluster matches only (seed 000: keypoints outside clusters are dropped).
   // Off by default: on the synthetic rubble and on fr1/xyz, matching every keypoint with depth
   // (single-keypoint matching) gives less drift (docs/benchmarks.md); the clusters are still
@@ -51,7 +61,16 @@ struct OdometryOptions {
   DepthClusterOptions clusters;
   ClusterMatchOptions matching;
   RigidRansacOptions ransac;
-  IcpOptions icp;
+  // ICP refinement: the reference's whole sampled cloud is the target (prepared once per keyframe),
+  // at most 9000 points of the frame's are the source (a 640x480 frame sampled every 4th pixel has
+  // ~19000; ICP's cost is about linear in the source points). Measured with cairn_odometry_bench:
+  // 9000 keeps the fr1/xyz ATE (5.31 mm) of all points at about 40 % of their ICP time; 4500 gives
+  // 5.37 mm on fr1/xyz and 1.20 % instead of 1.02 % drift on the 300-frame synthetic kinect loop.
+  IcpOptions icp = [] {
+    IcpOptions o;
+    o.max_source_points = 9000;
+    return o;
+  }();
   bool refine_with_icp = true;
   DsigOptions dsig;
   bool dsig_fallback = true;       // try dSig when keypoint registration fails (sift / orb)
@@ -90,9 +109,10 @@ struct OdometryFrameResult {
   bool used_dsig = false;   // registered by dSig (mode dsig, or the keypoints failed)
   bool single_keypoints = false;  // the clusters gave too few matches: matched every keypoint
   std::string fallback_reason;  // why the registration fell back ("" when it did not)
+  // The frame's clustering (zero when it needed no clusters: see clusters_every_frame).
   ClusteringReport clustering;
   int clusters = 0;
-  int matched_clusters = 0;
+  int matched_clusters = 0;  // against the keyframe, when both have clusters
   int keypoint_matches = 0;
   int inliers = 0;
   // Against the keyframe, when the frames carry synthetic truth and evaluate_recall is set.
@@ -115,14 +135,20 @@ struct OdometryKeyframe {
 };
 
 /// What the pipeline extracted from the last processed frame and how it matched the keyframe it was
-/// registered to (for drawing, `cairn landmarks`).
+/// registered to (for drawing, `cairn landmarks`). The clusters are extracted for it when the frame
+/// had none (see OdometryOptions::clusters_every_frame).
 struct OdometryFrameDetail {
   FeatureSet features;
   FeatureSet depth_features;
   std::vector<LandmarkCluster> clusters;
+  ClusteringReport clustering;
   int reference_keyframe = -1;        // id of the keyframe matched against (-1: none)
   ClusterMatchResult cluster_matches;  // a = this frame, b = the reference keyframe
-  std::vector<int> inlier_matches;    // indices into cluster_matches.AllMatches() kept by RANSAC
+  // Indices into cluster_matches.AllMatches() that agree with the registration: RANSAC's inliers
+  // when it ran on the cluster matches (register_with_clusters), otherwise the matches whose 3D
+  // points the registered pose brings within ransac.inlier_threshold_m. Empty when the
+  // registration to the keyframe failed.
+  std::vector<int> inlier_matches;
 };
 
 class VisualOdometry {
@@ -135,6 +161,8 @@ class VisualOdometry {
   OdometryFrameResult Process(const Frame& frame);
 
   const std::vector<OdometryKeyframe>& Keyframes() const;
+  /// Assembled on the first call after each Process() (it may extract the frame's clusters then);
+  /// valid until the next Process(). Not to be called concurrently with Process().
   const OdometryFrameDetail& LastFrameDetail() const;
   const OdometryOptions& options() const;
 
