@@ -11,3 +11,5 @@ endforeach()
 find_package(OpenCV 4 REQUIRED COMPONENTS rgbd)
 target_link_libraries(cairn_odometry_bench PRIVATE opencv_rgbd nlohmann_json::nlohmann_json)
 
+# The backend node under load over loopback DDS.
+target_link_libraries(cairn_backend_load_bench PRIVATE cairn::nodes nlohmann_json::nlohmann_json)

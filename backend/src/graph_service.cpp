@@ -194,6 +194,25 @@ SampleResult GraphService::Submit(const ConstraintRecord& constraint) {
   return impl_->Submit(constraint);
 }
 
+SampleResult GraphService::Reject(const StreamKey& stream, SequenceNumber sequence,
+                                  const std::string& reason) {
+  Impl& s = *impl_;
+  ++s.counters.received;
+  SampleResult result;
+  internal::SequenceTracker& tracker = s.trackers[stream];
+  if (sequence > 0 && tracker.Classify(sequence) == internal::SequenceTracker::Arrival::kDuplicate) {
+    ++s.counters.duplicates;
+    result.verdict = SampleVerdict::kDuplicate;
+    return result;
+  }
+  ++s.counters.rejected;
+  result.verdict = SampleVerdict::kRejected;
+  result.reason = reason;
+  s.last_error = reason;
+  if (sequence > 0) s.Track(tracker, sequence, result);
+  return result;
+}
+
 bool GraphService::HasPendingChanges() const { return impl_->pending; }
 
 UpdateMode GraphService::SuggestedUpdateMode() const {

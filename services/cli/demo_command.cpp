@@ -1,4 +1,5 @@
-// cairn demo: Cairn's main job on its built-in data. For now (until the sensor pipeline lands) it
+// cairn graph-demo: pose-graph optimisation on built-in data (the end-to-end `cairn demo` is
+// demo_pipeline_command.cpp). Until the sensor pipeline landed this was `cairn demo`: it
 // generates a synthetic pose graph with ground truth, optimises it and reports the accuracy:
 //   DIR/input.g2o      noisy graph (dead-reckoned initial values)
 //   DIR/truth.g2o      the same edges with exact measurements and true poses
@@ -142,10 +143,10 @@ void RunDemo(const DemoArgs& args) {
 
 }  // namespace
 
-void AddDemoCommand(CLI::App& app) {
+void AddGraphDemoCommand(CLI::App& app) {
   auto args = std::make_shared<DemoArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "demo",
+      "graph-demo",
       "Cairn's main job on built-in data: simulate a pose graph, optimise it, report accuracy");
   cmd->add_option("--out", args->out, "Output folder")->capture_default_str();
   cmd->add_option("--kind", args->kind, "Simulated graph: sphere, grid or manhattan")

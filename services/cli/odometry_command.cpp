@@ -18,6 +18,7 @@
 #include "cairn/graph/pose_graph.h"
 #include "cairn/graph/trajectory.h"
 #include "cli/commands.h"
+#include "cli/odometry_stats.h"
 #include "cli/terminal.h"
 
 namespace cairn::cli {
@@ -41,24 +42,6 @@ struct OdometryArgs {
   bool quiet = false;
 };
 
-json StageTimesJson(const OdometryStageTimes& t, double frames) {
-  const double n = frames > 0 ? frames : 1.0;
-  return json{{"detect_intensity", t.detect_intensity / n}, {"detect_depth", t.detect_depth / n},
-              {"cluster", t.cluster / n},  {"match", t.match / n},
-              {"ransac", t.ransac / n},    {"icp", t.icp / n},
-              {"total", t.total / n},      {"evaluation", t.evaluation / n}};
-}
-
-PoseGraph3 KeyframeGraph(const std::vector<OdometryKeyframe>& keyframes) {
-  PoseGraph3 graph;
-  for (const OdometryKeyframe& kf : keyframes) {
-    graph.vertices[kf.id] = kf.T_world_camera;
-    if (kf.constraint_from_previous) graph.constraints.push_back(*kf.constraint_from_previous);
-  }
-  if (!keyframes.empty()) graph.fixed.insert(keyframes.front().id);
-  return graph;
-}
-
 void RunOdometry(const OdometryArgs& args) {
   TumRgbdOptions source_options;
   source_options.intrinsics = args.intrinsics;
@@ -75,32 +58,13 @@ void RunOdometry(const OdometryArgs& args) {
       args.max_frames > 0 ? std::min(args.max_frames, source.Size()) : source.Size();
   const bool draw = !args.quiet && StderrIsTerminal();
   Trajectory trajectory;
-  OdometryStageTimes times;
-  long clusters = 0, matched_clusters = 0, kept = 0, dropped = 0, fallbacks = 0, degenerate = 0;
-  long single_keypoint_frames = 0, dsig_frames = 0;
-  json fallback_list = json::array();
-  RecallCounts cluster_recall, keypoint_recall;
-  bool has_recall = false;
+  OdometryStats stats;
   const auto start = std::chrono::steady_clock::now();
   for (std::size_t i = 0; i < total; ++i) {
     const Frame frame = source.Load(i);
     const OdometryFrameResult r = odometry.Process(frame);
     trajectory.push_back({r.timestamp, r.T_world_camera});
-    times += r.times;
-    clusters += r.clusters;
-    matched_clusters += r.matched_clusters;
-    kept += r.clustering.keypoints_kept;
-    dropped += r.clustering.keypoints_dropped;
-    degenerate += r.degenerate ? 1 : 0;
-    single_keypoint_frames += r.single_keypoints ? 1 : 0;
-    dsig_frames += r.used_dsig ? 1 : 0;
-    if (r.cluster_recall) cluster_recall += *r.cluster_recall, has_recall = true;
-    if (r.keypoint_recall) keypoint_recall += *r.keypoint_recall, has_recall = true;
-    if (!r.fallback_reason.empty()) {
-      ++fallbacks;
-      fallback_list.push_back({{"frame", i}, {"registration", RegistrationName(r.registration)},
-                               {"reason", r.fallback_reason}});
-    }
+    stats.Add(i, r);
     if (draw) {
       std::ostringstream line;
       const int width = 30;
@@ -114,7 +78,7 @@ void RunOdometry(const OdometryArgs& args) {
   if (draw) EndProgress();
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() -
-      times.evaluation / 1000.0;
+      stats.times().evaluation / 1000.0;
   if (trajectory.empty()) throw InputError(args.tum + ": no frames");
 
   WriteTumTrajectory(args.out, trajectory);
@@ -128,41 +92,15 @@ void RunOdometry(const OdometryArgs& args) {
 
   const double n = static_cast<double>(trajectory.size());
   if (!args.stats_json.empty()) {
-    json stats{{"frames", trajectory.size()},
-               {"keyframes", keyframes.size()},
-               {"mode", args.mode},
-               {"clusters_per_frame", clusters / n},
-               {"matched_clusters", matched_clusters},
-               {"matched_clusters_per_frame", matched_clusters / n},
-               {"keypoints_kept", kept},
-               {"keypoints_dropped", dropped},
-               {"fallbacks", fallbacks},
-               {"degenerate", degenerate},
-               {"single_keypoint_frames", single_keypoint_frames},
-               {"dsig_frames", dsig_frames},
-               {"fallback_frames", fallback_list},
-               {"ms_per_frame", 1000.0 * seconds / n},
-               {"stage_ms_per_frame", StageTimesJson(times, n)},
-               {"intrinsics", source.IntrinsicsSource()}};
-    if (has_recall) {
-      auto recall_json = [](const RecallCounts& c) {
-        return json{{"in_overlap", c.in_overlap}, {"matched_correctly", c.matched_correctly},
-                    {"matched_wrongly", c.matched_wrongly}, {"recall", c.Recall()}, {"precision", c.Precision()}};
-      };
-      if (options.use_clusters) {
-        stats["cluster_recall"] = cluster_recall.Recall();
-        stats["cluster_recall_counts"] = recall_json(cluster_recall);
-      }
-      stats["keypoint_recall"] = keypoint_recall.Recall();
-      stats["keypoint_recall_counts"] = recall_json(keypoint_recall);
-    }
+    const json json_stats = stats.Json(keyframes.size(), args.mode, source.IntrinsicsSource(),
+                                       seconds, options.use_clusters);
     std::ofstream os(args.stats_json);
     if (!os) throw InputError("cannot write " + args.stats_json);
-    os << stats.dump(2) << "\n";
+    os << json_stats.dump(2) << "\n";
   }
   if (!args.quiet)
     std::cout << "odometry: " << trajectory.size() << " frames, " << keyframes.size() << " keyframes, "
-              << fallbacks << " fallbacks, " << static_cast<int>(1000.0 * seconds / n)
+              << stats.fallbacks() << " fallbacks, " << static_cast<int>(1000.0 * seconds / n)
               << " ms/frame (" << args.mode << ") -> " << args.out << "\n";
 }
 

@@ -27,22 +27,13 @@ struct ReportArgs {
   ReportOptions options;
 };
 
-void WriteText(const std::string& path, const std::string& text) {
-  std::ofstream file(path);
-  if (!file) throw InputError("cannot write '" + path + "'");
-  file << text;
-  file.flush();
-  if (!file) throw InputError("error while writing '" + path + "'");
-}
-
 void RunReport(const ReportArgs& args) {
   if (args.runs.size() > 1 && args.out.empty())
     throw InputError("several --run folders: give --out FILE.html for the combined report");
   const fs::path html_path =
       args.out.empty() ? fs::path(args.runs.front()) / "report.html" : fs::path(args.out);
-  fs::path md_path = html_path;
-  md_path.replace_extension(".md");
-  if (md_path == html_path) throw InputError("--out " + args.out + ": give a .html file name");
+  if (html_path.extension() == ".md")
+    throw InputError("--out " + args.out + ": give a .html file name");
 
   std::vector<RunData> runs;
   runs.reserve(args.runs.size());
@@ -54,13 +45,7 @@ void RunReport(const ReportArgs& args) {
     if (names.count(run.name) > 1) run.name = run.dir;
   }
 
-  if (html_path.has_parent_path()) {
-    std::error_code ec;
-    fs::create_directories(html_path.parent_path(), ec);
-    if (ec) throw InputError("--out: cannot create " + html_path.parent_path().string());
-  }
-  WriteText(html_path.string(), RenderHtmlReport(runs));
-  WriteText(md_path.string(), RenderMarkdownReport(runs));
+  const std::string md_path = WriteReportFiles(runs, html_path.string());
 
   for (const RunData& run : runs) {
     std::cout << "report: " << run.name << ": ATE rmse " << FormatFixed(run.ate.error.rmse, 6)
@@ -73,7 +58,7 @@ void RunReport(const ReportArgs& args) {
     std::cout << "\n";
     for (const std::string& note : run.notes) std::cout << "  note: " << note << "\n";
   }
-  std::cout << "report: wrote " << html_path.string() << " and " << md_path.string() << "\n";
+  std::cout << "report: wrote " << html_path.string() << " and " << md_path << "\n";
 }
 
 }  // namespace

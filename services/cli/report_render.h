@@ -19,6 +19,12 @@ std::string RenderHtmlReport(const std::vector<RunData>& runs);
 // report_markdown.cpp
 std::string RenderMarkdownReport(const std::vector<RunData>& runs);
 
+// report_write.cpp: writes RenderHtmlReport(runs) to `html_path` and RenderMarkdownReport(runs)
+// beside it (the same name with .md), creating the parent folder. Returns the Markdown file's
+// path. Throws InputError naming the file when a path cannot be created or written, or when
+// `html_path` does not end in .html (the Markdown file would replace it).
+std::string WriteReportFiles(const std::vector<RunData>& runs, const std::string& html_path);
+
 // Text for an HTML element or attribute: & < > " ' become entities, control characters go.
 std::string HtmlEscape(const std::string& text);
 

@@ -1,4 +1,5 @@
-// cairn-sensor: the subcommands that need OpenCV (synth, decode, odometry, landmarks).
+// cairn-sensor: the subcommands that need OpenCV (synth, decode, odometry, landmarks) and the DDS
+// nodes (node backend|frontend; the frontend node needs OpenCV).
 // `cairn` runs this program for them (see main.cpp), so that the graph tools (optimize, eval,
 // graph-sim) start without loading OpenCV's ~150 shared libraries (0.1-0.2 s per process).
 
@@ -13,5 +14,8 @@ int main(int argc, char** argv) {
   cairn::cli::AddDecodeCommand(app);
   cairn::cli::AddOdometryCommand(app);
   cairn::cli::AddLandmarksCommand(app);
+  cairn::cli::AddNodeCommand(app);
+  cairn::cli::AddRunCommand(app);
+  cairn::cli::AddDemoCommand(app);
   return cairn::cli::ParseAndRun(app, argc, argv);
 }

@@ -18,31 +18,19 @@
 #include "cairn/frontend/synthetic/trajectories.h"
 #include "cairn/graph/error.h"
 #include "cli/commands.h"
+#include "cli/synth.h"
 #include "cli/terminal.h"
 
 namespace cairn::cli {
 namespace {
-
-struct SynthArgs {
-  std::string out;
-  std::string scene;
-  std::uint64_t seed = 1;
-  std::string trajectory = "traverse";
-  std::size_t frames = 300;
-  std::string sensor = "kinect";
-  int width = 640;
-  int height = 480;
-  double speed_mm_s = 15.0;
-  double fps = 30.0;
-  bool raw_trajectory = false;
-  bool quiet = false;
-};
 
 const CLI::Validator kNotNegative(
     [](std::string& text) -> std::string {
       return text.find('-') != std::string::npos ? "Value " + text + " is negative" : "";
     },
     "");
+
+}  // namespace
 
 void RunSynth(const SynthArgs& args, bool seed_given) {
   using namespace cairn::synthetic;
@@ -101,8 +89,6 @@ void RunSynth(const SynthArgs& args, bool seed_given) {
               << static_cast<int>(1000 * stats.write_seconds / stats.frames) << " ms/frame)\n";
   }
 }
-
-}  // namespace
 
 void AddSynthCommand(CLI::App& app) {
   auto args = std::make_shared<SynthArgs>();

@@ -174,17 +174,25 @@ TEST(GraphServiceTest, MalformedSamplesAreRejectedAndCountedWhileValidOnesApply)
   KeyframeRecord bad_keyframe = Keyframe(0, 3, 2, Truth(0, 3, n));
   bad_keyframe.stamp = nan;
   EXPECT_EQ(service.Submit(bad_keyframe).verdict, SampleVerdict::kRejected);
+  EXPECT_NE(service.Status().last_error.find("stamp"), std::string::npos);
+
+  // A message that never became a record (malformed on the wire) is rejected by number.
+  const StreamKey constraints{StreamKind::kConstraints, 0};
+  const SampleResult malformed = service.Reject(constraints, ++seq, "Constraint_.kind: unknown");
+  EXPECT_EQ(malformed.verdict, SampleVerdict::kRejected);
+  EXPECT_EQ(service.Reject(constraints, seq, "again").verdict, SampleVerdict::kDuplicate);
 
   // A valid sample after all of them applies, with no gap: the rejected ones used their numbers.
   const SampleResult valid = service.Submit(Between(0, 0, 1, ++seq, n));
   EXPECT_EQ(valid.verdict, SampleVerdict::kApplied);
   EXPECT_EQ(valid.gap_opened, 0);
   const GraphServiceStatus status = service.Status();
-  EXPECT_EQ(status.counters.rejected, static_cast<std::int64_t>(cases.size()) + 2);
+  EXPECT_EQ(status.counters.rejected, static_cast<std::int64_t>(cases.size()) + 3);
+  EXPECT_EQ(status.counters.duplicates, 1);
   EXPECT_EQ(status.counters.applied, 2);
   EXPECT_EQ(status.constraints, 1u);
   EXPECT_EQ(status.keyframes, 2u);
-  EXPECT_NE(status.last_error.find("stamp"), std::string::npos) << status.last_error;
+  EXPECT_EQ(status.last_error, "Constraint_.kind: unknown");  // the latest rejection
   service.Update();
   EXPECT_LT(MaxPositionError(service.Poses(), n), 1e-9);
 }

@@ -1,4 +1,4 @@
-// Runs `cairn optimize` and `cairn demo` (the built binary) end to end on temporary files.
+// Runs `cairn optimize` and `cairn graph-demo` (the built binary) end to end on temporary files.
 
 #include <filesystem>
 #include <fstream>
@@ -97,7 +97,7 @@ TEST_F(OptimizeCli, BadInputNamesTheFileAndLine) {
 
 TEST(DemoCli, RunsTheMainJobAndWritesItsReport) {
   const fs::path dir = test::TempDir("demo_cli");
-  const auto r = RunCairn("demo --poses 400 --out " + (dir / "run").string(), dir);
+  const auto r = RunCairn("graph-demo --poses 400 --out " + (dir / "run").string(), dir);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   std::ifstream in(dir / "run" / "summary.json");
   const nlohmann::json j = nlohmann::json::parse(in);

@@ -147,7 +147,7 @@ TEST(DdsQos, ProfilesSetTheTopicTablePolicies) {
   ASSERT_TRUE(dds_qget_history(keyframes.get(), &history, &depth));
   EXPECT_EQ(history, DDS_HISTORY_KEEP_ALL);
   ASSERT_TRUE(dds_qget_durability(keyframes.get(), &durability));
-  EXPECT_EQ(durability, DDS_DURABILITY_VOLATILE);
+  EXPECT_EQ(durability, DDS_DURABILITY_TRANSIENT_LOCAL);
 
   const Qos rgbd = RgbdQos();
   ASSERT_TRUE(dds_qget_history(rgbd.get(), &history, &depth));

@@ -83,7 +83,7 @@ Qos RgbdQos() {
 
 Qos KeyframesQos() {
   Qos qos = Base();
-  qos.KeepAll().Volatile();
+  qos.KeepAll().TransientLocal().DurabilityServiceKeepAll();
   return qos;
 }
 

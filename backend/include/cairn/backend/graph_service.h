@@ -97,6 +97,10 @@ class GraphService {
   // sample; throws StoreError when the database fails (the sample is then not applied).
   SampleResult Submit(const KeyframeRecord& keyframe);
   SampleResult Submit(const ConstraintRecord& constraint);
+  // Counts a sample that never became a record (a malformed message) as rejected, with `reason`,
+  // and uses up its sequence number like any rejected sample's (so it opens no gap); a number
+  // already received is a duplicate, a number < 1 is rejected without being tracked.
+  SampleResult Reject(const StreamKey& stream, SequenceNumber sequence, const std::string& reason);
 
   // True when samples were applied since the last Update.
   bool HasPendingChanges() const;

@@ -50,7 +50,9 @@ inline constexpr dds_duration_t kMaxBlocking = DDS_SECS(10);
 // rt/cairn/rgbd: reliable, keep-last 2, volatile. A late or slow reader gets the newest frames
 // only. A best-effort reader (ROS 2 sensor_data profile) also matches this writer.
 Qos RgbdQos();
-// rt/cairn/keyframes: reliable, keep-all, volatile.
+// rt/cairn/keyframes: reliable, keep-all, transient-local (durability service keep-all), like
+// the constraints: a backend that (re)joins late still gets every keyframe of a running frontend,
+// and none is lost between a writer matching the reader and the reader matching the writer.
 Qos KeyframesQos();
 // rt/cairn/constraints: reliable, keep-all, transient-local (durability_service keep-all): a
 // backend that starts late or restarts receives every constraint the writer still holds.

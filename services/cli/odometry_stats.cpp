@@ -1,0 +1,86 @@
+#include "cli/odometry_stats.h"
+
+namespace cairn::cli {
+namespace {
+
+using nlohmann::json;
+
+json StageTimesJson(const OdometryStageTimes& t, double frames) {
+  const double n = frames > 0 ? frames : 1.0;
+  return json{{"detect_intensity", t.detect_intensity / n}, {"detect_depth", t.detect_depth / n},
+              {"cluster", t.cluster / n},  {"match", t.match / n},
+              {"ransac", t.ransac / n},    {"icp", t.icp / n},
+              {"total", t.total / n},      {"evaluation", t.evaluation / n}};
+}
+
+json RecallJson(const RecallCounts& c) {
+  return json{{"in_overlap", c.in_overlap},
+              {"matched_correctly", c.matched_correctly},
+              {"matched_wrongly", c.matched_wrongly},
+              {"recall", c.Recall()},
+              {"precision", c.Precision()}};
+}
+
+}  // namespace
+
+void OdometryStats::Add(std::size_t frame, const OdometryFrameResult& r) {
+  ++frames_;
+  times_ += r.times;
+  clusters_ += r.clusters;
+  matched_clusters_ += r.matched_clusters;
+  kept_ += r.clustering.keypoints_kept;
+  dropped_ += r.clustering.keypoints_dropped;
+  degenerate_ += r.degenerate ? 1 : 0;
+  single_keypoint_frames_ += r.single_keypoints ? 1 : 0;
+  dsig_frames_ += r.used_dsig ? 1 : 0;
+  if (r.cluster_recall) cluster_recall_ += *r.cluster_recall, has_recall_ = true;
+  if (r.keypoint_recall) keypoint_recall_ += *r.keypoint_recall, has_recall_ = true;
+  if (!r.fallback_reason.empty()) {
+    ++fallbacks_;
+    fallback_list_.push_back({{"frame", frame},
+                              {"registration", RegistrationName(r.registration)},
+                              {"reason", r.fallback_reason}});
+  }
+}
+
+json OdometryStats::Json(std::size_t keyframes, const std::string& mode,
+                         const std::string& intrinsics, double seconds, bool use_clusters) const {
+  const double n = frames_ > 0 ? static_cast<double>(frames_) : 1.0;
+  json stats{{"frames", frames_},
+             {"keyframes", keyframes},
+             {"mode", mode},
+             {"clusters_per_frame", clusters_ / n},
+             {"matched_clusters", matched_clusters_},
+             {"matched_clusters_per_frame", matched_clusters_ / n},
+             {"keypoints_kept", kept_},
+             {"keypoints_dropped", dropped_},
+             {"fallbacks", fallbacks_},
+             {"degenerate", degenerate_},
+             {"single_keypoint_frames", single_keypoint_frames_},
+             {"dsig_frames", dsig_frames_},
+             {"fallback_frames", fallback_list_},
+             {"ms_per_frame", 1000.0 * seconds / n},
+             {"stage_ms_per_frame", StageTimesJson(times_, n)},
+             {"intrinsics", intrinsics}};
+  if (has_recall_) {
+    if (use_clusters) {
+      stats["cluster_recall"] = cluster_recall_.Recall();
+      stats["cluster_recall_counts"] = RecallJson(cluster_recall_);
+    }
+    stats["keypoint_recall"] = keypoint_recall_.Recall();
+    stats["keypoint_recall_counts"] = RecallJson(keypoint_recall_);
+  }
+  return stats;
+}
+
+PoseGraph3 KeyframeGraph(const std::vector<OdometryKeyframe>& keyframes) {
+  PoseGraph3 graph;
+  for (const OdometryKeyframe& kf : keyframes) {
+    graph.vertices[kf.id] = kf.T_world_camera;
+    if (kf.constraint_from_previous) graph.constraints.push_back(*kf.constraint_from_previous);
+  }
+  if (!keyframes.empty()) graph.fixed.insert(keyframes.front().id);
+  return graph;
+}
+
+}  // namespace cairn::cli

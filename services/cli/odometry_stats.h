@@ -1,0 +1,45 @@
+#pragma once
+// The frontend statistics of a run, as `cairn odometry --stats-json` writes them and `cairn
+// report` reads them (docs/run_folder.md, stats.json), gathered frame by frame; and the keyframe
+// pose graph of a run. Shared by `cairn odometry` and `cairn run` / `cairn demo`.
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "cairn/frontend/visual_odometry.h"
+#include "cairn/graph/pose_graph.h"
+
+namespace cairn::cli {
+
+class OdometryStats {
+ public:
+  // Counts one processed frame (`frame`: its 0-based index in the run).
+  void Add(std::size_t frame, const OdometryFrameResult& result);
+
+  std::size_t frames() const { return frames_; }
+  long fallbacks() const { return fallbacks_; }
+  const OdometryStageTimes& times() const { return times_; }
+
+  // stats.json. `seconds`: the frontend's wall time without the recall evaluation;
+  // `use_clusters` as in OdometryOptions (cluster recall is reported only with clusters).
+  nlohmann::json Json(std::size_t keyframes, const std::string& mode, const std::string& intrinsics,
+                      double seconds, bool use_clusters) const;
+
+ private:
+  std::size_t frames_ = 0;
+  OdometryStageTimes times_;
+  long clusters_ = 0, matched_clusters_ = 0, kept_ = 0, dropped_ = 0, fallbacks_ = 0,
+       degenerate_ = 0, single_keypoint_frames_ = 0, dsig_frames_ = 0;
+  nlohmann::json fallback_list_ = nlohmann::json::array();
+  RecallCounts cluster_recall_, keypoint_recall_;
+  bool has_recall_ = false;
+};
+
+// The keyframes and their odometry constraints as a pose graph (vertex = keyframe id, value = the
+// frontend's estimate), the first keyframe fixed.
+PoseGraph3 KeyframeGraph(const std::vector<OdometryKeyframe>& keyframes);
+
+}  // namespace cairn::cli

@@ -1,0 +1,30 @@
+#pragma once
+// `cairn synth`'s work, for the commands that make a sequence first (`cairn demo`).
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+namespace cairn::cli {
+
+struct SynthArgs {
+  std::string out;
+  std::string scene;  // scene JSON file; "" = the generated scene of `seed`
+  std::uint64_t seed = 1;
+  std::string trajectory = "traverse";
+  std::size_t frames = 300;
+  std::string sensor = "kinect";
+  int width = 640;
+  int height = 480;
+  double speed_mm_s = 15.0;
+  double fps = 30.0;
+  bool raw_trajectory = false;
+  bool quiet = false;
+};
+
+// Renders the sequence into args.out (frontend synthetic/sequence.h), with a progress line on a
+// terminal and a summary line on standard output unless quiet. `seed_given`: --seed was given
+// (it excludes --scene). Throws InputError for bad arguments or unwritable files.
+void RunSynth(const SynthArgs& args, bool seed_given);
+
+}  // namespace cairn::cli
