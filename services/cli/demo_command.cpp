@@ -31,7 +31,7 @@ namespace cairn::cli {
 namespace {
 
 struct DemoArgs {
-  std::string out = "cairn-demo";
+  std::string out = "cairn-graph-demo";
   std::string kind = "sphere";
   std::size_t poses = 2500;
   std::uint64_t seed = 1;

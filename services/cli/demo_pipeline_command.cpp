@@ -16,7 +16,7 @@ namespace cairn::cli {
 
 void AddDemoCommand(CLI::App& app) {
   auto args = std::make_shared<PipelineArgs>();
-  args->out = "cairn_demo";
+  args->out = "cairn-demo";
   auto domain = std::make_shared<std::uint32_t>(0);
   CLI::App* cmd = app.add_subcommand(
       "demo",
