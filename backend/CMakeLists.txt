@@ -10,5 +10,6 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 file(GLOB CAIRN_BACKEND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 cairn_add_module(backend SOURCES ${CAIRN_BACKEND_SOURCES}
   PUBLIC_DEPS cairn::graph
-  PRIVATE_DEPS BLAS::BLAS OpenMP::OpenMP_CXX Ceres::ceres ${CHOLMOD_LIBRARY} SQLite::SQLite3)
+  PRIVATE_DEPS BLAS::BLAS OpenMP::OpenMP_CXX Ceres::ceres ${CHOLMOD_LIBRARY} SQLite::SQLite3
+               ${CMAKE_DL_LIBS})
 target_include_directories(cairn_backend PRIVATE ${CHOLMOD_INCLUDE_DIR})

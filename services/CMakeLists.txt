@@ -8,7 +8,7 @@ set(CAIRN_CLI_COMMON cli/terminal.cpp cli/run_app.cpp)
 add_library(cairn_cli_report STATIC cli/report_model.cpp cli/report_html.cpp
   cli/report_markdown.cpp cli/report_write.cpp cli/svg_plot.cpp cli/trajectory_plots.cpp)
 target_link_libraries(cairn_cli_report PUBLIC cairn::graph nlohmann_json::nlohmann_json)
-add_executable(cairn cli/main.cpp ${CAIRN_CLI_COMMON} cli/optimize_command.cpp
+add_executable(cairn cli/main.cpp cli/heap_pages.cpp ${CAIRN_CLI_COMMON} cli/optimize_command.cpp
   cli/graph_sim_command.cpp cli/eval_command.cpp cli/demo_command.cpp cli/report_command.cpp)
 target_link_libraries(cairn PRIVATE cairn_cli_report cairn::backend cairn::graph CLI11::CLI11
                       nlohmann_json::nlohmann_json Threads::Threads)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include <dlfcn.h>
 #include <omp.h>
 
 // OpenBLAS' own controls (declared in its cblas.h, which Debian installs under a variant folder).
@@ -36,3 +37,34 @@ void RestoreLinearAlgebraThreads(const LinearAlgebraThreadState& state) {
 }
 
 }  // namespace cairn
+
+// ---- Parallel regions that run on one thread, without a team.
+//
+// CHOLMOD's supernodal factorisation opens an OpenMP parallel region around a few small loops of
+// every supernode: about 17,000 regions per factorisation of sphere2500, most of them asking for
+// one thread (an if-clause) and all of them run on one thread when parallel regions are switched
+// off (SetLinearAlgebraThreads(1)). libgomp still builds a team of one for each: it allocates and
+// frees the team and ends it with a futex wake-up system call, a few microseconds per region,
+// which is 5-20 % of `cairn optimize` on the benchmark graphs.
+//
+// GCC compiles `#pragma omp parallel` to a call of GOMP_parallel(fn, data, num_threads, flags).
+// This definition, linked into the program ahead of libgomp, runs fn(data) directly on the calling
+// thread when libgomp would run the region on that thread alone anyway (outside any other region,
+// with one thread asked for or parallel regions switched off); every other region goes to
+// libgomp's own GOMP_parallel. Inside a region run directly the thread sees what it sees in a team
+// of one (thread number 0 of 1 thread; worksharing loops, barriers, single and critical work as in
+// a team of one) except that omp_get_level() stays 0.
+extern "C" void GOMP_parallel(void (*fn)(void*), void* data, unsigned num_threads, unsigned flags) {
+  if (omp_get_level() == 0 && (num_threads == 1 || omp_get_max_active_levels() == 0)) {
+    fn(data);
+    return;
+  }
+  using Parallel = void (*)(void (*)(void*), void*, unsigned, unsigned);
+  static const Parallel libgomp_parallel =
+      reinterpret_cast<Parallel>(dlsym(RTLD_NEXT, "GOMP_parallel"));
+  if (libgomp_parallel == nullptr) {  // no OpenMP runtime below: a team of one is still correct
+    fn(data);
+    return;
+  }
+  libgomp_parallel(fn, data, num_threads, flags);
+}

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "cli/commands.h"
+#include "cli/heap_pages.h"
 
 namespace {
 
@@ -38,6 +39,7 @@ int RunSensorProgram(char** argv) {
 
 int main(int argc, char** argv) {
   if (argc > 1 && IsSensorCommand(argv[1])) return RunSensorProgram(argv);
+  cairn::cli::PreferLargeHeapPages();
 
   CLI::App app{"Cairn: factor-graph SLAM backend (pose-graph optimisation, evaluation, simulation)"};
   app.require_subcommand(1);

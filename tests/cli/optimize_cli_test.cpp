@@ -110,5 +110,19 @@ TEST(DemoCli, RunsTheMainJobAndWritesItsReport) {
   fs::remove_all(dir);
 }
 
+// The program's heap settings (services/cli/heap_pages.h) change where memory comes from, never a
+// result: with them and with the user's own malloc tuning (which switches them off) the written graph
+// is byte for byte the same.
+TEST_F(OptimizeCli, HeapSettingsDoNotChangeTheResult) {
+  const auto with = RunCairn("optimize " + Path("in.g2o") + " -o " + Path("with.g2o"), dir_);
+  ASSERT_EQ(with.exit_code, 0) << with.output;
+  const auto without = RunCairn("optimize " + Path("in.g2o") + " -o " + Path("without.g2o"), dir_,
+                                "GLIBC_TUNABLES=glibc.malloc.check=0");
+  ASSERT_EQ(without.exit_code, 0) << without.output;
+  const std::string a = test::ReadAll(Path("with.g2o"));
+  EXPECT_FALSE(a.empty());
+  EXPECT_EQ(a, test::ReadAll(Path("without.g2o")));
+}
+
 }  // namespace
 }  // namespace cairn

@@ -38,11 +38,13 @@ inline std::string ReadAll(const std::filesystem::path& path) {
   return ss.str();
 }
 
-// Runs `cairn ARGS` with stdout and stderr into DIR/output.txt (so not a terminal).
-inline RunResult RunCairn(const std::string& args, const std::filesystem::path& dir) {
+// Runs `cairn ARGS` with stdout and stderr into DIR/output.txt (so not a terminal); `environment`
+// (e.g. "NAME=value") is set for that run only.
+inline RunResult RunCairn(const std::string& args, const std::filesystem::path& dir,
+                          const std::string& environment = "") {
   const std::filesystem::path out = dir / "output.txt";
   const std::string command =
-      Quote(CAIRN_BINARY) + " " + args + " > " + Quote(out.string()) + " 2>&1 < /dev/null";
+      (environment.empty() ? "" : "env " + environment + " ") + Quote(CAIRN_BINARY) + " " + args + " > " + Quote(out.string()) + " 2>&1 < /dev/null";
   const int status = std::system(command.c_str());
   RunResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

@@ -1,15 +1,22 @@
 #pragma once
-// Thread control of the dense kernels under the sparse Cholesky factorisations (CHOLMOD's supernodal
-// factorisation calls BLAS and runs a few OpenMP loops).
+// Thread control of the dense kernels under the sparse Cholesky factorisations (CHOLMOD's
+// supernodal factorisation calls BLAS and runs a few OpenMP loops).
 //
-// Debian's CHOLMOD asks OpenMP for four threads in its supernodal loops whatever OMP_NUM_THREADS says,
-// and OpenBLAS starts one thread per core. On a small machine these threads mostly wait on each other:
-// on sphere2500 (2 cores) the solve spends more time in futex calls than in the factorisation. Cairn
-// therefore runs the linear algebra on the optimiser's `num_threads`; with one thread, OpenMP's nested
-// parallel regions are switched off (max-active-levels 0) and OpenBLAS runs single-threaded.
+// Debian's CHOLMOD asks OpenMP for four threads in its supernodal loops whatever OMP_NUM_THREADS
+// says, and OpenBLAS starts one thread per core. On a small machine these threads mostly wait on
+// each other: on sphere2500 (2 cores) the solve spends more time in futex calls than in the
+// factorisation. Cairn therefore runs the linear algebra on the optimiser's `num_threads`; with one
+// thread, OpenMP's nested parallel regions are switched off (max-active-levels 0) and OpenBLAS runs
+// single-threaded.
 //
 // The settings are process-wide (they belong to OpenMP and OpenBLAS, not to Cairn). The scoped form
 // restores the caller's settings on exit, so a program with its own OpenMP work is left as it was.
+//
+// A program linking the backend also gets the backend's GOMP_parallel, in front of libgomp's: a
+// parallel region that libgomp would run on the calling thread alone (one thread asked for, or
+// parallel regions switched off, outside any other region) runs directly, without the team of one
+// and the futex system call libgomp spends on it (see linear_algebra_threads.cpp); the others go
+// to libgomp.
 
 namespace cairn {
 
