@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "cli/report_render.h"
+#include "cli/svg_plot.h"
 
 namespace cairn::cli {
 namespace {
@@ -79,16 +80,8 @@ std::string MarkdownEscape(const std::string& text) {
   std::string out;
   out.reserve(text.size());
   for (char c : text) {
+    if (AppendMarkupEntity(c, out)) continue;
     switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
       case '|':
       case '\\':
       case '`':

@@ -74,5 +74,8 @@ class SvgPlot {
 
 // Escapes text for use in SVG/XML character data and attribute values.
 std::string XmlEscape(const std::string& text);
+// Appends the entity of '&', '<' or '>' (the characters that start markup in XML, HTML and the HTML
+// that Markdown passes through) and returns true; returns false for any other character.
+bool AppendMarkupEntity(char c, std::string& out);
 
 }  // namespace cairn::cli
