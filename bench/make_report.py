@@ -572,13 +572,26 @@ Reading the tables:
 
 - Cairn's defaults converge in a handful of Levenberg-Marquardt iterations from the chordal
   initialisation (the trust region starts at 1e10, so the first steps are Gauss-Newton steps), and
-  the objectives agree with the reference minima, so the iteration count is not where Cairn loses
-  time. Per iteration, the Ceres report shows the sparse Cholesky factorisation
-  (SPARSE_NORMAL_CHOLESKY, SuiteSparse/CHOLMOD, one thread) taking most of the solve; Jacobian
-  evaluation is a small share. The chordal initialisation is itself two sparse factorisations
-  and is visible in the init column. Where Cairn is slower than the reference, the factorisation
-  cost per iteration, not the number of iterations, is the thing to attack (fill-reducing ordering,
-  supernodal vs simplicial CHOLMOD, Schur-free 6x6 block structure, two threads).
+  the objectives agree with the reference minima, so the iteration count is not where time goes.
+  Per iteration the sparse Cholesky factorisation (SPARSE_NORMAL_CHOLESKY, SuiteSparse/CHOLMOD,
+  one thread) takes most of the solve; Jacobian evaluation is a small share. The chordal
+  initialisation is itself two sparse factorisations and is visible in the init column.
+- Two costs outside the arithmetic used to double the 3D solves on these virtual machines, where
+  a system call or a first-touch page fault costs several microseconds (found with strace and
+  perf on sphere2500): CHOLMOD's supernodal factorisation opens an OpenMP region per supernode,
+  nearly all of them one-thread, and libgomp ended each with a futex system call (49,000 per
+  run); and the solver frees and reallocates the same large buffers every iteration, which glibc
+  returned to the kernel (11,000 page faults, 45 MB). The backend now runs one-thread OpenMP
+  regions directly (linear_algebra_threads.cpp) and `cairn` keeps its freed memory in a heap
+  backed by transparent huge pages (services/cli/heap_pages.cpp): about half the CPU time of
+  every 3D solve. On bare metal with THP "always" the second gain is smaller.
+- Fill-reducing orderings were compared on the benchmark graphs' block pattern (CHOLMOD AMD,
+  METIS, NESDIS): fill and flops differ by under 15 %, so the ordering is not a lever. Two BLAS
+  threads lose on this 2-core shared machine (threads spin while the other core is busy).
+- The 2D files are small: the factorisation is CHOLMOD's simplicial one (its own choice, and
+  the faster one here), and process start (about 10-15 ms of dynamic linking and page faults for
+  the Ceres, SuiteSparse and OpenBLAS libraries), the text parse and Ceres' fixed per-iteration
+  work are a large part of the total; this is where Cairn stays under 2x.
 - The whole-process times include process start and the g2o text parse (`read` column); on the small
   2D files they are a visible part of the total.
 - cubicle: GTSAM's figure is with the translation-rotation cross blocks dropped; Cairn repairs the
