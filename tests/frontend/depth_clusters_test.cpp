@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <map>
 #include <set>
@@ -14,6 +15,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "../../frontend/src/clusters/depth_edges.h"
+#include "../../frontend/src/clusters/depth_regions.h"
 #include "../../frontend/src/clusters/link_graph.h"
 #include "../../frontend/src/clusters/segment_check.h"
 #include "cairn/frontend/depth_clusters.h"
@@ -295,6 +297,66 @@ TEST(DepthClusterSegment, HolesAndEndpointMargins) {
   EXPECT_EQ(CheckSegment(view, {-5, 30}, 1.0F, {60, 30}, 1.0F, {}).verdict, SegmentVerdict::kOutsideImage);
 }
 
+
+// ---- depth regions (connectivity by region growing bounded by the edges) -----------------------
+
+// A plane at z0 seen frontally with a "roof" ridge: depth falls linearly towards column `ridge` from
+// both sides (a crease, no depth step), and a block at 0.6 m in the lower right corner.
+cv::Mat RoofWithBlock(float noise_m, std::uint64_t seed) {
+  cv::Mat depth(120, 200, CV_32FC1);
+  cv::RNG rng(seed);
+  for (int v = 0; v < depth.rows; ++v)
+    for (int u = 0; u < depth.cols; ++u) {
+      float z = 1.2F - 0.003F * static_cast<float>(std::abs(u - 100));  // ridge (farthest) at u = 100
+      if (u >= 150 && v >= 80) z = 0.6F;                                 // the block
+      depth.at<float>(v, u) = z + static_cast<float>(rng.gaussian(noise_m));
+    }
+  return depth;
+}
+
+int RegionCount(const clusters::DepthRegions& r, const cv::Rect& box) {
+  std::set<int> labels;
+  for (int v = box.y; v < box.y + box.height; ++v)
+    for (int u = box.x; u < box.x + box.width; ++u)
+      if (r.labels.at<int>(v, u) > 0) labels.insert(r.labels.at<int>(v, u));
+  return static_cast<int>(labels.size());
+}
+
+TEST(DepthClusterRegions, StepsAndCreasesBoundRegionsNoiseDoesNot) {
+  for (float noise : {0.0F, 0.002F}) {  // exact, and Kinect-like noise at 1 m
+    const cv::Mat depth = RoofWithBlock(noise, 3);
+    const cv::Mat valid(depth.size(), CV_8UC1, cv::Scalar(255));
+    const clusters::DepthEdgeMap edges = clusters::DepthEdges(depth, valid, clusters::DepthEdgeOptions{});
+    clusters::DepthRegionOptions options;
+    options.crease_threshold = DepthClusterOptions{}.region_crease_threshold;
+    const clusters::DepthRegions r = clusters::SegmentDepthRegions(depth, valid, edges.edges, options);
+    const cv::Rect left(10, 10, 80, 60), right(110, 10, 30, 60), block(160, 90, 35, 25);
+    // Each face is one region (noise neither splits nor speckles it away) ...
+    EXPECT_EQ(RegionCount(r, left), 1) << "noise " << noise;
+    EXPECT_EQ(RegionCount(r, right), 1) << "noise " << noise;
+    EXPECT_EQ(RegionCount(r, block), 1) << "noise " << noise;
+    // ... and the crease and the step separate them.
+    const int l = r.labels.at<int>(40, 50), rr = r.labels.at<int>(40, 125), b = r.labels.at<int>(100, 175);
+    EXPECT_NE(l, rr) << "the ridge is a crease";
+    EXPECT_NE(rr, b) << "the block is 0.3 m and more nearer";
+    EXPECT_NE(l, b);
+    // The crease test off: the ridge no longer separates the two roof faces.
+    options.crease_threshold = 0.0F;
+    const clusters::DepthRegions no_crease = clusters::SegmentDepthRegions(depth, valid, edges.edges, options);
+    EXPECT_EQ(no_crease.labels.at<int>(40, 50), no_crease.labels.at<int>(40, 125)) << "noise " << noise;
+  }
+}
+
+TEST(DepthClusterRegions, SilhouetteKeypointTakesTheNearerRegion) {
+  const cv::Mat depth = RoofWithBlock(0.0F, 1);
+  const cv::Mat valid(depth.size(), CV_8UC1, cv::Scalar(255));
+  const clusters::DepthEdgeMap edges = clusters::DepthEdges(depth, valid, clusters::DepthEdgeOptions{});
+  const clusters::DepthRegions r = clusters::SegmentDepthRegions(depth, valid, edges.edges, {});
+  // The block's corner at (150, 80) sits on the edge; with the block's depth it takes the block.
+  EXPECT_EQ(clusters::RegionAt(r, depth, {150.0F, 80.0F}, 0.6F, 3), r.labels.at<int>(100, 175));
+  EXPECT_EQ(clusters::RegionAt(r, depth, {-3.0F, 5.0F}, 1.0F, 3), 0);  // outside the image
+}
+
 // ---- clustering on synthetic frames ------------------------------------------------------------
 
 TEST(DepthClusters, NeverSpanTwoObjectsSeparatedByADepthStep) {
@@ -353,6 +415,7 @@ TEST(DepthClusters, MembersHaveMinConnectionsAndReportAddsUp) {
   const DepthView view = ViewOf(frame);
   for (int min_connections : {2, 3}) {
     DepthClusterOptions options;
+    options.connectivity = ClusterConnectivity::kSegments;  // the contract of the segment test
     options.min_connections = min_connections;
     ClusteringReport report;
     const std::vector<LandmarkCluster> clusters = ClusterLandmarks(frame, d.depth, d.intensity, options, &report);
@@ -604,6 +667,7 @@ struct RubbleStats {
       pure_within_2px += shared ? 1 : 0;
     }
   }
+  double KeptOnMainObject() const { return kept > 0 ? static_cast<double>(on_majority) / kept : 0.0; }
   double Purity() const { return clusters > 0 ? static_cast<double>(pure) / clusters : 0.0; }
   double PurityWithin2px() const { return clusters > 0 ? static_cast<double>(pure_within_2px) / clusters : 0.0; }
   double MedianMs() {
@@ -620,14 +684,14 @@ struct RubbleStats {
   }
 };
 
-RubbleStats RunRubble(const Trajectory& poses, synthetic::SensorModel model) {
+RubbleStats RunRubble(const Trajectory& poses, synthetic::SensorModel model, const DepthClusterOptions& options = {}) {
   RubbleStats stats;
   for (const StampedPose& pose : poses) {
     const Frame frame = RenderFrame(RubbleScene(), pose.T_world_body, model);
     const Detected d = DetectFeatures(frame);
     ClusteringReport report;
     const auto start = std::chrono::steady_clock::now();
-    const std::vector<LandmarkCluster> landmarks = ClusterLandmarks(frame, d.depth, d.intensity, {}, &report);
+    const std::vector<LandmarkCluster> landmarks = ClusterLandmarks(frame, d.depth, d.intensity, options, &report);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     ExpectReportAddsUp(report, landmarks, d);
     stats.Add(frame, d, landmarks, report, ms);
@@ -640,25 +704,43 @@ RubbleStats RunRubble(const Trajectory& poses, synthetic::SensorModel model) {
 // keypoints lie on one object. Strictly, at their rounded pixel; the keypoints whose pixel is on a
 // neighbouring object sit on the contact line of two touching objects (a keypoint's position is
 // good to a pixel or two, and its descriptor spans both), so purity is also counted with one
-// object within 2 px of every keypoint, and the 0.9 bar is asserted on that.
+// object within 2 px of every keypoint.
+//
+// kSegments (the segment test of Eqs. 4-7 for every link) keeps small, pure clusters: the 0.9 bar
+// is asserted on it. kRegions (the default) trades purity for recall: a region is a whole
+// depth-continuous surface, so debris lying on a box with a step below the region's step limit
+// joins the box's cluster, and one stray keypoint makes a cluster of 40 impure. Measured here:
+// purity 0.53 / 0.67 (exact / Kinect), 0.91 / 0.88 of the keypoints on their cluster's main
+// object; on the synthetic sequences it raises cluster recall from 25-41 % to 50-76 % with
+// matching precision 87-99 % (bench/cluster_recall_bench.cpp). Asserted as a regression guard:
+// the share of keypoints on the main object, and the cluster count.
 TEST(DepthClusters, RubbleScenePurity) {
   synthetic::TrajectoryOptions options;
   options.frames = 240;
   const Trajectory loop = synthetic::LoopTrajectory(6.0, options);
   Trajectory views;
   for (std::size_t i = 0; i < loop.size(); i += 30) views.push_back(loop[i]);
-  RubbleStats exact = RunRubble(views, synthetic::SensorModel::kNone);
-  exact.Print("rubble, exact depth");
+  DepthClusterOptions segments;
+  segments.connectivity = ClusterConnectivity::kSegments;
+  RubbleStats exact = RunRubble(views, synthetic::SensorModel::kNone, segments);
+  exact.Print("rubble, exact depth, segments");
   EXPECT_GE(exact.clusters, 4 * exact.frames);
   EXPECT_GE(exact.PurityWithin2px(), 0.9);
   EXPECT_GE(exact.Purity(), 0.85);
   // The Kinect model's noise, quantisation and holes at edges cost some purity (reported, and
   // guarded against regressions).
-  RubbleStats kinect = RunRubble(views, synthetic::SensorModel::kKinect);
-  kinect.Print("rubble, kinect depth");
+  RubbleStats kinect = RunRubble(views, synthetic::SensorModel::kKinect, segments);
+  kinect.Print("rubble, kinect depth, segments");
   EXPECT_GE(kinect.clusters, 4 * kinect.frames);
   EXPECT_GE(kinect.PurityWithin2px(), 0.85);
   EXPECT_GE(kinect.Purity(), 0.75);
+  for (synthetic::SensorModel model : {synthetic::SensorModel::kNone, synthetic::SensorModel::kKinect}) {
+    RubbleStats regions = RunRubble(views, model);
+    regions.Print(model == synthetic::SensorModel::kNone ? "rubble, exact depth, regions"
+                                                         : "rubble, kinect depth, regions");
+    EXPECT_GE(regions.clusters, 6 * regions.frames);
+    EXPECT_GE(regions.KeptOnMainObject(), 0.85);
+  }
 }
 
 TEST(DepthClusters, RubbleTraverseFrameAndTiming) {

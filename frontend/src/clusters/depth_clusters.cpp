@@ -15,6 +15,7 @@
 
 #include "cairn/graph/error.h"
 #include "depth_edges.h"
+#include "depth_regions.h"
 #include "foreground.h"
 #include "link_graph.h"
 #include "segment_check.h"
@@ -62,6 +63,11 @@ void CheckOptions(const DepthClusterOptions& o) {
   if (o.keypoint_clearance_px < 0) Fail("options: keypoint_clearance_px must be >= 0");
   if (o.assignment_neighbours < 1) Fail("options: assignment_neighbours must be >= 1");
   if (o.min_cluster_keypoints < 1) Fail("options: min_cluster_keypoints must be >= 1");
+  if (o.region_step_m < 0.0F || o.region_step_per_m2 < 0.0F || o.region_search_px < 0)
+    Fail("options: region_step_m, region_step_per_m2 and region_search_px must be >= 0");
+  if (o.region_min_area_px < 1) Fail("options: region_min_area_px must be >= 1");
+  if (o.region_crease_threshold < 0.0F || !(o.region_crease_sigma_px > 0.0))
+    Fail("options: need region_crease_threshold >= 0 and region_crease_sigma_px > 0");
 }
 
 void CheckFeatures(const FeatureSet& features, const char* name, const cv::Mat& image) {
@@ -103,6 +109,7 @@ clusters::LinkOptions LinkOptionsFrom(const DepthClusterOptions& o) {
   l.links_per_keypoint = o.links_per_keypoint;
   l.min_connections = o.min_connections;
   l.min_cluster_members = o.min_cluster_members;
+  l.link_by_region = o.connectivity == ClusterConnectivity::kRegions;
   l.segment = o.segment;
   return l;
 }
@@ -299,6 +306,94 @@ LandmarkCluster MakeLandmark(int id, const ClusterShape& shape, const std::vecto
   return cluster;
 }
 
+// kRegions, Sect. 3.2.2: the link components of one region are one surface, one cluster; the
+// intensity keypoints (with depth, clear of boundaries) in a cluster's region form its landmark.
+// Returns the merged member lists and the owner cluster of every intensity keypoint (-1 = none).
+struct RegionAssignment {
+  std::vector<std::vector<int>> members;  // per cluster, indices into the nodes
+  std::vector<int> owner;                 // per intensity keypoint
+};
+
+RegionAssignment AssignByRegion(const std::vector<std::vector<int>>& components, const std::vector<DepthNode>& nodes,
+                                const clusters::DepthRegions& regions, const FeatureSet& intensity,
+                                const KeypointDepths& depths, bool requires_depth_members) {
+  RegionAssignment out;
+  std::map<int, int> cluster_of_region;
+  if (!requires_depth_members)
+    for (int r = 1; r <= regions.count; ++r) {
+      cluster_of_region.emplace(r, static_cast<int>(out.members.size()));
+      out.members.emplace_back();
+    }
+  for (const std::vector<int>& component : components) {
+    const int region = nodes[static_cast<std::size_t>(component.front())].region;  // links stay in a region
+    const auto [at, added] = cluster_of_region.emplace(region, static_cast<int>(out.members.size()));
+    if (added) out.members.emplace_back();
+    std::vector<int>& members = out.members[static_cast<std::size_t>(at->second)];
+    members.insert(members.end(), component.begin(), component.end());
+  }
+  for (std::vector<int>& members : out.members) std::sort(members.begin(), members.end());
+  out.owner.assign(intensity.size(), -1);
+  for (std::size_t k = 0; k < intensity.size(); ++k) {
+    if (depths.z[k] <= 0.0F) continue;
+    const Eigen::Vector2f& p = depths.source[k];
+    const int label = regions.labels.at<int>(static_cast<int>(p.y()), static_cast<int>(p.x()));
+    const auto it = cluster_of_region.find(label);
+    if (label > 0 && it != cluster_of_region.end()) out.owner[k] = it->second;
+  }
+  return out;
+}
+
+// kRegions: the boundary is the convex hull of the members and the landmark's keypoints (the
+// region reaches beyond the silhouette keypoints).
+std::vector<cv::Point2f> HullOf(const std::vector<int>& members, const std::vector<DepthNode>& nodes,
+                                const FeatureSet& depth_features, const std::vector<int>& keypoints,
+                                const FeatureSet& intensity) {
+  std::vector<cv::Point2f> points, hull;
+  for (int m : members) {
+    const Eigen::Vector2f& p = depth_features.keypoints[static_cast<std::size_t>(nodes[m].feature)].pixel;
+    points.emplace_back(p.x(), p.y());
+  }
+  for (int k : keypoints) {
+    const Eigen::Vector2f& p = intensity.keypoints[static_cast<std::size_t>(k)].pixel;
+    points.emplace_back(p.x(), p.y());
+  }
+  cv::convexHull(points, hull, /*clockwise=*/false);
+  return hull;
+}
+
+// kRegions, Sect. 3.2.2: one landmark per region that holds a link component, with the region's
+// keypoints; regions with fewer than min_cluster_keypoints keypoints are no landmarks.
+std::vector<LandmarkCluster> RegionLandmarks(const clusters::LinkGraph& graph, const std::vector<DepthNode>& nodes,
+                                             const clusters::DepthRegions& regions, const DepthView& view,
+                                             const Frame& frame, const FeatureSet& depth_features,
+                                             const FeatureSet& intensity, const DepthClusterOptions& options,
+                                             ClusteringReport& out) {
+  std::vector<LandmarkCluster> landmarks;
+  if (regions.count == 0 || (graph.clusters.empty() && options.region_requires_depth_members)) {
+    out.keypoints_dropped = static_cast<int>(intensity.size());
+    return landmarks;
+  }
+  const KeypointDepths depths = DepthsOf(intensity, view, options.keypoint_clearance_px);
+  const RegionAssignment assignment =
+      AssignByRegion(graph.clusters, nodes, regions, intensity, depths, options.region_requires_depth_members);
+  std::vector<std::vector<int>> keypoints_of(assignment.members.size());
+  for (std::size_t k = 0; k < assignment.owner.size(); ++k)
+    if (assignment.owner[k] >= 0) keypoints_of[static_cast<std::size_t>(assignment.owner[k])].push_back(static_cast<int>(k));
+  for (std::size_t c = 0; c < assignment.members.size(); ++c) {
+    if (static_cast<int>(keypoints_of[c].size()) < options.min_cluster_keypoints) continue;
+    ClusterShape shape;
+    shape.members = assignment.members[c];
+    shape.boundary = HullOf(shape.members, nodes, depth_features, keypoints_of[c], intensity);
+    landmarks.push_back(MakeLandmark(static_cast<int>(landmarks.size()), shape, nodes, std::move(keypoints_of[c]),
+                                     intensity, depths, frame.camera));
+    out.linked += static_cast<int>(landmarks.back().depth_members.size());
+    out.keypoints_kept += static_cast<int>(landmarks.back().keypoints.size());
+  }
+  out.clusters = static_cast<int>(landmarks.size());
+  out.keypoints_dropped = static_cast<int>(intensity.size()) - out.keypoints_kept;
+  return landmarks;
+}
+
 }  // namespace
 
 cv::Mat DepthForegroundMask(const Frame& frame, const DepthClusterOptions& options) {
@@ -335,7 +430,7 @@ std::vector<LandmarkCluster> ClusterLandmarks(const Frame& frame, const FeatureS
   view.depth = frame.depth;
   view.valid = Foreground(frame, options);
   // Step 1.
-  const std::vector<DepthNode> nodes = clusters::MergeCloseNodes(
+  std::vector<DepthNode> nodes = clusters::MergeCloseNodes(
       ForegroundDepthKeypoints(depth_features, view, &out.background_removed), options.merge_radius_px,
       options.segment.depth_threshold_m);
   // Step 2.
@@ -344,13 +439,30 @@ std::vector<LandmarkCluster> ClusterLandmarks(const Frame& frame, const FeatureS
   edge_options.omega = options.deriche_omega;
   edge_options.low_step_m = options.edge_low_step_m;
   edge_options.high_step_m = options.edge_high_step_m;
-  if (!nodes.empty()) {
+  const bool by_region = options.connectivity == ClusterConnectivity::kRegions;
+  // Without depth keypoints nothing is linked; regions may still be clusters of their own.
+  const bool need_regions = by_region && (!nodes.empty() || !options.region_requires_depth_members);
+  if (!nodes.empty() || need_regions) {
     clusters::DepthEdgeMap edges = clusters::DepthEdges(view.depth, view.valid, edge_options);
     view.edges = edges.edges;
     view.edge_normals = edges.normals;
   }
+  clusters::DepthRegions regions;
+  if (need_regions) {
+    clusters::DepthRegionOptions region_options;
+    region_options.step_m = options.region_step_m;
+    region_options.step_per_m2 = options.region_step_per_m2;
+    region_options.min_area_px = options.region_min_area_px;
+    region_options.crease_threshold = options.region_crease_threshold;
+    region_options.crease_sigma_px = options.region_crease_sigma_px;
+    regions = clusters::SegmentDepthRegions(view.depth, view.valid, view.edges, region_options);
+    for (DepthNode& node : nodes)
+      node.region = clusters::RegionAt(regions, view.depth, node.pixel, node.z, options.region_search_px);
+  }
   // Steps 3-4.
   const clusters::LinkGraph graph = clusters::LinkDepthKeypoints(nodes, view, LinkOptionsFrom(options));
+  if (by_region) return RegionLandmarks(graph, nodes, regions, view, frame, depth_features, intensity_features,
+                                        options, out);
 
   // Sect. 3.2.2.
   std::vector<ClusterShape> shapes;

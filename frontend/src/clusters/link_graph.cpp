@@ -75,6 +75,14 @@ void ScoreCandidates(const std::vector<DepthNode>& nodes, const DepthView& view,
                      const std::vector<int>& candidates, const LinkOptions& options, LinkGraph* graph,
                      std::vector<ScoredNeighbour>* accepted) {
   for (int j : candidates) {
+    if (options.link_by_region) {
+      // The region decides connectivity; the rank is the change in depth (Eq. 4-5's end points).
+      ++graph->segments_tested;
+      if (nodes[i].region <= 0 || nodes[j].region != nodes[i].region) continue;
+      ++graph->segments_linked;
+      accepted->push_back({j, std::abs(nodes[i].z - nodes[j].z)});
+      continue;
+    }
     const SegmentCheck check =
         CheckSegment(view, nodes[i].pixel, nodes[i].z, nodes[j].pixel, nodes[j].z, options.segment);
     ++graph->segments_tested;

@@ -21,6 +21,8 @@ struct DepthNode {
   // Further keypoints that read their depth at the same pixel (SIFT repeats a keypoint for each
   // dominant orientation); they share the node, so that a keypoint is not its own neighbour.
   std::vector<int> duplicates;
+  // The depth-continuous region the node lies in (depth_regions.h; 0 = none or not computed).
+  int region = 0;
 };
 
 struct LinkOptions {
@@ -30,6 +32,9 @@ struct LinkOptions {
   int links_per_keypoint = 3;
   int min_connections = 2;
   int min_cluster_members = 3;
+  // true: two nodes are connected when they lie in the same depth-continuous region (DepthNode::
+  // region > 0); false: when the segment between them passes the step-4 test (CheckSegment).
+  bool link_by_region = false;
   SegmentTestOptions segment;
 };
 

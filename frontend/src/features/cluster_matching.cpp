@@ -1,5 +1,7 @@
 #include "cairn/frontend/cluster_matching.h"
 
+#include <algorithm>
+#include <cmath>
 #include <map>
 #include <string>
 
@@ -38,6 +40,55 @@ void CheckCompatible(const FeatureSet& a, const FeatureSet& b) {
       (a.descriptors.type() != b.descriptors.type() || a.descriptors.cols != b.descriptors.cols))
     throw InputError(std::string("matching: descriptor types differ (") + DetectorName(a.kind) +
                      " vs " + DetectorName(b.kind) + ")");
+}
+
+// Ratio-test matches of the keypoints `a` against the keypoints `b` only (exhaustive: clusters
+// hold tens of keypoints). Each keypoint of b is used once (the closer match keeps it).
+std::vector<KeypointMatch> MatchWithinPair(const FeatureSet& features_a, const std::vector<int>& a,
+                                           const FeatureSet& features_b, const std::vector<int>& b, float ratio) {
+  std::vector<KeypointMatch> matches;
+  if (a.empty() || b.size() < 2) return matches;
+  cv::BFMatcher matcher(features_a.BinaryDescriptors() ? cv::NORM_HAMMING : cv::NORM_L2);
+  std::vector<std::vector<cv::DMatch>> knn;
+  matcher.knnMatch(Rows(features_a.descriptors, a), Rows(features_b.descriptors, b), knn, 2);
+  std::map<int, KeypointMatch> by_b;
+  for (const auto& pair : knn) {
+    if (pair.size() < 2 || pair[0].distance >= ratio * pair[1].distance) continue;
+    const KeypointMatch m{a[static_cast<std::size_t>(pair[0].queryIdx)], b[static_cast<std::size_t>(pair[0].trainIdx)],
+                          pair[0].distance};
+    const auto [at, added] = by_b.emplace(m.b, m);
+    if (!added && m.distance < at->second.distance) at->second = m;
+  }
+  for (const auto& [kb, m] : by_b) matches.push_back(m);
+  return matches;
+}
+
+// The matches of one cluster pair that agree with a rigid motion: a rigid motion keeps the
+// distance between any two 3D points, so a match is kept when its distances to at least
+// min_keypoint_matches - 1 other matches agree in both views within rigid_check_threshold_m +
+// rigid_check_relative * distance (depth noise grows with the distance). A match to a similar
+// texture elsewhere disagrees with the right ones. All of them when the check is off.
+std::vector<KeypointMatch> RigidlyConsistent(const FeatureSet& features_a, const FeatureSet& features_b,
+                                             const std::vector<KeypointMatch>& matches,
+                                             const ClusterMatchOptions& options) {
+  if (options.rigid_check_threshold_m <= 0.0) return matches;
+  const std::size_t n = matches.size();
+  std::vector<Eigen::Vector3d> a(n), b(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    a[i] = features_a.keypoints[static_cast<std::size_t>(matches[i].a)].point_camera;
+    b[i] = features_b.keypoints[static_cast<std::size_t>(matches[i].b)].point_camera;
+  }
+  std::vector<int> agree(n, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const double da = (a[i] - a[j]).norm(), db = (b[i] - b[j]).norm();
+      if (std::abs(da - db) <= options.rigid_check_threshold_m + options.rigid_check_relative * std::max(da, db))
+        ++agree[i], ++agree[j];
+    }
+  std::vector<KeypointMatch> kept;
+  for (std::size_t i = 0; i < n; ++i)
+    if (agree[i] + 1 >= options.min_keypoint_matches) kept.push_back(matches[i]);
+  return kept;
 }
 
 }  // namespace
@@ -132,14 +183,28 @@ ClusterMatchResult MatchClusters(const FeatureSet& features_a,
 
   ClusterMatchResult result;
   if (subset_a.empty() || subset_b.empty()) return result;  // (an empty subset would mean "all")
-  const std::vector<KeypointMatch> candidates =
-      MatchKeypoints(features_a, subset_a, features_b, subset_b, options.ratio, options.flann_checks);
-  result.candidate_matches = static_cast<int>(candidates.size());
-
   // Votes: how many keypoint matches link cluster a to cluster b.
   std::map<std::pair<int, int>, std::vector<KeypointMatch>> votes;
-  for (const KeypointMatch& m : candidates)
-    votes[{cluster_of_a.at(m.a), cluster_of_b.at(m.b)}].push_back(m);
+  if (options.ratio_within_cluster_pairs) {
+    // Nearest neighbours (a ratio of 1 drops exact ties only) propose the pairs.
+    std::map<std::pair<int, int>, int> proposals;
+    for (const KeypointMatch& m :
+         MatchKeypoints(features_a, subset_a, features_b, subset_b, 1.0F, options.flann_checks))
+      ++proposals[{cluster_of_a.at(m.a), cluster_of_b.at(m.b)}];
+    for (const auto& [pair, n] : proposals) {
+      if (n < options.candidate_min_votes) continue;
+      std::vector<KeypointMatch> within = MatchWithinPair(features_a, clusters_a[pair.first].keypoints, features_b,
+                                                          clusters_b[pair.second].keypoints, options.ratio);
+      result.candidate_matches += static_cast<int>(within.size());
+      within = RigidlyConsistent(features_a, features_b, within, options);
+      if (!within.empty()) votes[pair] = std::move(within);
+    }
+  } else {
+    const std::vector<KeypointMatch> candidates =
+        MatchKeypoints(features_a, subset_a, features_b, subset_b, options.ratio, options.flann_checks);
+    result.candidate_matches = static_cast<int>(candidates.size());
+    for (const KeypointMatch& m : candidates) votes[{cluster_of_a.at(m.a), cluster_of_b.at(m.b)}].push_back(m);
+  }
   std::map<int, std::pair<int, int>> best_for_a, best_for_b;  // cluster -> (partner, votes)
   for (const auto& [key, list] : votes) {
     const int n = static_cast<int>(list.size());

@@ -17,8 +17,6 @@ bool HasRecallTruth(const Frame& frame) {
   return !frame.object_ids.empty() && frame.T_world_camera_truth.has_value();
 }
 
-namespace {
-
 int ObjectAt(const Frame& f, const Eigen::Vector2f& pixel) {
   const int u = static_cast<int>(std::lround(pixel.x()));
   const int v = static_cast<int>(std::lround(pixel.y()));
@@ -28,7 +26,7 @@ int ObjectAt(const Frame& f, const Eigen::Vector2f& pixel) {
 
 // Where keypoint k of view a appears in view b, if it is visible there (same object, not hidden
 // behind a nearer surface).
-std::optional<Eigen::Vector2f> VisibleIn(const Frame& a, const Keypoint& k, const Frame& b) {
+std::optional<Eigen::Vector2f> TrueProjection(const Frame& a, const Keypoint& k, const Frame& b) {
   if (!k.has_depth) return std::nullopt;
   const Pose3 T_b_a = b.T_world_camera_truth->inverse() * *a.T_world_camera_truth;
   const Eigen::Vector3d p_b = T_b_a * k.point_camera;
@@ -53,8 +51,6 @@ int MajorityObject(const Frame& f, const FeatureSet& features, const LandmarkClu
   return best;
 }
 
-}  // namespace
-
 RecallCounts EvaluateClusterRecall(const Frame& frame_a, const FeatureSet& features_a,
                                    const std::vector<LandmarkCluster>& clusters_a, const Frame& frame_b,
                                    const FeatureSet& features_b,
@@ -68,7 +64,7 @@ RecallCounts EvaluateClusterRecall(const Frame& frame_a, const FeatureSet& featu
     const LandmarkCluster& cluster = clusters_a[c];
     const int object = MajorityObject(frame_a, features_a, cluster);
     int visible = 0;
-    for (int k : cluster.keypoints) visible += VisibleIn(frame_a, features_a.keypoints[k], frame_b) ? 1 : 0;
+    for (int k : cluster.keypoints) visible += TrueProjection(frame_a, features_a.keypoints[k], frame_b) ? 1 : 0;
     const bool in_overlap = object != 0 && 2 * visible > static_cast<int>(cluster.keypoints.size());
     const auto it = partner.find(static_cast<int>(c));
     const bool right = it != partner.end() &&
@@ -90,7 +86,7 @@ RecallCounts EvaluateKeypointRecall(const Frame& frame_a, const FeatureSet& feat
   std::map<int, int> partner;
   for (const KeypointMatch& m : matches) partner[m.a] = m.b;
   for (std::size_t i = 0; i < features_a.size(); ++i) {
-    const std::optional<Eigen::Vector2f> uv = VisibleIn(frame_a, features_a.keypoints[i], frame_b);
+    const std::optional<Eigen::Vector2f> uv = TrueProjection(frame_a, features_a.keypoints[i], frame_b);
     const auto it = partner.find(static_cast<int>(i));
     const bool right = it != partner.end() && uv &&
                        (features_b.keypoints[it->second].pixel - *uv).norm() <= pixel_tolerance;

@@ -2,7 +2,9 @@
 // Cluster matching (seed 000 Sect. 3.3): approximate nearest neighbours over descriptors with a
 // kd-tree (Best-Bin-First, OpenCV's FLANN; LSH for binary descriptors), Lowe's ratio test, and the
 // seed's rule: two clusters are the same landmark when at least three keypoints match between them.
-// Keypoint matches that disagree with their cluster's association are dropped.
+// Keypoint matches that disagree with their cluster's association are dropped. By default the ratio
+// test runs within candidate cluster pairs and a pair's votes must agree with a rigid motion
+// (ClusterMatchOptions), the seed's use of the clusters against similar-looking features.
 #include <memory>
 #include <vector>
 
@@ -16,6 +18,21 @@ struct ClusterMatchOptions {
   int min_keypoint_matches = 3;      // the seed's rule for a cluster association
   int flann_checks = 64;             // leaves visited by Best-Bin-First
   bool mutual_clusters = true;       // cluster b's best partner must be cluster a as well
+  // The seed's use of the cluster association against similar-looking features on other
+  // landmarks: the ratio test runs within each candidate pair of clusters (keypoints of cluster a
+  // against those of cluster b only), so a texture repeated on another object no longer makes a
+  // keypoint ambiguous. Candidate pairs are those that at least candidate_min_votes nearest
+  // neighbours (over every clustered keypoint, no ratio test) link. false = one ratio test over
+  // every clustered keypoint of view b (the votes are its matches).
+  bool ratio_within_cluster_pairs = true;
+  int candidate_min_votes = 2;
+  // The votes of a cluster pair are its keypoint matches that agree with a rigid motion: a
+  // landmark moves rigidly between the views, so the 3D distance between two of its matched
+  // keypoints is the same in both; a match is kept when its distances to at least
+  // min_keypoint_matches - 1 other matches of the pair agree within rigid_check_threshold_m +
+  // rigid_check_relative * distance. A match to a similar texture elsewhere does not. 0 = off.
+  double rigid_check_threshold_m = 0.015;
+  double rigid_check_relative = 0.05;
 };
 
 struct KeypointMatch {
@@ -32,7 +49,7 @@ struct ClusterMatch {
 
 struct ClusterMatchResult {
   std::vector<ClusterMatch> clusters;
-  int candidate_matches = 0;     // keypoint matches that passed the ratio test
+  int candidate_matches = 0;     // keypoint matches that passed the ratio test (within the pairs tried)
   int dropped_disagreeing = 0;   // matches whose clusters are not associated with each other
   // All supporting keypoint matches of `clusters`, concatenated (the input of the relative pose).
   std::vector<KeypointMatch> AllMatches() const;

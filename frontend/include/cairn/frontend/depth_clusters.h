@@ -16,6 +16,16 @@
 //    cluster; clusters are the connected components of what remains.
 // Sect. 3.2.2: a cluster's boundary is the convex hull of its members; the intensity keypoints with
 // depth inside it, reachable from a nearby member by a depth-continuous segment, form the landmark.
+//
+// Connectivity (ClusterConnectivity, default kRegions): "depth-continuous" in steps 4 and 3.2.2 is
+// decided by region growing on depth bounded by the step-2 edges (depth_regions.h) rather than by
+// sampling single segments: the foreground pixels off the edges that are 4-connected through
+// neighbours without a depth step form regions; two keypoints are connected when they lie in the
+// same region, and the intensity keypoints of a cluster's region form its landmark. Measured on
+// the synthetic sequences (bench/cluster_recall_bench.cpp), the segment test left most objects
+// without a cluster in one of two views (sensor noise fails single segments here and there, and
+// which ones fail changes from frame to frame), so the same object was seldom a cluster in both.
+// kSegments keeps the segment test of Eqs. 4-7 for both decisions.
 #include <vector>
 
 #include "cairn/frontend/features.h"
@@ -64,6 +74,11 @@ struct SegmentTestOptions {
   float max_missing_fraction = 0.25F;
 };
 
+enum class ClusterConnectivity {
+  kRegions,   // same depth-continuous region (region growing bounded by the Canny-Deriche edges)
+  kSegments,  // the segment between the two passes the step-4 test (SegmentTestOptions)
+};
+
 struct DepthClusterOptions {
   // Step 1: background subtraction, the sensor's working range (metres). Pixels outside it (or
   // without valid depth) are background for every later step, keypoints on them are removed.
@@ -86,6 +101,29 @@ struct DepthClusterOptions {
   double deriche_omega = 0.01;
   float edge_low_step_m = 0.02F;
   float edge_high_step_m = 0.04F;
+
+  // Steps 3-4 and Sect. 3.2.2: how connectivity is decided (see the top of the file).
+  ClusterConnectivity connectivity = ClusterConnectivity::kRegions;
+  // kRegions: two 4-neighbouring pixels are on one surface when their depths differ by at most
+  // region_step_m + region_step_per_m2 * z^2 (depth noise and quantisation grow with z^2: the
+  // Kinect model quantises in steps of 2.9e-3 z^2; tighter limits, 0.002 + 0.0035 z^2, cut Kinect
+  // faces into strips: recall on the traverse 56 % instead of 76 %); regions smaller than
+  // region_min_area_px are dropped. A depth keypoint on a silhouette (on the edge that bounds its
+  // region) takes the region within region_search_px whose depth is nearest its own.
+  float region_step_m = 0.01F;
+  float region_step_per_m2 = 0.006F;
+  int region_min_area_px = 150;
+  int region_search_px = 3;
+  // kRegions: creases bound regions too (two touching surfaces at an angle, no depth step: a slab
+  // leaning on a box), where |Hessian of 1/z| * z, 1/z smoothed by a Gaussian of
+  // region_crease_sigma_px, exceeds region_crease_threshold (1/z is affine in the image on a
+  // plane). 0 = off. On the synthetic Kinect frames faces stay below about 3e-4, creases reach 2e-3.
+  float region_crease_threshold = 1e-3F;
+  double region_crease_sigma_px = 3.0;
+  // kRegions: a region is a cluster only when it holds a link component of depth keypoints (the
+  // seed's depth cluster); false = every region with min_cluster_keypoints keypoints is one (a face
+  // bounded by creases often has no depth keypoint of its own: they sit on its silhouette).
+  bool region_requires_depth_members = true;
 
   // Depth keypoints within merge_radius_px of each other (and within segment.depth_threshold_m in depth)
   // are one node: SIFT finds a corner at several scales, and a clump is one point of the surface.

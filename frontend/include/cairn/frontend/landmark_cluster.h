@@ -14,7 +14,9 @@ struct LandmarkCluster {
   std::vector<int> keypoints;
   // Indices into the frame's depth-image FeatureSet (the linked cluster members).
   std::vector<int> depth_members;
-  // Boundary in pixels: convex hull of the member depth keypoints, counter-clockwise.
+  // Boundary in pixels, counter-clockwise: the convex hull of the member depth keypoints
+  // (ClusterConnectivity::kSegments), or of the members and the landmark's keypoints (kRegions,
+  // whose keypoints fill the members' depth-continuous region).
   std::vector<cv::Point2f> boundary;
   Eigen::Vector3d centroid_camera = Eigen::Vector3d::Zero();  // mean of the keypoints' 3D points, m
   Eigen::Vector3d extent = Eigen::Vector3d::Zero();           // axis-aligned size in the camera frame, m

@@ -2,7 +2,10 @@
 // Recall of landmark matching against synthetic ground truth (object ids and true poses), as seed 000
 // defines it: matched clusters / clusters in the overlap of two views, and the same for single
 // keypoints (the seed: 85 % for clusters, 42 % for single SIFT keypoints).
+#include <optional>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "cairn/frontend/cluster_matching.h"
 #include "cairn/frontend/features.h"
@@ -25,6 +28,16 @@ struct RecallCounts {
 
 /// True when both frames carry what the evaluation needs: object ids and true poses.
 bool HasRecallTruth(const Frame& frame);
+
+/// The object id under a pixel (0 = nothing, or outside the image).
+int ObjectAt(const Frame& frame, const Eigen::Vector2f& pixel);
+
+/// Where keypoint k of view a appears in view b (true poses and depth), if it is visible there: in
+/// the image, on the same object, not hidden behind a nearer surface. Needs HasRecallTruth.
+std::optional<Eigen::Vector2f> TrueProjection(const Frame& frame_a, const Keypoint& k, const Frame& frame_b);
+
+/// The object most of a cluster's keypoints lie on (ties: the smaller id).
+int MajorityObject(const Frame& frame, const FeatureSet& features, const LandmarkCluster& cluster);
 
 /// A cluster of view a is in the overlap when most of its keypoints are visible in view b (project
 /// inside the image onto the same object, unoccluded); a match is right when both clusters' majority

@@ -1,0 +1,107 @@
+#include "depth_regions.h"
+
+#include <cmath>
+#include <limits>
+
+#include <opencv2/imgproc.hpp>
+
+namespace cairn::clusters {
+namespace {
+
+float StepLimit(const DepthRegionOptions& o, float z) { return o.step_m + o.step_per_m2 * z * z; }
+
+}  // namespace
+
+cv::Mat CreaseStrength(const cv::Mat& depth, const cv::Mat& valid, double sigma_px) {
+  cv::Mat w(depth.size(), CV_32FC1, cv::Scalar(0)), m(depth.size(), CV_32FC1, cv::Scalar(0));
+  for (int v = 0; v < depth.rows; ++v) {
+    const float* z = depth.ptr<float>(v);
+    const unsigned char* ok = valid.ptr<unsigned char>(v);
+    float* wv = w.ptr<float>(v);
+    float* mv = m.ptr<float>(v);
+    for (int u = 0; u < depth.cols; ++u)
+      if (ok[u] != 0) wv[u] = 1.0F / z[u], mv[u] = 1.0F;
+  }
+  // Normalised convolution: the mean inverse depth of the valid pixels around each pixel.
+  cv::Mat ws, ms;
+  cv::GaussianBlur(w, ws, cv::Size(), sigma_px);
+  cv::GaussianBlur(m, ms, cv::Size(), sigma_px);
+  ws /= cv::max(ms, 1e-3);
+  cv::Mat wxx, wxy, wyy;
+  cv::Sobel(ws, wxx, CV_32F, 2, 0, 3);
+  cv::Sobel(ws, wxy, CV_32F, 1, 1, 3);
+  cv::Sobel(ws, wyy, CV_32F, 0, 2, 3);
+  cv::Mat strength(depth.size(), CV_32FC1, cv::Scalar(0));
+  for (int v = 0; v < depth.rows; ++v) {
+    const float* z = depth.ptr<float>(v);
+    const unsigned char* ok = valid.ptr<unsigned char>(v);
+    const float *a = wxx.ptr<float>(v), *b = wxy.ptr<float>(v), *c = wyy.ptr<float>(v), *mv = ms.ptr<float>(v);
+    float* out = strength.ptr<float>(v);
+    for (int u = 0; u < depth.cols; ++u)
+      if (ok[u] != 0 && mv[u] > 0.9F)  // near holes the smoothed inverse depth is not trusted
+        out[u] = std::sqrt(a[u] * a[u] + 2.0F * b[u] * b[u] + c[u] * c[u]) * z[u];
+  }
+  return strength;
+}
+
+DepthRegions SegmentDepthRegions(const cv::Mat& depth, const cv::Mat& valid, const cv::Mat& edges,
+                                 const DepthRegionOptions& options) {
+  // Open pixels: foreground, off the edges. A depth step between two 4-neighbours closes the
+  // farther of the two, so no 4-connected path joins the near surface to the far one there.
+  cv::Mat open = valid.clone();
+  if (!edges.empty()) open.setTo(0, edges);
+  cv::Mat closed(depth.size(), CV_8UC1, cv::Scalar(0));
+  for (int v = 0; v < depth.rows; ++v) {
+    const float* z = depth.ptr<float>(v);
+    const float* z_below = v + 1 < depth.rows ? depth.ptr<float>(v + 1) : nullptr;
+    const unsigned char* ok = valid.ptr<unsigned char>(v);
+    const unsigned char* ok_below = z_below != nullptr ? valid.ptr<unsigned char>(v + 1) : nullptr;
+    for (int u = 0; u < depth.cols; ++u) {
+      if (ok[u] == 0) continue;
+      if (u + 1 < depth.cols && ok[u + 1] != 0) {
+        const float far = std::max(z[u], z[u + 1]);
+        if (std::abs(z[u] - z[u + 1]) > StepLimit(options, far)) closed.at<unsigned char>(v, z[u] > z[u + 1] ? u : u + 1) = 255;
+      }
+      if (z_below != nullptr && ok_below[u] != 0) {
+        const float far = std::max(z[u], z_below[u]);
+        if (std::abs(z[u] - z_below[u]) > StepLimit(options, far))
+          closed.at<unsigned char>(z[u] > z_below[u] ? v : v + 1, u) = 255;
+      }
+    }
+  }
+  open.setTo(0, closed);
+  if (options.crease_threshold > 0.0F)
+    open.setTo(0, CreaseStrength(depth, valid, options.crease_sigma_px) > options.crease_threshold);
+  DepthRegions regions;
+  cv::Mat stats, centroids;
+  const int n = cv::connectedComponentsWithStats(open, regions.labels, stats, centroids, 4, CV_32S);
+  // Relabel: drop the specks, number the rest 1..count.
+  std::vector<int> relabel(static_cast<std::size_t>(n), 0);
+  for (int l = 1; l < n; ++l)
+    if (stats.at<int>(l, cv::CC_STAT_AREA) >= options.min_area_px) relabel[static_cast<std::size_t>(l)] = ++regions.count;
+  for (int v = 0; v < regions.labels.rows; ++v) {
+    int* label = regions.labels.ptr<int>(v);
+    for (int u = 0; u < regions.labels.cols; ++u) label[u] = relabel[static_cast<std::size_t>(label[u])];
+  }
+  return regions;
+}
+
+int RegionAt(const DepthRegions& regions, const cv::Mat& depth, const Eigen::Vector2f& pixel, float z,
+             int radius_px) {
+  const int u0 = static_cast<int>(std::lround(pixel.x())), v0 = static_cast<int>(std::lround(pixel.y()));
+  const cv::Mat& labels = regions.labels;
+  if (u0 < 0 || v0 < 0 || u0 >= labels.cols || v0 >= labels.rows) return 0;
+  if (labels.at<int>(v0, u0) > 0) return labels.at<int>(v0, u0);
+  int best = 0;
+  float best_difference = std::numeric_limits<float>::infinity();
+  for (int v = std::max(0, v0 - radius_px); v <= std::min(labels.rows - 1, v0 + radius_px); ++v)
+    for (int u = std::max(0, u0 - radius_px); u <= std::min(labels.cols - 1, u0 + radius_px); ++u) {
+      const int label = labels.at<int>(v, u);
+      if (label == 0) continue;
+      const float difference = std::abs(depth.at<float>(v, u) - z);
+      if (difference < best_difference) best_difference = difference, best = label;
+    }
+  return best;
+}
+
+}  // namespace cairn::clusters

@@ -1,0 +1,49 @@
+#pragma once
+// Internal to the landmark clustering, exposed for its tests: depth-continuous regions of the
+// foreground, bounded by the Canny-Deriche edges (seed 000 Sect. 3.2.1 steps 1-2 combined): region
+// growing on depth decides which keypoints are connected without crossing a depth discontinuity
+// (what Eqs. 4-7 test along a single segment, decided here for the whole surface at once).
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+namespace cairn::clusters {
+
+struct DepthRegionOptions {
+  // Two 4-neighbouring foreground pixels belong to one surface when their depths differ by at most
+  // step_m + step_per_m2 * z^2 (z the larger depth): a structured-light sensor's depth noise and
+  // quantisation grow with z^2 (the Kinect model quantises in steps of 2.9e-3 z^2 m), and a
+  // slanted surface changes depth by z tan(incidence) / f per pixel.
+  float step_m = 0.01F;
+  float step_per_m2 = 0.006F;
+  int min_area_px = 150;  // smaller regions (specks between edges) are no surface
+  // Creases (where two touching surfaces meet at an angle, with no depth step: a slab leaning on a
+  // box) bound regions too: inverse depth 1/z is affine in the image on a plane, so its second
+  // derivatives (smoothed with a Gaussian of crease_sigma_px) vanish on planes and peak on creases.
+  // A pixel is on a crease when the norm of that Hessian, times z (the response falls with 1/z),
+  // exceeds crease_threshold (1/px^2). 0 = no crease test.
+  float crease_threshold = 0.0F;
+  double crease_sigma_px = 3.0;
+};
+
+struct DepthRegions {
+  cv::Mat labels;  // CV_32SC1, 0 = no region (background, edge, depth step, speck), else 1..count
+  int count = 0;
+};
+
+/// The regions of `valid` (CV_8UC1 foreground) pixels not on `edges` (CV_8UC1, may be empty) that
+/// are 4-connected through depth-continuous neighbours. `depth` CV_32FC1 metres.
+DepthRegions SegmentDepthRegions(const cv::Mat& depth, const cv::Mat& valid, const cv::Mat& edges,
+                                 const DepthRegionOptions& options);
+
+/// The crease strength |H(1/z)| * z per pixel (CV_32FC1; 0 outside `valid`), see crease_threshold.
+cv::Mat CreaseStrength(const cv::Mat& depth, const cv::Mat& valid, double sigma_px);
+
+/// The region under a pixel: its own label, else the label of the pixel within `radius_px` whose
+/// depth is nearest to z (keypoints on a silhouette sit on the edge that bounds their region).
+/// 0 when there is none.
+int RegionAt(const DepthRegions& regions, const cv::Mat& depth, const Eigen::Vector2f& pixel, float z,
+             int radius_px);
+
+}  // namespace cairn::clusters
