@@ -1,30 +1,43 @@
 // Frontend benchmarks, one JSON object per line on stdout:
 //  - real frames (default: the shared fr1/xyz frames): ATE RMSE (TUM rules) of the per-frame
-//    trajectory and milliseconds per frame, side by side with OpenCV's RGB-D odometry (contrib rgbd),
-//    each method on the same frames in the same run;
+//    trajectory and milliseconds per frame, side by side with OpenCV's RGB-D odometry (contrib
+//    rgbd), each method on the same frames in the same run;
 //  - --synthetic N: N-frame traverse and loop with the kinect and structured-light models: the
-//    accumulated position error against the distance travelled (no loop closure), keyframes, fallbacks,
-//    cluster and keypoint recall.
+//    accumulated position error against the distance travelled (no loop closure), keyframes,
+//    fallbacks, cluster and keypoint recall.
 //
 //   cairn_odometry_bench [TUM_DIR] [--repeats N] [--synthetic N] [--no-real] [--only SUBSTRING]
-//                        [--detection-scale S] [--icp-source-points N]
-//                        [--trajectory traverse|loop] [--sensor MODEL]
+//                        [--detection-scale S] [--icp-source-points N] [--icp-huber K]
+//                        [--icp-boundary R]
+//                        [--keyframe-min-matches N] [--flann-checks N]
+//                        [--icp-depth-weighting 0|1]
+//                        [--trajectory traverse|loop] [--sensor MODEL] [--per-frame FILE] [--cache
+//                        DIR]
+//
+// --cache DIR (synthetic): the rendered frames (image, depth, validity, true pose; no object ids,
+// so no recall and no per-frame clusters) are kept in DIR and read from there by later runs, for
+// quick experiments on the drift. The reported figures come from runs without it.
+// --per-frame FILE (synthetic): one JSON line per frame with its registration and its error against
+// the truth relative to the keyframe it was registered to (translation mm, rotation deg, in the
+// keyframe's camera frame), for finding where the drift comes from.
 //
 // Times are wall-clock and process CPU time per frame (median over the repeats); the cairn methods
 // also report the per-stage wall times of OdometryStageTimes (mean per frame, from the median run).
 
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <functional>
-#include <optional>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 #include <opencv2/core/eigen.hpp>
 #include <opencv2/imgproc.hpp>
@@ -38,16 +51,29 @@
 #include "cairn/frontend/visual_odometry.h"
 #include "cairn/graph/trajectory.h"
 #include "cairn/graph/trajectory_metrics.h"
+#include "cli/heap_pages.h"
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// Command-line overrides of the ICP options of the cairn methods (< 0: the default).
+double g_icp_huber = -1, g_icp_boundary = -1;
+int g_keyframe_min_matches = -1, g_flann_checks = -1, g_depth_weighting = -1;
+void ApplyOverrides(cairn::OdometryOptions* options) {
+  if (g_depth_weighting >= 0) options->icp.depth_noise_weighting = g_depth_weighting != 0;
+  if (g_flann_checks > 0) options->registration_flann_checks = g_flann_checks;
+  if (g_keyframe_min_matches >= 0) options->keyframe_min_matches = g_keyframe_min_matches;
+  if (g_icp_huber >= 0) options->icp.huber_k = g_icp_huber;
+  if (g_icp_boundary >= 0) options->icp.boundary_ratio = g_icp_boundary;
+}
 
 struct RunResult {
   cairn::Trajectory trajectory;
   double ms_per_frame = 0;
   double cpu_ms_per_frame = 0;
   std::optional<cairn::OdometryStageTimes> stages;  // mean per frame (cairn only)
+  int keyframes = -1;                               // cairn only
 };
 
 double CpuMilliseconds() {
@@ -108,6 +134,7 @@ RunResult RunCairn(const std::vector<cairn::Frame>& frames, cairn::OdometryMode 
   options.mode = mode;
   if (detection_scale > 0) options.features.detection_scale = detection_scale;
   if (icp_source_points >= 0) options.icp.max_source_points = icp_source_points;
+  ApplyOverrides(&options);
   cairn::VisualOdometry odometry(options);
   RunResult r;
   cairn::OdometryStageTimes stages;
@@ -121,6 +148,7 @@ RunResult RunCairn(const std::vector<cairn::Frame>& frames, cairn::OdometryMode 
   r.ms_per_frame = std::chrono::duration<double, std::milli>(Clock::now() - start).count() / frames.size();
   r.cpu_ms_per_frame = (CpuMilliseconds() - cpu_start) / frames.size();
   r.stages = Scaled(stages, 1.0 / static_cast<double>(frames.size()));
+  r.keyframes = static_cast<int>(odometry.Keyframes().size());
   return r;
 }
 
@@ -131,8 +159,75 @@ double PathLength(const cairn::Trajectory& t) {
   return length;
 }
 
-void RunSynthetic(std::size_t frames, const std::string& only_trajectory, const std::string& only_sensor,
-                  double detection_scale, int icp_source_points) {
+void WriteMat(std::ofstream& out, const cv::Mat& m) {
+  const int header[3] = {m.type(), m.rows, m.cols};
+  out.write(reinterpret_cast<const char*>(header), sizeof(header));
+  const cv::Mat c = m.isContinuous() ? m : m.clone();
+  out.write(reinterpret_cast<const char*>(c.data),
+            static_cast<std::streamsize>(c.total() * c.elemSize()));
+}
+
+cv::Mat ReadMat(std::ifstream& in) {
+  int header[3] = {0, 0, 0};
+  in.read(reinterpret_cast<char*>(header), sizeof(header));
+  if (header[1] == 0) return {};
+  cv::Mat m(header[1], header[2], header[0]);
+  in.read(reinterpret_cast<char*>(m.data), static_cast<std::streamsize>(m.total() * m.elemSize()));
+  return m;
+}
+
+// The frame from the cache file when it exists, else simulated (and cached when a path is given).
+cairn::Frame CachedFrame(const std::string& path, const std::function<cairn::Frame()>& simulate,
+                         const cairn::PinholeCamera& camera) {
+  if (!path.empty()) {
+    std::ifstream in(path, std::ios::binary);
+    if (in) {
+      cairn::Frame f;
+      double pose[8];
+      in.read(reinterpret_cast<char*>(pose), sizeof(pose));
+      f.timestamp = pose[0];
+      f.T_world_camera_truth = cairn::Pose3(Eigen::Quaterniond(pose[7], pose[4], pose[5], pose[6]),
+                                            Eigen::Vector3d(pose[1], pose[2], pose[3]));
+      f.image = ReadMat(in);
+      f.depth = ReadMat(in);
+      f.valid = ReadMat(in);
+      f.camera = camera;
+      if (in) return f;
+    }
+  }
+  cairn::Frame f = simulate();
+  if (!path.empty()) {
+    std::ofstream out(path, std::ios::binary);
+    const cairn::Pose3& T = *f.T_world_camera_truth;
+    const double pose[8] = {f.timestamp,    T.translation.x(), T.translation.y(), T.translation.z(),
+                            T.rotation.x(), T.rotation.y(),    T.rotation.z(),    T.rotation.w()};
+    out.write(reinterpret_cast<const char*>(pose), sizeof(pose));
+    WriteMat(out, f.image);
+    WriteMat(out, f.depth);
+    WriteMat(out, f.valid);
+  }
+  return f;
+}
+
+// Error of the estimated T_keyframe_frame against the true one, in the keyframe's camera frame.
+nlohmann::json RelativeError(const cairn::Pose3& T_kf_est, const cairn::Pose3& T_kf_true) {
+  const cairn::Pose3 E = T_kf_true.inverse() * T_kf_est;
+  const Eigen::AngleAxisd aa(E.rotation);
+  const Eigen::Vector3d w = aa.axis() * aa.angle() * 180.0 / M_PI;
+  const Eigen::Vector3d dt = (T_kf_est.translation - T_kf_true.translation) * 1e3;
+  return {{"dt_mm", {dt.x(), dt.y(), dt.z()}},
+          {"t_mm", dt.norm()},
+          {"dr_deg", {w.x(), w.y(), w.z()}},
+          {"r_deg", aa.angle() * 180.0 / M_PI},
+          {"motion_mm", T_kf_true.translation.norm() * 1e3},
+          {"motion_deg", T_kf_true.angle() * 180.0 / M_PI}};
+}
+
+void RunSynthetic(std::size_t frames, const std::string& only_trajectory,
+                  const std::string& only_sensor, double detection_scale, int icp_source_points,
+                  const std::string& per_frame_path, const std::string& cache_dir) {
+  std::ofstream per_frame;
+  if (!per_frame_path.empty()) per_frame.open(per_frame_path);
   using namespace cairn::synthetic;
   const Scene scene = GenerateRubbleScene(SceneOptions{});
   for (const char* trajectory_name : {"traverse", "loop"}) {
@@ -148,6 +243,7 @@ void RunSynthetic(std::size_t frames, const std::string& only_trajectory, const 
       cairn::OdometryOptions options;
       if (detection_scale > 0) options.features.detection_scale = detection_scale;
       if (icp_source_points >= 0) options.icp.max_source_points = icp_source_points;
+      ApplyOverrides(&options);
       cairn::VisualOdometry odometry(options);
       double max_error = 0, odometry_ms = 0;
       int fallbacks = 0;
@@ -155,9 +251,22 @@ void RunSynthetic(std::size_t frames, const std::string& only_trajectory, const 
       cairn::OdometryStageTimes stages;
       cairn::Pose3 T_world_camera;
       double clusters = 0;
+      std::vector<cairn::Pose3> estimates;  // per frame, for the per-frame errors
       for (std::size_t i = 0; i < truth.size(); ++i) {
-        const cairn::Frame frame = SimulateFrame(scene, camera, truth[i].T_world_body, truth[i].timestamp, sensor,
-                                                 MixSeed(scene.seed, i));
+        std::string cache_path;
+        if (!cache_dir.empty()) {
+          const std::string folder = cache_dir + "/" + trajectory_name + "_" + ToString(model) +
+                                     "_" + std::to_string(truth.size());
+          std::filesystem::create_directories(folder);
+          cache_path = folder + "/" + std::to_string(i) + ".bin";
+        }
+        const cairn::Frame frame = CachedFrame(
+            cache_path,
+            [&] {
+              return SimulateFrame(scene, camera, truth[i].T_world_body, truth[i].timestamp, sensor,
+                                   MixSeed(scene.seed, i));
+            },
+            camera);
         const cairn::OdometryFrameResult r = odometry.Process(frame);
         odometry_ms += r.times.total;
         stages += r.times;
@@ -167,6 +276,32 @@ void RunSynthetic(std::size_t frames, const std::string& only_trajectory, const 
         if (r.keypoint_recall) keypoint_recall += *r.keypoint_recall;
         const cairn::Pose3 T_first_i = truth.front().T_world_body.inverse() * truth[i].T_world_body;
         max_error = std::max(max_error, (r.T_world_camera.translation - T_first_i.translation).norm());
+        estimates.push_back(r.T_world_camera);
+        if (per_frame.is_open()) {
+          // The keyframe this frame was registered to (for a new keyframe: its predecessor).
+          const auto& kfs = odometry.Keyframes();
+          std::size_t kf_frame = 0;
+          int kf_id = r.is_keyframe && kfs.size() >= 2 ? kfs[kfs.size() - 2].id : r.keyframe_id;
+          for (std::size_t j = 0; j <= i; ++j)
+            if (std::abs(truth[j].timestamp - kfs[static_cast<std::size_t>(kf_id)].timestamp) <
+                1e-9)
+              kf_frame = j;
+          const cairn::Pose3 T_kf_est = estimates[kf_frame].inverse() * r.T_world_camera;
+          const cairn::Pose3 T_kf_true =
+              truth[kf_frame].T_world_body.inverse() * truth[i].T_world_body;
+          nlohmann::json line = RelativeError(T_kf_est, T_kf_true);
+          line["sequence"] = std::string(trajectory_name) + " " + ToString(model);
+          line["frame"] = i;
+          line["keyframe_frame"] = kf_frame;
+          line["is_keyframe"] = r.is_keyframe;
+          line["registration"] = cairn::RegistrationName(r.registration);
+          line["inliers"] = r.inliers;
+          line["matches"] = r.keypoint_matches;
+          line["degenerate"] = r.degenerate;
+          line["dsig"] = r.used_dsig;
+          line["error_mm"] = (r.T_world_camera.translation - T_first_i.translation).norm() * 1e3;
+          per_frame << line.dump() << "\n";
+        }
         T_world_camera = r.T_world_camera;
         std::cerr << "\r" << trajectory_name << " " << ToString(model) << " " << i + 1 << "/" << truth.size() << std::flush;
       }
@@ -200,6 +335,9 @@ void RunSynthetic(std::size_t frames, const std::string& only_trajectory, const 
 }  // namespace
 
 int main(int argc, char** argv) {
+  // The programs' heap settings (as in `cairn odometry`); process-wide, so the OpenCV methods run
+  // with them as well.
+  cairn::cli::PreferLargeHeapPages();
   std::string folder = std::string(CAIRN_SHARED_DATASETS_DIR) + "/rgbd/tum_fr1_xyz_first37";
   int repeats = 3;
   std::size_t synthetic_frames = 0;
@@ -208,6 +346,8 @@ int main(int argc, char** argv) {
   int icp_source_points = -1;  // >= 0: OdometryOptions::icp.max_source_points (0 = all)
   std::string only;  // run only the real-frame methods whose name contains this
   std::string only_trajectory, only_sensor;  // synthetic: "traverse" | "loop", a sensor model name
+  std::string per_frame_path;                // synthetic: per-frame errors (JSON lines)
+  std::string cache_dir;                     // synthetic: rendered frames kept here
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--repeats" && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
@@ -218,11 +358,26 @@ int main(int argc, char** argv) {
     else if (a == "--icp-source-points" && i + 1 < argc) icp_source_points = std::atoi(argv[++i]);
     else if (a == "--trajectory" && i + 1 < argc) only_trajectory = argv[++i];
     else if (a == "--sensor" && i + 1 < argc) only_sensor = argv[++i];
+    else if (a == "--per-frame" && i + 1 < argc)
+      per_frame_path = argv[++i];
+    else if (a == "--cache" && i + 1 < argc)
+      cache_dir = argv[++i];
+    else if (a == "--icp-huber" && i + 1 < argc)
+      g_icp_huber = std::atof(argv[++i]);
+    else if (a == "--icp-boundary" && i + 1 < argc)
+      g_icp_boundary = std::atof(argv[++i]);
+    else if (a == "--keyframe-min-matches" && i + 1 < argc)
+      g_keyframe_min_matches = std::atoi(argv[++i]);
+    else if (a == "--flann-checks" && i + 1 < argc)
+      g_flann_checks = std::atoi(argv[++i]);
+    else if (a == "--icp-depth-weighting" && i + 1 < argc)
+      g_depth_weighting = std::atoi(argv[++i]);
     else folder = a;
   }
   if (synthetic_frames > 0) {
     try {
-      RunSynthetic(synthetic_frames, only_trajectory, only_sensor, detection_scale, icp_source_points);
+      RunSynthetic(synthetic_frames, only_trajectory, only_sensor, detection_scale,
+                   icp_source_points, per_frame_path, cache_dir);
     } catch (const std::exception& e) {
       std::cerr << "odometry_bench: synthetic: " << e.what() << "\n";
       return 1;
@@ -270,6 +425,7 @@ int main(int argc, char** argv) {
                           {"cpu_ms_per_frame_median", cpu[cpu.size() / 2]},
                           {"repeats", repeats}};
       if (median.stages) line["stages_ms_per_frame"] = StagesJson(*median.stages);
+      if (median.keyframes >= 0) line["keyframes"] = median.keyframes;
       std::cout << line.dump() << std::endl;
     }
   } catch (const std::exception& e) {

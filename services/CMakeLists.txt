@@ -3,12 +3,12 @@
 #   cairn-sensor  sensor tools (synth, decode): + frontend/OpenCV; `cairn synth` execs it
 add_subdirectory(dds)  # cairn::dds, the C++ layer over Cyclone DDS
 add_subdirectory(nodes)  # cairn::nodes, the backend and frontend nodes
-set(CAIRN_CLI_COMMON cli/terminal.cpp cli/run_app.cpp)
+set(CAIRN_CLI_COMMON cli/terminal.cpp cli/run_app.cpp cli/heap_pages.cpp)
 # The accuracy report (`cairn report`), also written by `cairn run` / `cairn demo` in cairn-sensor.
 add_library(cairn_cli_report STATIC cli/report_model.cpp cli/report_html.cpp
   cli/report_markdown.cpp cli/report_write.cpp cli/svg_plot.cpp cli/trajectory_plots.cpp)
 target_link_libraries(cairn_cli_report PUBLIC cairn::graph nlohmann_json::nlohmann_json)
-add_executable(cairn cli/main.cpp cli/heap_pages.cpp ${CAIRN_CLI_COMMON} cli/optimize_command.cpp
+add_executable(cairn cli/main.cpp ${CAIRN_CLI_COMMON} cli/optimize_command.cpp
   cli/graph_sim_command.cpp cli/eval_command.cpp cli/demo_command.cpp cli/report_command.cpp)
 target_link_libraries(cairn PRIVATE cairn_cli_report cairn::backend cairn::graph CLI11::CLI11
                       nlohmann_json::nlohmann_json Threads::Threads)

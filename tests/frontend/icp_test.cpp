@@ -488,6 +488,59 @@ TEST(Icp, SubsampledSourceKeepsAccuracy) {
   ExpectSameResult(AlignPointToPlane(scene.source, target, guess, options), full, 1e-9);
 }
 
+// Two views of a rough height field that overlap by 70 % (the source seen 0.3 m to the side),
+// sampled on a depth camera's regular grid with 1 mm noise: the source points beyond the target's
+// edge have no true partner. Associated with the target's border points they pull the pose to one
+// side (on the synthetic odometry loop, a rotation error growing with the baseline); with the
+// border points left out (IcpOptions::boundary_ratio) ICP recovers the truth.
+TEST(Icp, PartialOverlapIsNotPulledToTheTargetBorder) {
+  auto surface = [](double x, double y) {
+    return 1.0 + 0.06 * std::sin(15.0 * x) * std::cos(12.0 * y) + 0.04 * std::sin(23.0 * y + 1.0) +
+           0.03 * std::cos(19.0 * x - 7.0 * y);
+  };
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.001);
+  auto view = [&](double x0) {
+    std::vector<Eigen::Vector3d> points;
+    for (double x = x0 - 0.5; x <= x0 + 0.5 + 1e-9; x += 0.01)
+      for (double y = -0.4; y <= 0.4 + 1e-9; y += 0.01)
+        points.emplace_back(x, y, surface(x, y) + noise(rng));
+    return points;
+  };
+  const Pose3 T_target_source =
+      Pose3::FromRotationVector(1.0 * kDegToRad * Eigen::Vector3d(0.2, -0.5, 1.0).normalized(),
+                                Eigen::Vector3d(0.3, 0.0, 0.0));
+  const std::vector<Eigen::Vector3d> target = view(0.0);
+  // The source sees the world shifted by 0.3 m; its points in its own frame.
+  std::vector<Eigen::Vector3d> source_world = view(0.3);
+  const std::vector<Eigen::Vector3d> source = Transform(T_target_source.inverse(), source_world);
+  const Pose3 guess =
+      Pose3::FromRotationVector(0.5 * kDegToRad * Eigen::Vector3d(1.0, 0.0, 1.0).normalized(),
+                                Eigen::Vector3d(0.005, -0.004, 0.003)) *
+      T_target_source;
+
+  IcpOptions options;
+  options.boundary_ratio = 0.3;  // the grid sampling the test is meant for
+  const IcpResult result = AlignPointToPlane(source, target, guess, options);
+  ASSERT_TRUE(result.converged) << result.failure;
+  EXPECT_FALSE(result.degenerate);
+  const Vector6d error = RightTangentError(result.T_target_source, T_target_source);
+  IcpOptions all_points = options;
+  all_points.boundary_ratio = 0.0;
+  const IcpResult with_border = AlignPointToPlane(source, target, guess, all_points);
+  ASSERT_TRUE(with_border.converged) << with_border.failure;
+  const Vector6d error_with_border =
+      RightTangentError(with_border.T_target_source, T_target_source);
+  std::printf("[ Icp ] 70 %% overlap: %.3f mm, %.4f deg (border points kept: %.3f mm, %.4f deg)\n",
+              1e3 * error.head<3>().norm(), error.tail<3>().norm() / kDegToRad,
+              1e3 * error_with_border.head<3>().norm(),
+              error_with_border.tail<3>().norm() / kDegToRad);
+  EXPECT_LT(error.head<3>().norm(), 0.5e-3);
+  EXPECT_LT(error.tail<3>().norm(), 0.02 * kDegToRad);
+  // The cause it removes: with the border points the same data gives several times the error.
+  EXPECT_GT(error_with_border.head<3>().norm(), 3.0 * error.head<3>().norm());
+}
+
 TEST(Icp, BadOptionsThrow) {
   std::mt19937 rng(7);
   const std::vector<Eigen::Vector3d> cloud = SampleBoxCorner(100, 0.001, rng);
@@ -496,6 +549,13 @@ TEST(Icp, BadOptionsThrow) {
   EXPECT_THROW(AlignPointToPlane(cloud, cloud, Pose3::Identity(), bad), InputError);
   bad = IcpOptions();
   bad.normal_neighbours = 2;
+  EXPECT_THROW(AlignPointToPlane(cloud, cloud, Pose3::Identity(), bad), InputError);
+  bad = IcpOptions();
+  bad.boundary_ratio = -0.1;
+  EXPECT_THROW(AlignPointToPlane(cloud, cloud, Pose3::Identity(), bad), InputError);
+  EXPECT_THROW(PointToPlaneTarget(cloud, 12, -0.1), InputError);
+  bad = IcpOptions();
+  bad.huber_k = -1.0;
   EXPECT_THROW(AlignPointToPlane(cloud, cloud, Pose3::Identity(), bad), InputError);
   bad = IcpOptions();
   bad.max_source_points = -1;

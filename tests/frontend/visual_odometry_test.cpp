@@ -60,6 +60,29 @@ TEST(VisualOdometry, KinectTraverseDriftsLessThanTwoPercentOfThePath) {
   EXPECT_GE(keyframes, 1);
 }
 
+// Two views 0.41 m apart along a straight side of the 300-frame loop (the camera moves sideways,
+// about a third of the keyframe's view has left the image). The per-frame errors of the synthetic
+// sequences grew with such baselines while the source points outside the keyframe's view were
+// pulled to its border in ICP (here 8.3 mm and 0.34 deg with the former ICP settings: all target
+// points, least squares, equal weights); now 0.9 mm and 0.01 deg.
+TEST(VisualOdometry, SidewaysBaselineIsRegisteredWithoutBias) {
+  synthetic::TrajectoryOptions to;
+  to.frames = 300;
+  const Trajectory loop = synthetic::LoopTrajectory(DefaultScene().room_size, to);
+  const StampedPose& keyframe = loop[209];
+  const StampedPose& frame = loop[217];
+  VisualOdometry odometry;
+  odometry.Process(SyntheticFrame(keyframe, synthetic::SensorModel::kKinect, 309));
+  const OdometryFrameResult r =
+      odometry.Process(SyntheticFrame(frame, synthetic::SensorModel::kKinect, 317));
+  ASSERT_EQ(r.registration, Registration::kKeyframe);
+  const Pose3 T_truth = keyframe.T_world_body.inverse() * frame.T_world_body;
+  const Pose3 error = T_truth.inverse() * r.T_world_camera;
+  ASSERT_GT(T_truth.translation.norm(), 0.4);
+  EXPECT_LT((r.T_world_camera.translation - T_truth.translation).norm(), 1.5e-3);
+  EXPECT_LT(error.angle(), 0.08 * M_PI / 180.0);
+}
+
 TEST(VisualOdometry, StaticCameraStaysOnOneKeyframe) {
   synthetic::TrajectoryOptions to;
   to.frames = 1;

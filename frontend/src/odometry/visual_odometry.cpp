@@ -226,7 +226,7 @@ struct VisualOdometry::Impl {
       Cloud(d, landmarks, times);
       const auto start = Clock::now();
       std::optional<std::vector<Eigen::Vector3d>>& cloud = landmarks ? d.landmark_cloud : d.cloud;
-      target.emplace(std::move(*cloud), options.icp.normal_neighbours);
+      target.emplace(std::move(*cloud), options.icp.normal_neighbours, options.icp.boundary_ratio);
       cloud.reset();
       times->icp += MillisecondsSince(start);
     }
@@ -292,7 +292,7 @@ struct VisualOdometry::Impl {
         for (std::size_t i = 0; i < features_reference.size(); ++i)
           if (features_reference.keypoints[i].has_depth) with_depth_reference.push_back(static_cast<int>(i));
         reference.keypoint_index.emplace(features_reference, std::move(with_depth_reference),
-                                         options.matching.flann_checks);
+                                         options.registration_flann_checks);
       }
       matches = reference.keypoint_index->Match(features_current, with_depth_current, options.matching.ratio);
       result->single_matches = matches;
@@ -355,7 +355,9 @@ struct VisualOdometry::Impl {
       return result;
     }
     start = Clock::now();
-    if (!reference.dsig_target) reference.dsig_target.emplace(b.cloud, options.dsig_icp.normal_neighbours);
+    if (!reference.dsig_target)
+      reference.dsig_target.emplace(b.cloud, options.dsig_icp.normal_neighbours,
+                                    options.dsig_icp.boundary_ratio);
     const IcpResult icp = AlignPointToPlane(a.cloud, *reference.dsig_target, ransac.T_a_b, options.dsig_icp);
     times->icp += MillisecondsSince(start);
     if (!icp.converged) {

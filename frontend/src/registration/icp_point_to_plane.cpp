@@ -14,6 +14,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <nanoflann.hpp>
+#include <opencv2/core/utility.hpp>
 
 #include "cairn/graph/error.h"
 
@@ -62,11 +63,13 @@ namespace internal {
 // that safe across threads (see PointToPlaneTarget).
 class PointToPlaneSurface {
  public:
-  PointToPlaneSurface(std::vector<Eigen::Vector3d> points, int normal_neighbours)
+  PointToPlaneSurface(std::vector<Eigen::Vector3d> points, int normal_neighbours,
+                      double boundary_ratio)
       : points_(std::move(points)),
         adaptor_{points_},
         tree_(3, adaptor_, nanoflann::KDTreeSingleIndexAdaptorParams(/*leaf_max_size=*/10)),
         normal_neighbours_(static_cast<size_t>(normal_neighbours)),
+        boundary_ratio_(boundary_ratio),
         normal_state_(new std::atomic<uint8_t>[points_.size()]),
         normals_(points_.size()) {
     for (size_t i = 0; i < points_.size(); ++i) normal_state_[i].store(kUnknown);
@@ -137,6 +140,12 @@ class PointToPlaneSurface {
     if (!(variances(2) > 0.0) || variances(1) < kMinNeighbourhoodAspect * variances(2))
       return false;
     *normal = solver.eigenvectors().col(0);
+    if (boundary_ratio_ > 0.0) {  // on the surface's boundary: the neighbours lie to one side
+      const Eigen::Vector3d offset = mean - query;
+      const Eigen::Vector3d in_plane = offset - normal->dot(offset) * *normal;
+      const double radius_sq = (variances(1) + variances(2)) / static_cast<double>(found);
+      if (in_plane.squaredNorm() > boundary_ratio_ * boundary_ratio_ * radius_sq) return false;
+    }
     return true;
   }
 
@@ -144,6 +153,7 @@ class PointToPlaneSurface {
   PointVectorAdaptor adaptor_;  // refers to points_: the surface lives behind a pointer, unmoved
   KdTree tree_;
   size_t normal_neighbours_;
+  double boundary_ratio_;
   std::unique_ptr<std::atomic<uint8_t>[]> normal_state_;
   mutable std::vector<Eigen::Vector3d> normals_;  // written once per point, guarded by its state
 };
@@ -230,6 +240,8 @@ uint32_t NearestWithin(const PointToPlaneSurface& target, const Eigen::Vector3d&
   return distances_sq[0] <= max_distance_sq ? candidates->indices[0] : Associations::kNone;
 }
 
+constexpr size_t kAssociationChunks = 8;
+
 // Nearest target point within d_max, with a usable normal, for every source point.
 void Associate(const std::vector<Eigen::Vector3d>& source, const PointToPlaneSurface& target,
                const Pose3& T_target_source, double max_distance_m,
@@ -237,13 +249,30 @@ void Associate(const std::vector<Eigen::Vector3d>& source, const PointToPlaneSur
   associations->pairs.clear();
   associations->nearest.assign(source.size(), Associations::kNone);
   const Eigen::Matrix3d R_target_source = T_target_source.rotationMatrix();
+  // The queries (most of ICP's time) run on OpenCV's threads, in fixed chunks: each point's
+  // result depends on that point alone, so the associations do not depend on the thread count.
+  const int chunks =
+      static_cast<int>(std::min<size_t>(kAssociationChunks, source.size() / 256 + 1));
+  cv::parallel_for_(cv::Range(0, chunks), [&](const cv::Range& range) {
+    Eigen::Vector3d n_target;
+    for (int chunk = range.start; chunk < range.end; ++chunk) {
+      const size_t end =
+          source.size() * static_cast<size_t>(chunk + 1) / static_cast<size_t>(chunks);
+      for (size_t i = source.size() * static_cast<size_t>(chunk) / static_cast<size_t>(chunks);
+           i < end; ++i) {
+        const Eigen::Vector3d x = R_target_source * source[i] + T_target_source.translation;
+        const uint32_t nearest = NearestWithin(target, x, max_distance_m, &(*candidates)[i]);
+        if (nearest != Associations::kNone && target.Normal(nearest, &n_target))
+          associations->nearest[i] = nearest;
+      }
+    }
+  });
   Eigen::Vector3d n_target;
   for (size_t i = 0; i < source.size(); ++i) {
-    const Eigen::Vector3d x = R_target_source * source[i] + T_target_source.translation;
-    const uint32_t nearest = NearestWithin(target, x, max_distance_m, &(*candidates)[i]);
-    if (nearest == Associations::kNone || !target.Normal(nearest, &n_target)) continue;
+    const uint32_t nearest = associations->nearest[i];
+    if (nearest == Associations::kNone) continue;
+    target.Normal(nearest, &n_target);  // known by now: a cached read
     associations->pairs.push_back({source[i], target.point(nearest), n_target});
-    associations->nearest[i] = nearest;
   }
 }
 
@@ -263,7 +292,18 @@ struct NormalEquations {
 // p x R^T n = R^T (R p x n)), and rotated once at the end: H = D H' D^T, g = D g'. The upper
 // triangle of H' and g' are plain arrays of unrolled scalar sums; this loop is half of the cost of
 // an ICP with a prepared target.
-NormalEquations Linearize(const std::vector<Correspondence>& pairs, const Pose3& T_target_source) {
+// The relative variance of a pair's residual under depth_noise_weighting (depth noise ~ z^2 in
+// each view: var ~ (z_source^4 + z_target^4) / 2, 1 at 1 m), else 1.
+double RelativeVariance(const Correspondence& c, bool depth_noise_weighting) {
+  if (!depth_noise_weighting) return 1.0;
+  const double zs = std::max(std::abs(c.p_source.z()), 0.1),
+               zt = std::max(std::abs(c.q_target.z()), 0.1);
+  const double zs2 = zs * zs, zt2 = zt * zt;
+  return 0.5 * (zs2 * zs2 + zt2 * zt2);
+}
+
+NormalEquations Linearize(const std::vector<Correspondence>& pairs, const Pose3& T_target_source,
+                          double huber_threshold_m, bool depth_noise_weighting = false) {
   const Eigen::Matrix3d R_target_source = T_target_source.rotationMatrix();
   std::array<double, 21> h{};
   std::array<double, 6> g{};
@@ -272,13 +312,22 @@ NormalEquations Linearize(const std::vector<Correspondence>& pairs, const Pose3&
     const Eigen::Vector3d p_rotated = R_target_source * c.p_source;
     const double residual = c.n_target.dot(p_rotated + T_target_source.translation - c.q_target);
     const Eigen::Vector3d moment = p_rotated.cross(c.n_target);
+    // Huber's weight (iteratively reweighted least squares) on the residual in units of its
+    // (relative) standard deviation: 1 within the threshold; times the inverse relative variance.
+    const double variance = RelativeVariance(c, depth_noise_weighting);
+    const double abs_residual = std::abs(residual) / std::sqrt(variance);
+    const double w = (huber_threshold_m > 0.0 && abs_residual > huber_threshold_m
+                          ? huber_threshold_m / abs_residual
+                          : 1.0) /
+                     variance;
     const double J[6] = {c.n_target.x(), c.n_target.y(), c.n_target.z(),
                          moment.x(),     moment.y(),     moment.z()};
     for (int row = 0, k = 0; row < 6; ++row) {
-      for (int col = row; col < 6; ++col, ++k) h[k] += J[row] * J[col];
-      g[row] += J[row] * residual;
+      const double wJ = w * J[row];
+      for (int col = row; col < 6; ++col, ++k) h[k] += wJ * J[col];
+      g[row] += wJ * residual;
     }
-    equations.sum_sq += residual * residual;
+    equations.sum_sq += w * residual * residual;
     equations.sum_p += c.p_source;
     equations.sum_p_sq += c.p_source.squaredNorm();
   }
@@ -349,11 +398,12 @@ bool IsBelowTolerances(const Pose3& change, const IcpOptions& options) {
 // Gauss-Newton to convergence on fixed correspondences. With the associations fixed the solution
 // depends on them alone, so that associations seen before mean the outer loop has settled.
 Pose3 SolveForCorrespondences(const std::vector<Correspondence>& pairs, Pose3 T_target_source,
-                              const IcpOptions& options) {
+                              const IcpOptions& options, double huber_threshold_m) {
   constexpr int kMaxSteps = 10;
   for (int step_count = 0; step_count < kMaxSteps; ++step_count) {
-    const Vector6d step =
-        SolveConstrainedStep(Linearize(pairs, T_target_source), options.degeneracy_ratio);
+    const NormalEquations equations =
+        Linearize(pairs, T_target_source, huber_threshold_m, options.depth_noise_weighting);
+    const Vector6d step = SolveConstrainedStep(equations, options.degeneracy_ratio);
     const Pose3 increment = Pose3::FromRotationVector(step.tail<3>(), step.head<3>());
     T_target_source = T_target_source * increment;
     T_target_source.rotation.normalize();
@@ -375,6 +425,8 @@ void CheckOptions(const IcpOptions& options) {
   require(options.translation_tolerance_m >= 0.0 && options.rotation_tolerance_rad >= 0.0,
           "tolerances must not be negative");
   require(options.normal_neighbours >= 3, "normal_neighbours must be at least 3");
+  require(options.boundary_ratio >= 0.0, "boundary_ratio must not be negative");
+  require(options.huber_k >= 0.0, "huber_k must not be negative");
   require(options.min_correspondences >= 6, "min_correspondences must be at least 6");
   require(options.degeneracy_ratio >= 0.0 && options.degeneracy_ratio < 1.0,
           "degeneracy_ratio must be in [0, 1)");
@@ -399,6 +451,23 @@ std::vector<Eigen::Vector3d> FinitePoints(const std::vector<Eigen::Vector3d>& po
   std::vector<Eigen::Vector3d> subset(max_points);
   for (size_t k = 0; k < max_points; ++k) subset[k] = finite[k * finite.size() / max_points];
   return subset;
+}
+
+// Huber's threshold for an association round: huber_k robust standard deviations (1.4826 times
+// the median absolute point-to-plane residual at the round's start), at least huber_k times a
+// quarter of min_sigma_m; 0 (plain least squares) when huber_k is 0.
+double HuberThreshold(const std::vector<Correspondence>& pairs, const Pose3& T_target_source,
+                      const IcpOptions& options) {
+  if (!(options.huber_k > 0.0) || pairs.empty()) return 0.0;
+  const Eigen::Matrix3d R = T_target_source.rotationMatrix();
+  std::vector<double> residuals(pairs.size());
+  for (size_t i = 0; i < pairs.size(); ++i)
+    residuals[i] = std::abs(pairs[i].n_target.dot(
+                       R * pairs[i].p_source + T_target_source.translation - pairs[i].q_target)) /
+                   std::sqrt(RelativeVariance(pairs[i], options.depth_noise_weighting));
+  auto middle = residuals.begin() + static_cast<std::ptrdiff_t>(residuals.size() / 2);
+  std::nth_element(residuals.begin(), middle, residuals.end());
+  return options.huber_k * std::max(1.4826 * *middle, 0.25 * options.min_sigma_m);
 }
 
 std::string TooFewCorrespondences(int count, const IcpOptions& options) {
@@ -439,12 +508,16 @@ void DescribeSolution(const NormalEquations& equations, const IcpOptions& option
 
 }  // namespace
 
-PointToPlaneTarget::PointToPlaneTarget(std::vector<Eigen::Vector3d> points, int normal_neighbours) {
+PointToPlaneTarget::PointToPlaneTarget(std::vector<Eigen::Vector3d> points, int normal_neighbours,
+                                       double boundary_ratio) {
   CheckNormalNeighbours(normal_neighbours);
+  if (!(boundary_ratio >= 0.0))
+    throw InputError("PointToPlaneTarget: boundary_ratio must not be negative");
   points.erase(std::remove_if(points.begin(), points.end(),
                               [](const Eigen::Vector3d& p) { return !p.allFinite(); }),
                points.end());
-  surface_ = std::make_unique<const PointToPlaneSurface>(std::move(points), normal_neighbours);
+  surface_ = std::make_unique<const PointToPlaneSurface>(std::move(points), normal_neighbours,
+                                                         boundary_ratio);
 }
 
 PointToPlaneTarget::PointToPlaneTarget(PointToPlaneTarget&&) noexcept = default;
@@ -482,6 +555,7 @@ IcpResult AlignPointToPlane(const std::vector<Eigen::Vector3d>& source,
   Associations associations;
   associations.pairs.reserve(source_points.size());
   bool settled = false;
+  double huber_threshold_m = 0.0;
   while (true) {
     Associate(source_points, surface, T_target_source, d_max, &candidates, &associations);
     if (static_cast<int>(associations.pairs.size()) < options.min_correspondences) {
@@ -492,13 +566,16 @@ IcpResult AlignPointToPlane(const std::vector<Eigen::Vector3d>& source,
       settled = settled || earlier == associations.nearest;
     if (settled || result.iterations == options.max_iterations) break;
     const Pose3 T_previous = T_target_source;
-    T_target_source = SolveForCorrespondences(associations.pairs, T_target_source, options);
+    huber_threshold_m = HuberThreshold(associations.pairs, T_target_source, options);
+    T_target_source =
+        SolveForCorrespondences(associations.pairs, T_target_source, options, huber_threshold_m);
     ++result.iterations;
     // Once settled, one more association at the final pose gives the information.
     settled = IsBelowTolerances(T_previous.inverse() * T_target_source, options);
     seen_associations.push_back(associations.nearest);
   }
-  const NormalEquations at_solution = Linearize(associations.pairs, T_target_source);
+  const NormalEquations at_solution = Linearize(associations.pairs, T_target_source,
+                                                huber_threshold_m, options.depth_noise_weighting);
   DescribeSolution(at_solution, options, &result);
   result.converged = settled;
   if (!settled)
@@ -510,8 +587,9 @@ IcpResult AlignPointToPlane(const std::vector<Eigen::Vector3d>& source,
                             const std::vector<Eigen::Vector3d>& target,
                             const Pose3& T_target_source_guess, const IcpOptions& options) {
   CheckOptions(options);
-  return AlignPointToPlane(source, PointToPlaneTarget(target, options.normal_neighbours),
-                           T_target_source_guess, options);
+  return AlignPointToPlane(
+      source, PointToPlaneTarget(target, options.normal_neighbours, options.boundary_ratio),
+      T_target_source_guess, options);
 }
 
 }  // namespace cairn

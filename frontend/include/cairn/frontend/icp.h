@@ -22,6 +22,28 @@ struct IcpOptions {
   // k nearest target points for each normal (PCA). The normals' noise falls as ~1/k: with 12
   // neighbours a plane sampled every 7 mm with 1 mm noise has ~3 degree normal errors.
   int normal_neighbours = 12;
+  // Target points on the boundary of the target surface (the image border, the rim of a depth
+  // shadow or of missing depth) get no normal, so no source point is associated with them. With
+  // partial overlap, the source points outside the target's view would otherwise all be pulled to
+  // the target's border points, a one-sided force that biases the pose in proportion to the
+  // non-overlapping part (on the synthetic loop, a rotation error growing with the baseline). A
+  // point is on the boundary when the centroid of its normal_neighbours, within their plane, is
+  // off the point by more than this fraction of their RMS in-plane radius: on a regular sampling
+  // ~0.1 inside, ~0.5 on a straight border, more in a corner; the test assumes the target is
+  // sampled on a grid (a depth image's pixels, as the odometry's clouds are): on randomly scattered
+  // points many inner points fail it, so it is off by default (0 keeps every point; the
+  // odometry uses 0.3, OdometryOptions::icp).
+  double boundary_ratio = 0.0;
+  // Robust weighting (Huber, by iteratively reweighted least squares): residuals beyond huber_k
+  // robust standard deviations of the association round (1.4826 x the median absolute residual)
+  // weigh as |r|, not r^2, so depth outliers within d_max (mixed pixels at depth edges,
+  // mis-decoded fringes) do not pull the pose. 0: plain least squares.
+  double huber_k = 0.0;
+  // Weigh each pair by the inverse of its depth noise variance, depth noise ~ z^2 in both views
+  // (structured light, Kinect-type triangulation): var ~ (z_source^4 + z_target^4) / 2 with z the
+  // points' third coordinates in their own clouds (camera frames), 1 at 1 m; min_sigma_m and
+  // rmse_m then refer to a point at 1 m. false: all pairs weigh the same.
+  bool depth_noise_weighting = false;
   int min_correspondences = 12;
   // A direction is unconstrained (aperture problem, seed 002 Sect. 4.2.2) when its eigenvalue of
   // the unit-free Hessian (IcpResult::normalized_eigenvalues) is below this fraction of the
@@ -80,9 +102,11 @@ const PointToPlaneSurface* SurfaceOf(const PointToPlaneTarget& target);
 /// copyable; a moved-from target is empty.
 class PointToPlaneTarget {
  public:
-  /// Non-finite points are dropped. Throws InputError when normal_neighbours < 3.
+  /// Non-finite points are dropped. boundary_ratio: see IcpOptions. Throws InputError when
+  /// normal_neighbours < 3 or boundary_ratio < 0.
   explicit PointToPlaneTarget(std::vector<Eigen::Vector3d> points,
-                              int normal_neighbours = IcpOptions().normal_neighbours);
+                              int normal_neighbours = IcpOptions().normal_neighbours,
+                              double boundary_ratio = IcpOptions().boundary_ratio);
   PointToPlaneTarget(PointToPlaneTarget&&) noexcept;
   PointToPlaneTarget& operator=(PointToPlaneTarget&&) noexcept;
   ~PointToPlaneTarget();
@@ -105,7 +129,8 @@ IcpResult AlignPointToPlane(const std::vector<Eigen::Vector3d>& source,
                             const IcpOptions& options = {});
 
 /// As above with a target prepared for this call only (PointToPlaneTarget(target,
-/// options.normal_neighbours)): prepare it once instead when aligning many sources to one target.
+/// options.normal_neighbours, options.boundary_ratio)): prepare it once instead when aligning many
+/// sources to one target.
 IcpResult AlignPointToPlane(const std::vector<Eigen::Vector3d>& source,
                             const std::vector<Eigen::Vector3d>& target,
                             const Pose3& T_target_source_guess, const IcpOptions& options = {});

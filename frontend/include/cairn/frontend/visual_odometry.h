@@ -62,13 +62,26 @@ struct OdometryOptions {
   ClusterMatchOptions matching;
   RigidRansacOptions ransac;
   // ICP refinement: the reference's whole sampled cloud is the target (prepared once per keyframe),
-  // at most 9000 points of the frame's are the source (a 640x480 frame sampled every 4th pixel has
-  // ~19000; ICP's cost is about linear in the source points). Measured with cairn_odometry_bench:
-  // 9000 keeps the fr1/xyz ATE (5.31 mm) of all points at about 40 % of their ICP time; 4500 gives
-  // 5.37 mm on fr1/xyz and 1.20 % instead of 1.02 % drift on the 300-frame synthetic kinect loop.
+  // at most max_source_points of the frame's are the source (a 640x480 frame sampled every 4th
+  // pixel has ~19000; ICP's cost is about linear in the source points).
+  // Three settings remove the systematic errors measured per keyframe step against the synthetic
+  // truth (cairn_odometry_bench --per-frame), which grew with the baseline and made up the drift:
+  //  - boundary_ratio: the clouds are sampled on the pixel grid, so the reference's boundary
+  //    points (image border, depth shadows) are recognised and left out; with them, the source
+  //    points outside the reference's view were pulled to its border, a one-sided force that
+  //    biased the rotation in proportion to the non-overlapping part;
+  //  - huber_k: depth outliers within d_max (mixed pixels, mis-decoded fringes of the structured
+  //    light) no longer weigh quadratically;
+  //  - depth_noise_weighting: the depth noise of these sensors grows as z^2, so far points (fr1/xyz
+  //    spans 0.7-3 m) weigh less.
+  // With them the drift stays far below 1 % on the four 300-frame sequences, fr1/xyz reaches
+  // ~5.0 mm ATE, and 4500 source points give the accuracy of 9000 at about 2/3 of ICP's time.
   IcpOptions icp = [] {
     IcpOptions o;
-    o.max_source_points = 9000;
+    o.max_source_points = 4500;
+    o.boundary_ratio = 0.3;
+    o.huber_k = 3.0;
+    o.depth_noise_weighting = true;
     return o;
   }();
   bool refine_with_icp = true;
@@ -81,6 +94,10 @@ struct OdometryOptions {
   int min_landmark_icp_points = 1500;  // fewer landmark points: ICP on the whole depth image
   int min_inliers = 12;            // fewer RANSAC inliers: the registration failed
   int keyframe_min_matches = 60;   // fewer inliers against the keyframe: new keyframe
+  // Best-Bin-First leaves visited per query when matching every keypoint against the reference
+  // for the registration (the cluster matching keeps matching.flann_checks): 32 gives the same
+  // poses as 64 on fr1/xyz and the synthetic sequences at ~60 % of the SIFT matching time.
+  int registration_flann_checks = 32;
   // Weak information of a constant-velocity fallback (per unit: 1/m^2, 1/rad^2).
   double fallback_information = 1.0;
   // Synthetic frames (object ids and true poses): measure cluster and single-keypoint recall
