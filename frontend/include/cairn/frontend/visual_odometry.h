@@ -75,10 +75,12 @@ struct OdometryOptions {
   //  - depth_noise_weighting: the depth noise of these sensors grows as z^2, so far points (fr1/xyz
   //    spans 0.7-3 m) weigh less.
   // With them the drift stays far below 1 % on the four 300-frame sequences, fr1/xyz reaches
-  // ~5.0 mm ATE, and 4500 source points give the accuracy of 9000 at about 2/3 of ICP's time.
+  // ~5.0 mm ATE. Source points: on the 240-frame demo loop (`cairn demo`'s input) 4500 points
+  // give an ATE of 39 mm, 6000 give 7.9 mm, 9000 give 4.6 mm and 12000 6.5 mm; fr1/xyz is 5.0 mm
+  // with all of them, and 9000 cost about 2 ms per frame more than 4500.
   IcpOptions icp = [] {
     IcpOptions o;
-    o.max_source_points = 4500;
+    o.max_source_points = 9000;
     o.boundary_ratio = 0.3;
     o.huber_k = 3.0;
     o.depth_noise_weighting = true;
