@@ -605,6 +605,20 @@ Reading the tables:
   are mostly time the process spent preempted, not solver work. The same load is why the
   micro-benchmarks' real time is 2-3x their CPU time. Full updates grow with the graph (about
   1.5-2 s at 5,000 poses), so the service must run them off the odometry thread.
+- Visual odometry: the drift of the synthetic sequences came from ICP (per-frame errors against
+  the truth, `cairn_odometry_bench --per-frame`): source points outside the reference's view were
+  pulled to its image-border and shadow-rim points, a one-sided force growing with the baseline.
+  Reference points whose neighbourhood is one-sided now get no normal, ICP is Huber-weighted and
+  weighted by depth noise (z^2). The source-point count matters more than it looks: on the demo's
+  240-frame loop 4,500 points gave 39 mm ATE, 6,000 7.9 mm, 9,000 4.6 mm (fr1/xyz 5.0 mm with all).
+- Fast (ORB) mode and OpenCV's RgbdOdometry take about the same time per frame on fr1/xyz
+  (their ratio moves between about 0.8 and 1.1 from run to run on this shared machine); Cairn is
+  more accurate than both OpenCV methods and faster than ICPOdometry.
+- Cluster recall: region growing on depth bounded by the Canny-Deriche edges and creases, with
+  the ratio test within candidate cluster pairs, raised it from 25-41 % to about 50-76 %; the
+  seed's 85 % is not reached. `cairn_cluster_recall_bench` breaks the misses down: most are
+  objects that have no cluster in the keyframe at all (only 30-40 % of the objects with keypoints
+  get one) or fewer than three true keypoint pairs with it.
 - The machine is shared with other builds and tests; the min-max spread of each row shows how
   noisy a given measurement was. Compare orders of magnitude, as the issue says.
 """
