@@ -250,10 +250,12 @@ void Run(std::size_t frames, std::size_t limit, const std::string& trajectory_na
   const Scene scene = GenerateRubbleScene(SceneOptions{});
   TrajectoryOptions to;
   to.frames = frames;
-  const cairn::Trajectory truth = MakeTrajectory(trajectory_name, scene.room_size, to);
-  const cairn::PinholeCamera camera = SyntheticCamera(640, 480, model);
-  SensorConfig sensor;
-  sensor.model = model;
+  SequenceOptions sequence;  // the frames `cairn synth` writes (noise seeded by the scene)
+  sequence.camera = SyntheticCamera(640, 480, model);
+  sequence.sensor.model = model;
+  sequence.noise_seed = scene.seed;
+  const SyntheticSource source(scene, MakeTrajectory(trajectory_name, scene.room_size, to), sequence);
+  const cairn::Trajectory& truth = source.trajectory();
   cairn::VisualOdometry odometry(options);
   std::map<int, cairn::Frame> keyframe_frames;
   cairn::RecallCounts cluster_recall, keypoint_recall;
@@ -261,8 +263,7 @@ void Run(std::size_t frames, std::size_t limit, const std::string& trajectory_na
   double cluster_ms = 0, clustered_frames = 0, clusters = 0, match_ms = 0;
   const std::size_t n = std::min(limit, truth.size());
   for (std::size_t i = 0; i < n; ++i) {
-    const cairn::Frame frame =
-        SimulateFrame(scene, camera, truth[i].T_world_body, truth[i].timestamp, sensor, MixSeed(scene.seed, i));
+    const cairn::Frame frame = source.FrameAt(i);
     const cairn::OdometryFrameResult r = odometry.Process(frame);
     if (r.cluster_recall) cluster_recall += *r.cluster_recall;
     if (r.keypoint_recall) keypoint_recall += *r.keypoint_recall;

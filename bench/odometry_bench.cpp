@@ -236,10 +236,12 @@ void RunSynthetic(std::size_t frames, const std::string& only_trajectory,
       if (!only_sensor.empty() && only_sensor != ToString(model)) continue;
       TrajectoryOptions to;
       to.frames = frames;
-      const cairn::Trajectory truth = MakeTrajectory(trajectory_name, scene.room_size, to);
-      const cairn::PinholeCamera camera = SyntheticCamera(640, 480, model);
-      SensorConfig sensor;
-      sensor.model = model;
+      SequenceOptions sequence;  // the frames `cairn synth` writes (noise seeded by the scene)
+      sequence.camera = SyntheticCamera(640, 480, model);
+      sequence.sensor.model = model;
+      sequence.noise_seed = scene.seed;
+      const SyntheticSource source(scene, MakeTrajectory(trajectory_name, scene.room_size, to), sequence);
+      const cairn::Trajectory& truth = source.trajectory();
       cairn::OdometryOptions options;
       if (detection_scale > 0) options.features.detection_scale = detection_scale;
       if (icp_source_points >= 0) options.icp.max_source_points = icp_source_points;
@@ -260,13 +262,7 @@ void RunSynthetic(std::size_t frames, const std::string& only_trajectory,
           std::filesystem::create_directories(folder);
           cache_path = folder + "/" + std::to_string(i) + ".bin";
         }
-        const cairn::Frame frame = CachedFrame(
-            cache_path,
-            [&] {
-              return SimulateFrame(scene, camera, truth[i].T_world_body, truth[i].timestamp, sensor,
-                                   MixSeed(scene.seed, i));
-            },
-            camera);
+        const cairn::Frame frame = CachedFrame(cache_path, [&] { return source.FrameAt(i); }, sequence.camera);
         const cairn::OdometryFrameResult r = odometry.Process(frame);
         odometry_ms += r.times.total;
         stages += r.times;

@@ -44,8 +44,9 @@ void RestoreLinearAlgebraThreads(const LinearAlgebraThreadState& state) {
 // every supernode: about 17,000 regions per factorisation of sphere2500, most of them asking for
 // one thread (an if-clause) and all of them run on one thread when parallel regions are switched
 // off (SetLinearAlgebraThreads(1)). libgomp still builds a team of one for each: it allocates and
-// frees the team and ends it with a futex wake-up system call, a few microseconds per region,
-// which is 5-20 % of `cairn optimize` on the benchmark graphs.
+// frees the team and ends it with a futex wake-up system call, a few microseconds per region on a
+// virtual machine: 49,041 futex calls in one `cairn optimize sphere2500` (strace), together with
+// the page faults of services/cli/heap_pages.h about half of the solve's CPU time.
 //
 // GCC compiles `#pragma omp parallel` to a call of GOMP_parallel(fn, data, num_threads, flags).
 // This definition, linked into the program ahead of libgomp, runs fn(data) directly on the calling

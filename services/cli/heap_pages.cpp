@@ -17,6 +17,8 @@ constexpr std::size_t kHeapReserve = std::size_t{1} << 30;
 // glibc's largest mmap threshold on 64-bit (larger values are refused): blocks below it come
 // from the heap, so the huge-page heap serves them and freeing them does not unmap them.
 constexpr std::size_t kMmapThreshold = std::size_t{32} << 20;
+// glibc's default top pad (mallopt(3)), restored once the reserve is in place.
+constexpr std::size_t kDefaultTopPad = std::size_t{128} << 10;
 
 bool UserTunesMalloc() {
   const char* tunables = std::getenv("GLIBC_TUNABLES");
@@ -42,7 +44,7 @@ void PreferLargeHeapPages() {
   if (end > aligned + kHugePage)
     madvise(reinterpret_cast<void*>(aligned), (end - aligned) & ~(kHugePage - 1), MADV_HUGEPAGE);
   std::free(probe);
-  mallopt(M_TOP_PAD, 0);
+  mallopt(M_TOP_PAD, static_cast<int>(kDefaultTopPad));
 }
 
 }  // namespace cairn::cli
