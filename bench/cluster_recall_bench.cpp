@@ -20,7 +20,9 @@
 //                                        cluster, or the rigid check rejected them).
 // Also: clusters per object per frame (fragmentation), the objects with keypoints that have a
 // cluster (coverage), keypoints per cluster, clustering time. --segments --global-ratio --no-rigid
-// is the clustering and matching before the region connectivity (for before/after in one run);
+// --no-guided is the clustering and matching before the region connectivity (for before/after in
+// one run); --no-guided alone leaves out the guided second pass (MatchClustersWithMotion; the
+// appearance_cluster_recall of a default run is the first pass's recall);
 // --purity measures cluster purity on eight views of the loop as tests/frontend do.
 // One JSON object per sequence on stdout.
 
@@ -258,7 +260,7 @@ void Run(std::size_t frames, std::size_t limit, const std::string& trajectory_na
   const cairn::Trajectory& truth = source.trajectory();
   cairn::VisualOdometry odometry(options);
   std::map<int, cairn::Frame> keyframe_frames;
-  cairn::RecallCounts cluster_recall, keypoint_recall;
+  cairn::RecallCounts cluster_recall, keypoint_recall, appearance_recall;
   Breakdown breakdown;
   double cluster_ms = 0, clustered_frames = 0, clusters = 0, match_ms = 0;
   const std::size_t n = std::min(limit, truth.size());
@@ -267,6 +269,7 @@ void Run(std::size_t frames, std::size_t limit, const std::string& trajectory_na
     const cairn::OdometryFrameResult r = odometry.Process(frame);
     if (r.cluster_recall) cluster_recall += *r.cluster_recall;
     if (r.keypoint_recall) keypoint_recall += *r.keypoint_recall;
+    appearance_recall += r.appearance_cluster_recall.value_or(r.cluster_recall.value_or(cairn::RecallCounts{}));
     if (r.times.cluster > 0) cluster_ms += r.times.cluster, ++clustered_frames;
     match_ms += r.times.match;
     const cairn::OdometryFrameDetail& d = odometry.LastFrameDetail();
@@ -290,6 +293,8 @@ void Run(std::size_t frames, std::size_t limit, const std::string& trajectory_na
                               {"cluster_recall", cluster_recall.Recall()},
                               {"cluster_precision", cluster_recall.Precision()},
                               {"cluster_in_overlap", cluster_recall.in_overlap},
+                              {"appearance_cluster_recall", appearance_recall.Recall()},
+                              {"appearance_cluster_precision", appearance_recall.Precision()},
                               {"keypoint_recall", keypoint_recall.Recall()},
                               {"keypoint_precision", keypoint_recall.Precision()},
                               {"cluster_ms_per_clustered_frame", clustered_frames > 0 ? cluster_ms / clustered_frames : 0},
@@ -330,6 +335,12 @@ int main(int argc, char** argv) {
     else if (arg == "--region-step") options.clusters.region_step_m = std::stof(next());
     else if (arg == "--region-step-per-m2") options.clusters.region_step_per_m2 = std::stof(next());
     else if (arg == "--regions-without-members") options.clusters.region_requires_depth_members = false;
+    else if (arg == "--no-guided") options.guided_cluster_matching = false;
+    else if (arg == "--guided-ratio") options.guided_matching.ratio = std::stof(next());
+    else if (arg == "--guided-window") options.guided_matching.window_px = std::stof(next());
+    else if (arg == "--guided-depth") options.guided_matching.depth_tolerance_m = std::stod(next());
+    else if (arg == "--guided-distance-factor") options.guided_matching.max_distance_factor = std::stof(next());
+    else if (arg == "--guided-no-mutual") options.guided_matching.mutual_clusters = false;
     else if (arg == "--no-rigid") options.matching.rigid_check_threshold_m = 0;
     else if (arg == "--global-ratio") options.matching.ratio_within_cluster_pairs = false;
     else if (arg == "--no-mutual") options.matching.mutual_clusters = false;

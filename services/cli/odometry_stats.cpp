@@ -34,6 +34,7 @@ void OdometryStats::Add(std::size_t frame, const OdometryFrameResult& r) {
   single_keypoint_frames_ += r.single_keypoints ? 1 : 0;
   dsig_frames_ += r.used_dsig ? 1 : 0;
   if (r.cluster_recall) cluster_recall_ += *r.cluster_recall, has_recall_ = true;
+  if (r.appearance_cluster_recall) appearance_cluster_recall_ += *r.appearance_cluster_recall, has_appearance_ = true;
   if (r.keypoint_recall) keypoint_recall_ += *r.keypoint_recall, has_recall_ = true;
   if (!r.fallback_reason.empty()) {
     ++fallbacks_;
@@ -66,6 +67,8 @@ json OdometryStats::Json(std::size_t keyframes, const std::string& mode,
     if (use_clusters) {
       stats["cluster_recall"] = cluster_recall_.Recall();
       stats["cluster_recall_counts"] = RecallJson(cluster_recall_);
+      // The appearance-only matching (the seed's), before the guided pass replaced its association.
+      if (has_appearance_) stats["appearance_cluster_recall_counts"] = RecallJson(appearance_cluster_recall_);
     }
     stats["keypoint_recall"] = keypoint_recall_.Recall();
     stats["keypoint_recall_counts"] = RecallJson(keypoint_recall_);

@@ -34,8 +34,8 @@ class OdometryStats {
   long clusters_ = 0, matched_clusters_ = 0, kept_ = 0, dropped_ = 0, fallbacks_ = 0,
        degenerate_ = 0, single_keypoint_frames_ = 0, dsig_frames_ = 0;
   nlohmann::json fallback_list_ = nlohmann::json::array();
-  RecallCounts cluster_recall_, keypoint_recall_;
-  bool has_recall_ = false;
+  RecallCounts cluster_recall_, keypoint_recall_, appearance_cluster_recall_;
+  bool has_recall_ = false, has_appearance_ = false;
 };
 
 // The keyframes and their odometry constraints as a pose graph (vertex = keyframe id, value = the

@@ -9,6 +9,7 @@
 #include <opencv2/features2d.hpp>
 
 #include "cairn/graph/error.h"
+#include "cluster_votes.h"
 
 namespace cairn {
 
@@ -31,15 +32,6 @@ std::vector<int> AllIndices(const FeatureSet& f) {
   std::vector<int> all(f.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
   return all;
-}
-
-void CheckCompatible(const FeatureSet& a, const FeatureSet& b) {
-  if (static_cast<int>(a.size()) != a.descriptors.rows || static_cast<int>(b.size()) != b.descriptors.rows)
-    throw InputError("matching: a feature set has a different number of keypoints and descriptors");
-  if (!a.empty() && !b.empty() &&
-      (a.descriptors.type() != b.descriptors.type() || a.descriptors.cols != b.descriptors.cols))
-    throw InputError(std::string("matching: descriptor types differ (") + DetectorName(a.kind) +
-                     " vs " + DetectorName(b.kind) + ")");
 }
 
 // Ratio-test matches of the keypoints `a` against the keypoints `b` only (exhaustive: clusters
@@ -160,7 +152,7 @@ std::vector<KeypointMatch> DescriptorIndex::Match(const FeatureSet& features_a, 
 std::vector<KeypointMatch> MatchKeypoints(const FeatureSet& features_a, const std::vector<int>& subset_a,
                                           const FeatureSet& features_b, const std::vector<int>& subset_b,
                                           float ratio, int flann_checks) {
-  CheckCompatible(features_a, features_b);
+  internal::CheckCompatible(features_a, features_b);
   return DescriptorIndex(features_b, subset_b.empty() ? AllIndices(features_b) : subset_b, flann_checks)
       .Match(features_a, subset_a.empty() ? AllIndices(features_a) : subset_a, ratio);
 }
@@ -170,21 +162,18 @@ ClusterMatchResult MatchClusters(const FeatureSet& features_a,
                                  const FeatureSet& features_b,
                                  const std::vector<LandmarkCluster>& clusters_b,
                                  const ClusterMatchOptions& options) {
-  CheckCompatible(features_a, features_b);
-  // Which cluster each clustered keypoint belongs to.
-  std::map<int, int> cluster_of_a, cluster_of_b;
-  std::vector<int> subset_a, subset_b;
-  for (std::size_t c = 0; c < clusters_a.size(); ++c)
-    for (int k : clusters_a[c].keypoints)
-      if (cluster_of_a.emplace(k, static_cast<int>(c)).second) subset_a.push_back(k);
-  for (std::size_t c = 0; c < clusters_b.size(); ++c)
-    for (int k : clusters_b[c].keypoints)
-      if (cluster_of_b.emplace(k, static_cast<int>(c)).second) subset_b.push_back(k);
+  internal::CheckCompatible(features_a, features_b);
+  const internal::ClusterMembership membership_a = internal::MembershipOf(clusters_a, features_a.size());
+  const internal::ClusterMembership membership_b = internal::MembershipOf(clusters_b, features_b.size());
+  const std::map<int, int>& cluster_of_a = membership_a.cluster_of;
+  const std::map<int, int>& cluster_of_b = membership_b.cluster_of;
+  const std::vector<int>& subset_a = membership_a.keypoints;
+  const std::vector<int>& subset_b = membership_b.keypoints;
 
   ClusterMatchResult result;
   if (subset_a.empty() || subset_b.empty()) return result;  // (an empty subset would mean "all")
   // Votes: how many keypoint matches link cluster a to cluster b.
-  std::map<std::pair<int, int>, std::vector<KeypointMatch>> votes;
+  internal::ClusterVotes votes;
   if (options.ratio_within_cluster_pairs) {
     // Nearest neighbours (a ratio of 1 drops exact ties only) propose the pairs.
     std::map<std::pair<int, int>, int> proposals;
@@ -205,26 +194,9 @@ ClusterMatchResult MatchClusters(const FeatureSet& features_a,
     result.candidate_matches = static_cast<int>(candidates.size());
     for (const KeypointMatch& m : candidates) votes[{cluster_of_a.at(m.a), cluster_of_b.at(m.b)}].push_back(m);
   }
-  std::map<int, std::pair<int, int>> best_for_a, best_for_b;  // cluster -> (partner, votes)
-  for (const auto& [key, list] : votes) {
-    const int n = static_cast<int>(list.size());
-    auto& ba = best_for_a[key.first];
-    if (n > ba.second) ba = {key.second, n};
-    auto& bb = best_for_b[key.second];
-    if (n > bb.second) bb = {key.first, n};
-  }
+  result.clusters = internal::AssociateByVotes(votes, options.min_keypoint_matches, options.mutual_clusters);
   int supporting = 0;
-  for (const auto& [ca, best] : best_for_a) {
-    const auto& [cb, n] = best;
-    if (n < options.min_keypoint_matches) continue;
-    if (options.mutual_clusters && best_for_b.at(cb).first != ca) continue;
-    ClusterMatch match;
-    match.cluster_a = ca;
-    match.cluster_b = cb;
-    match.matches = votes.at({ca, cb});
-    supporting += n;
-    result.clusters.push_back(std::move(match));
-  }
+  for (const ClusterMatch& match : result.clusters) supporting += static_cast<int>(match.matches.size());
   result.dropped_disagreeing = result.candidate_matches - supporting;
   return result;
 }

@@ -107,6 +107,8 @@ struct RegistrationResult {
   std::string failure;
   // What the matching computed, for the recall evaluation and the frame detail (not recomputed).
   std::optional<ClusterMatchResult> cluster_matches;     // when both frames had clusters
+  // The appearance-only association, when the guided pass replaced it in cluster_matches.
+  std::optional<ClusterMatchResult> appearance_cluster_matches;
   std::optional<std::vector<KeypointMatch>> single_matches;  // keypoints with depth on both sides
   // RANSAC's inliers as indices into cluster_matches->AllMatches(), when it ran on those matches.
   std::optional<std::vector<int>> cluster_inliers;
@@ -456,6 +458,8 @@ struct VisualOdometry::Impl {
     const Pose3 T_world_guess = previous->T_world_camera * velocity;
     const Pose3 T_keyframe_guess = keyframe->T_world_camera.inverse() * T_world_guess;
     RegistrationResult to_keyframe = Register(*current, *keyframe, &out.times);
+    out.appearance_matched_clusters = to_keyframe.matched_clusters;
+    AssociateClustersWithMotion(*current, *keyframe, &to_keyframe, &out.times);
     out.matched_clusters = to_keyframe.matched_clusters;
     out.keypoint_matches = to_keyframe.keypoint_matches;
     out.inliers = to_keyframe.inliers;
@@ -509,6 +513,23 @@ struct VisualOdometry::Impl {
     return out;
   }
 
+  // The guided second pass of the cluster matching with the registered motion; its association
+  // replaces the appearance-only one (kept for the recall), RANSAC's inlier indices no longer apply.
+  void AssociateClustersWithMotion(const FrameData& current, const FrameData& reference,
+                                   RegistrationResult* registration, OdometryStageTimes* times) const {
+    if (!options.guided_cluster_matching || !registration->ok || !registration->cluster_matches) return;
+    const auto start = Clock::now();
+    ClusterMatchResult guided = MatchClustersWithMotion(
+        Features(current), Clusters(current), Features(reference), Clusters(reference),
+        registration->T_reference_current, reference.frame.camera, *registration->cluster_matches,
+        options.guided_matching);
+    registration->appearance_cluster_matches = std::move(registration->cluster_matches);
+    registration->matched_clusters = static_cast<int>(guided.clusters.size());
+    registration->cluster_matches = std::move(guided);
+    registration->cluster_inliers.reset();
+    times->match += MillisecondsSince(start);
+  }
+
   // Recall against the keyframe from the matches the registration made (nothing is matched twice;
   // the single keypoints only when the registration did not match them).
   void EvaluateRecall(const FrameData& current, const FrameData& reference, const RegistrationResult& registration,
@@ -521,6 +542,10 @@ struct VisualOdometry::Impl {
       out->cluster_recall = EvaluateClusterRecall(current.frame, features_current, Clusters(current),
                                                   reference.frame, features_reference, Clusters(reference),
                                                   *registration.cluster_matches);
+    if (registration.appearance_cluster_matches)
+      out->appearance_cluster_recall = EvaluateClusterRecall(
+          current.frame, features_current, Clusters(current), reference.frame, features_reference,
+          Clusters(reference), *registration.appearance_cluster_matches);
     if (registration.single_matches) {
       out->keypoint_recall = EvaluateKeypointRecall(current.frame, features_current, reference.frame,
                                                     features_reference, *registration.single_matches);
@@ -595,6 +620,11 @@ struct VisualOdometry::Impl {
     } else if (frame.clustered && last.reference->clustered) {
       detail->cluster_matches = MatchClusters(detail->features, detail->clusters, reference_features,
                                               Clusters(*last.reference), options.matching);
+      if (options.guided_cluster_matching && last.T_reference_current)
+        detail->cluster_matches = MatchClustersWithMotion(
+            detail->features, detail->clusters, reference_features, Clusters(*last.reference),
+            *last.T_reference_current, last.reference->frame.camera, detail->cluster_matches,
+            options.guided_matching);
     }
     if (last.cluster_inliers) {
       detail->inlier_matches = *last.cluster_inliers;

@@ -8,8 +8,10 @@
 #include <memory>
 #include <vector>
 
+#include "cairn/frontend/camera.h"
 #include "cairn/frontend/features.h"
 #include "cairn/frontend/landmark_cluster.h"
+#include "cairn/graph/pose.h"
 
 namespace cairn {
 
@@ -62,6 +64,47 @@ ClusterMatchResult MatchClusters(const FeatureSet& features_a,
                                  const FeatureSet& features_b,
                                  const std::vector<LandmarkCluster>& clusters_b,
                                  const ClusterMatchOptions& options = {});
+
+/// The second pass of the cluster matching, once the registration knows the motion between the
+/// views (guided matching, as ORB-SLAM's search by projection): every clustered keypoint of view a
+/// is moved into view b (T_b_a), and its match is sought only among the clustered keypoints of b
+/// near where it must appear. Within so small a window the ratio test compares a handful of
+/// candidates instead of every keypoint of the view, so keypoints that a repeated texture made
+/// ambiguous in the appearance-only pass (MatchClusters) match again; and matches of that pass
+/// that disagree with the motion are dropped. Clusters are associated by the seed's rule on the
+/// result (at least min_keypoint_matches keypoint matches, mutual best partners).
+struct GuidedClusterMatchOptions {
+  // A keypoint of b is a candidate when its projection lies within window_px of the predicted
+  // projection (both undistorted, PinholeCamera::Project: keypoint detection and the registration
+  // each add about a pixel) and its depth within depth_tolerance_m + depth_tolerance_per_m2 * z^2
+  // of the predicted depth (depth noise and quantisation grow with z^2).
+  float window_px = 4.0F;
+  double depth_tolerance_m = 0.02;
+  double depth_tolerance_per_m2 = 0.01;
+  // Lowe's ratio test among the candidates in the window (a lone candidate passes); 1 = the
+  // nearest descriptor in the window. Within 4 px the candidates are mostly the same corner found
+  // at another scale or orientation, so a ratio below 1 only loses matches (traverse, Kinect:
+  // recall 84.9 % at 0.8, 86.0 % at 1).
+  float ratio = 1.0F;
+  // A candidate's descriptor distance may be at most max_distance_factor times the median
+  // distance of the appearance pass's matches (the distance of a right match in these two views),
+  // when that pass has at least 5 matches. 0 = no limit.
+  float max_distance_factor = 2.0F;
+  int min_keypoint_matches = 3;  // the seed's rule for a cluster association
+  bool mutual_clusters = true;
+};
+
+/// Guided cluster matching (see GuidedClusterMatchOptions): `T_b_a` maps points of view a's camera
+/// into view b's (the registration's estimate), `camera_b` projects them; `appearance` is the
+/// result of MatchClusters on the same clusters (its matches that agree with the motion are kept
+/// as votes). Only keypoints with depth take part. Throws InputError when the descriptor types
+/// differ or a cluster names a keypoint out of range.
+ClusterMatchResult MatchClustersWithMotion(const FeatureSet& features_a,
+                                           const std::vector<LandmarkCluster>& clusters_a,
+                                           const FeatureSet& features_b,
+                                           const std::vector<LandmarkCluster>& clusters_b, const Pose3& T_b_a,
+                                           const PinholeCamera& camera_b, const ClusterMatchResult& appearance,
+                                           const GuidedClusterMatchOptions& options = {});
 
 /// The approximate nearest-neighbour index (OpenCV FLANN: randomised kd-trees for float
 /// descriptors, LSH for binary ones) over a subset of one view's descriptors, built on

@@ -60,6 +60,12 @@ struct OdometryOptions {
   bool register_with_clusters = false;
   DepthClusterOptions clusters;
   ClusterMatchOptions matching;
+  // Once the frame is registered to its keyframe, the clusters are associated again with the
+  // registered motion (MatchClustersWithMotion: each keypoint sought only near where it must
+  // appear); the result replaces the appearance-only association (OdometryFrameResult keeps the
+  // recall of both). The registration itself does not change.
+  bool guided_cluster_matching = true;
+  GuidedClusterMatchOptions guided_matching;
   RigidRansacOptions ransac;
   // ICP refinement: the reference's whole sampled cloud is the target (prepared once per keyframe),
   // at most max_source_points of the frame's are the source (a 640x480 frame sampled every 4th
@@ -132,10 +138,14 @@ struct OdometryFrameResult {
   ClusteringReport clustering;
   int clusters = 0;
   int matched_clusters = 0;  // against the keyframe, when both have clusters
+  int appearance_matched_clusters = 0;  // of those, before the guided pass (= matched_clusters without it)
   int keypoint_matches = 0;
   int inliers = 0;
   // Against the keyframe, when the frames carry synthetic truth and evaluate_recall is set.
   std::optional<RecallCounts> cluster_recall;
+  // The cluster recall of the appearance-only matching (MatchClusters, the seed's method), when
+  // the guided pass replaced its association.
+  std::optional<RecallCounts> appearance_cluster_recall;
   std::optional<RecallCounts> keypoint_recall;
   OdometryStageTimes times;
 };

@@ -1,0 +1,49 @@
+#include "cluster_votes.h"
+
+#include <string>
+
+#include "cairn/graph/error.h"
+
+namespace cairn::internal {
+
+ClusterMembership MembershipOf(const std::vector<LandmarkCluster>& clusters, std::size_t keypoint_count) {
+  ClusterMembership membership;
+  for (std::size_t c = 0; c < clusters.size(); ++c)
+    for (int k : clusters[c].keypoints) {
+      if (k < 0 || static_cast<std::size_t>(k) >= keypoint_count)
+        throw InputError("matching: cluster " + std::to_string(c) + " names keypoint " + std::to_string(k) +
+                         ", the view has " + std::to_string(keypoint_count));
+      if (membership.cluster_of.emplace(k, static_cast<int>(c)).second) membership.keypoints.push_back(k);
+    }
+  return membership;
+}
+
+void CheckCompatible(const FeatureSet& a, const FeatureSet& b) {
+  if (static_cast<int>(a.size()) != a.descriptors.rows || static_cast<int>(b.size()) != b.descriptors.rows)
+    throw InputError("matching: a feature set has a different number of keypoints and descriptors");
+  if (!a.empty() && !b.empty() &&
+      (a.descriptors.type() != b.descriptors.type() || a.descriptors.cols != b.descriptors.cols))
+    throw InputError(std::string("matching: descriptor types differ (") + DetectorName(a.kind) + " vs " +
+                     DetectorName(b.kind) + ")");
+}
+
+std::vector<ClusterMatch> AssociateByVotes(const ClusterVotes& votes, int min_votes, bool mutual) {
+  std::map<int, std::pair<int, int>> best_for_a, best_for_b;  // cluster -> (partner, votes)
+  for (const auto& [key, list] : votes) {
+    const int n = static_cast<int>(list.size());
+    auto& ba = best_for_a[key.first];
+    if (n > ba.second) ba = {key.second, n};
+    auto& bb = best_for_b[key.second];
+    if (n > bb.second) bb = {key.first, n};
+  }
+  std::vector<ClusterMatch> associations;
+  for (const auto& [ca, best] : best_for_a) {
+    const auto& [cb, n] = best;
+    if (n < min_votes) continue;
+    if (mutual && best_for_b.at(cb).first != ca) continue;
+    associations.push_back({ca, cb, votes.at({ca, cb})});
+  }
+  return associations;
+}
+
+}  // namespace cairn::internal

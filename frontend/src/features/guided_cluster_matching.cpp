@@ -1,0 +1,155 @@
+// Guided cluster matching: the second pass of the cluster matching, with the registration's motion
+// (cluster_matching.h, GuidedClusterMatchOptions).
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <map>
+#include <memory>
+#include <set>
+#include <utility>
+#include <vector>
+
+#include <nanoflann.hpp>
+#include <opencv2/core.hpp>
+
+#include "cairn/frontend/cluster_matching.h"
+#include "cluster_votes.h"
+
+namespace cairn {
+
+namespace {
+
+// The clustered keypoints of view b with depth, by their projection into b (a kd-tree, nanoflann).
+class ProjectedKeypoints {
+ public:
+  ProjectedKeypoints(const FeatureSet& features, const std::vector<int>& clustered, const PinholeCamera& camera)
+      : cloud_{&pixels_} {
+    for (int k : clustered) {
+      const Keypoint& keypoint = features.keypoints[static_cast<std::size_t>(k)];
+      if (!keypoint.has_depth || keypoint.point_camera.z() <= 0.0) continue;
+      keypoints_.push_back(k);
+      pixels_.push_back(camera.Project(keypoint.point_camera).cast<float>());
+      depths_.push_back(keypoint.point_camera.z());
+    }
+    if (!pixels_.empty())  // nanoflann refuses to build over no points
+      tree_ = std::make_unique<Tree>(2, cloud_, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+  }
+
+  // Keypoints (indices into the view's features) whose projection lies within radius_px of `pixel`
+  // and whose depth lies within depth_tolerance_m of `depth`.
+  std::vector<int> Near(const Eigen::Vector2f& pixel, float radius_px, double depth, double depth_tolerance_m) const {
+    std::vector<int> near;
+    if (!tree_) return near;
+    std::vector<std::pair<std::uint32_t, float>> found;
+    const float query[2] = {pixel.x(), pixel.y()};
+    tree_->radiusSearch(query, radius_px * radius_px, found, nanoflann::SearchParams(32, 0.0F, false));
+    for (const auto& [i, squared_distance] : found)
+      if (std::abs(depths_[i] - depth) <= depth_tolerance_m) near.push_back(keypoints_[i]);
+    return near;
+  }
+
+ private:
+  struct Cloud {  // nanoflann's dataset interface
+    const std::vector<Eigen::Vector2f>* pixels;
+    std::size_t kdtree_get_point_count() const { return pixels->size(); }
+    float kdtree_get_pt(std::size_t i, std::size_t dim) const {
+      return (*pixels)[i][static_cast<Eigen::Index>(dim)];
+    }
+    template <class BoundingBox>
+    bool kdtree_get_bbox(BoundingBox& /*box*/) const {
+      return false;  // let nanoflann compute it
+    }
+  };
+  using Tree =
+      nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, Cloud>, Cloud, 2, std::uint32_t>;
+
+  std::vector<int> keypoints_;
+  std::vector<Eigen::Vector2f> pixels_;
+  std::vector<double> depths_;
+  Cloud cloud_;
+  std::unique_ptr<Tree> tree_;
+};
+
+}  // namespace
+
+ClusterMatchResult MatchClustersWithMotion(const FeatureSet& features_a,
+                                           const std::vector<LandmarkCluster>& clusters_a,
+                                           const FeatureSet& features_b,
+                                           const std::vector<LandmarkCluster>& clusters_b, const Pose3& T_b_a,
+                                           const PinholeCamera& camera_b, const ClusterMatchResult& appearance,
+                                           const GuidedClusterMatchOptions& options) {
+  internal::CheckCompatible(features_a, features_b);
+  const internal::ClusterMembership membership_a = internal::MembershipOf(clusters_a, features_a.size());
+  const internal::ClusterMembership membership_b = internal::MembershipOf(clusters_b, features_b.size());
+  ClusterMatchResult result;
+  if (membership_a.keypoints.empty() || membership_b.keypoints.empty()) return result;
+  const ProjectedKeypoints projected_b(features_b, membership_b.keypoints, camera_b);
+  const int norm = features_a.BinaryDescriptors() ? cv::NORM_HAMMING : cv::NORM_L2;
+  auto descriptor_distance = [&](int a, int b) {
+    return static_cast<float>(cv::norm(features_a.descriptors.row(a), features_b.descriptors.row(b), norm));
+  };
+  // The keypoints of b near where keypoint a must appear.
+  auto candidates = [&](int a) -> std::vector<int> {
+    const Keypoint& keypoint = features_a.keypoints[static_cast<std::size_t>(a)];
+    if (!keypoint.has_depth) return {};
+    const Eigen::Vector3d p_b = T_b_a * keypoint.point_camera;
+    if (p_b.z() <= 0.0) return {};
+    const double tolerance = options.depth_tolerance_m + options.depth_tolerance_per_m2 * p_b.z() * p_b.z();
+    return projected_b.Near(camera_b.Project(p_b).cast<float>(), options.window_px, p_b.z(), tolerance);
+  };
+
+  // The descriptor distance of a right match in these two views: the appearance pass's median.
+  float max_distance = std::numeric_limits<float>::infinity();
+  const std::vector<KeypointMatch> appearance_matches = appearance.AllMatches();
+  if (options.max_distance_factor > 0.0F && appearance_matches.size() >= 5) {
+    std::vector<float> distances;
+    for (const KeypointMatch& m : appearance_matches) distances.push_back(m.distance);
+    std::nth_element(distances.begin(), distances.begin() + static_cast<long>(distances.size() / 2), distances.end());
+    max_distance = options.max_distance_factor * distances[distances.size() / 2];
+  }
+
+  // Each keypoint of a: the best candidate by descriptor, when it passes the ratio test among the
+  // candidates and the distance limit. Each keypoint of b is used once (the closer match keeps it).
+  std::map<int, KeypointMatch> by_b;
+  for (int a : membership_a.keypoints) {
+    float best = std::numeric_limits<float>::infinity(), second = best;
+    int best_b = -1;
+    for (int b : candidates(a)) {
+      const float d = descriptor_distance(a, b);
+      if (d < best) {
+        second = best, best = d, best_b = b;
+      } else if (d < second) {
+        second = d;
+      }
+    }
+    // (A lone candidate: second = inf; ratio 1: the nearest unless tied.)
+    if (best_b < 0 || best > max_distance || (options.ratio < 1.0F && best >= options.ratio * second)) continue;
+    const KeypointMatch m{a, best_b, best};
+    const auto [at, added] = by_b.emplace(best_b, m);
+    if (!added && m.distance < at->second.distance) at->second = m;
+  }
+  // Matches of the appearance pass that agree with the motion, for keypoints still unmatched.
+  std::set<int> matched_a;
+  for (const auto& [b, m] : by_b) matched_a.insert(m.a);
+  for (const KeypointMatch& m : appearance_matches) {
+    if (matched_a.count(m.a) != 0 || by_b.count(m.b) != 0) continue;
+    if (membership_a.cluster_of.count(m.a) == 0 || membership_b.cluster_of.count(m.b) == 0) continue;
+    const std::vector<int> near = candidates(m.a);
+    if (std::find(near.begin(), near.end(), m.b) == near.end()) continue;
+    by_b.emplace(m.b, m);
+    matched_a.insert(m.a);
+  }
+
+  internal::ClusterVotes votes;
+  for (const auto& [b, m] : by_b)
+    votes[{membership_a.cluster_of.at(m.a), membership_b.cluster_of.at(m.b)}].push_back(m);
+  result.candidate_matches = static_cast<int>(by_b.size());
+  result.clusters = internal::AssociateByVotes(votes, options.min_keypoint_matches, options.mutual_clusters);
+  int supporting = 0;
+  for (const ClusterMatch& match : result.clusters) supporting += static_cast<int>(match.matches.size());
+  result.dropped_disagreeing = result.candidate_matches - supporting;
+  return result;
+}
+
+}  // namespace cairn

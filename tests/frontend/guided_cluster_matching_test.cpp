@@ -1,0 +1,158 @@
+// The guided second pass of the cluster matching (MatchClustersWithMotion): with the views'
+// motion it associates clusters by keypoints that appear where the motion puts them, and drops
+// associations that disagree with it.
+
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "cairn/frontend/cluster_matching.h"
+#include "cairn/frontend/features.h"
+#include "cairn/frontend/synthetic/sensor_models.h"
+#include "cairn/frontend/synthetic/trajectories.h"
+#include "cairn/graph/error.h"
+
+namespace cairn {
+namespace {
+
+const synthetic::Scene& DefaultScene() {
+  static const synthetic::Scene scene = synthetic::GenerateRubbleScene(synthetic::SceneOptions{});
+  return scene;
+}
+
+Frame LoopFrame(std::size_t index) {
+  synthetic::TrajectoryOptions to;
+  to.frames = 300;
+  static const Trajectory trajectory = synthetic::LoopTrajectory(DefaultScene().room_size, to);
+  synthetic::SensorConfig sensor;
+  sensor.model = synthetic::SensorModel::kKinect;
+  return synthetic::SimulateFrame(DefaultScene(), PinholeCamera{}, trajectory[index].T_world_body,
+                                  trajectory[index].timestamp, sensor, 3);
+}
+
+// Clusters: the keypoints with depth in a 3x3 grid of image cells. `labels` permutes them (cell c
+// is cluster labels[c]), so that the association must be found, not assumed.
+std::vector<LandmarkCluster> GridClusters(const FeatureSet& f, const PinholeCamera& camera,
+                                          const std::vector<int>& labels) {
+  std::vector<LandmarkCluster> clusters(9);
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    if (!f.keypoints[i].has_depth) continue;
+    const int cx = std::min(2, static_cast<int>(3 * f.keypoints[i].pixel.x() / camera.width));
+    const int cy = std::min(2, static_cast<int>(3 * f.keypoints[i].pixel.y() / camera.height));
+    clusters[static_cast<std::size_t>(labels[static_cast<std::size_t>(3 * cy + cx)])].keypoints.push_back(
+        static_cast<int>(i));
+  }
+  for (std::size_t c = 0; c < clusters.size(); ++c) clusters[c].id = static_cast<int>(c);
+  return clusters;
+}
+
+struct TwoViews {
+  Frame a, b;
+  FeatureSet fa, fb;
+  Pose3 T_b_a;
+};
+
+TwoViews LoopViews(std::size_t ia, std::size_t ib) {
+  TwoViews v{LoopFrame(ia), LoopFrame(ib), {}, {}, {}};
+  const FeatureDetector detector;
+  v.fa = detector.Detect(IntensityImage(v.a), cv::Mat(), v.a.depth, cv::Mat(), v.a.camera);
+  v.fb = detector.Detect(IntensityImage(v.b), cv::Mat(), v.b.depth, cv::Mat(), v.b.camera);
+  v.T_b_a = v.b.T_world_camera_truth->inverse() * *v.a.T_world_camera_truth;
+  return v;
+}
+
+// The true cell of b where keypoint a appears (-1: outside the image).
+int TrueCell(const TwoViews& v, int a) {
+  const Eigen::Vector3d p_b = v.T_b_a * v.fa.keypoints[static_cast<std::size_t>(a)].point_camera;
+  const Eigen::Vector2d uv = v.b.camera.Project(p_b);
+  if (p_b.z() <= 0 || uv.x() < 0 || uv.y() < 0 || uv.x() >= v.b.camera.width || uv.y() >= v.b.camera.height)
+    return -1;
+  return 3 * std::min(2, static_cast<int>(3 * uv.y() / v.b.camera.height)) +
+         std::min(2, static_cast<int>(3 * uv.x() / v.b.camera.width));
+}
+
+TEST(GuidedClusterMatching, EveryMatchLiesWhereTheMotionPutsItAndNoneIsLost) {
+  // Two views of the loop 6 frames apart (about 30 cm): the cells of a move into other cells of b.
+  const TwoViews v = LoopViews(40, 46);
+  const std::vector<int> identity = {0, 1, 2, 3, 4, 5, 6, 7, 8};
+  const std::vector<int> shuffled = {4, 7, 1, 8, 0, 3, 6, 2, 5};
+  const auto ca = GridClusters(v.fa, v.a.camera, identity);
+  const auto cb = GridClusters(v.fb, v.b.camera, shuffled);
+  const ClusterMatchResult appearance = MatchClusters(v.fa, ca, v.fb, cb);
+  const ClusterMatchResult guided =
+      MatchClustersWithMotion(v.fa, ca, v.fb, cb, v.T_b_a, v.b.camera, appearance);
+  ASSERT_FALSE(guided.clusters.empty());
+  // Within a small window more keypoints pass than against the whole view (here 208 vs 155).
+  EXPECT_GT(guided.AllMatches().size(), appearance.AllMatches().size());
+  const GuidedClusterMatchOptions options;
+  for (const ClusterMatch& m : guided.clusters) {
+    EXPECT_GE(m.matches.size(), 3u);
+    for (const KeypointMatch& k : m.matches) {
+      // Within the window and the depth tolerance of the true projection (the motion is the truth).
+      const Eigen::Vector3d p_b = v.T_b_a * v.fa.keypoints[static_cast<std::size_t>(k.a)].point_camera;
+      const Eigen::Vector3d q_b = v.fb.keypoints[static_cast<std::size_t>(k.b)].point_camera;
+      EXPECT_LE((v.b.camera.Project(p_b) - v.b.camera.Project(q_b)).norm(), options.window_px + 1e-3);
+      EXPECT_LE(std::abs(p_b.z() - q_b.z()),
+                options.depth_tolerance_m + options.depth_tolerance_per_m2 * p_b.z() * p_b.z() + 1e-9);
+    }
+  }
+  // Most votes of a guided association come from keypoints whose true projection lies in the
+  // associated cell of b (a cell's keypoints spread over up to four cells of b, so the association
+  // follows the majority).
+  int agreeing = 0, total = 0;
+  for (const ClusterMatch& m : guided.clusters)
+    for (const KeypointMatch& k : m.matches) {
+      ++total;
+      agreeing += shuffled[static_cast<std::size_t>(TrueCell(v, k.a))] == m.cluster_b ? 1 : 0;
+    }
+  EXPECT_GE(agreeing, 0.9 * total);
+  // Every appearance association that the motion confirms survives the guided pass.
+  for (const ClusterMatch& m : appearance.clusters) {
+    int consistent = 0;
+    for (const KeypointMatch& k : m.matches) {
+      const Eigen::Vector3d p_b = v.T_b_a * v.fa.keypoints[static_cast<std::size_t>(k.a)].point_camera;
+      consistent += (v.b.camera.Project(p_b) -
+                     v.b.camera.Project(v.fb.keypoints[static_cast<std::size_t>(k.b)].point_camera))
+                                .norm() <= 2.0
+                        ? 1
+                        : 0;
+    }
+    if (consistent < 10) continue;
+    bool kept = false;
+    for (const ClusterMatch& g : guided.clusters) kept |= g.cluster_a == m.cluster_a && g.cluster_b == m.cluster_b;
+    EXPECT_TRUE(kept) << "cluster " << m.cluster_a << " lost its confirmed partner " << m.cluster_b;
+  }
+}
+
+TEST(GuidedClusterMatching, AnAssociationThatDisagreesWithTheMotionIsDropped) {
+  const TwoViews v = LoopViews(40, 43);
+  const std::vector<int> identity = {0, 1, 2, 3, 4, 5, 6, 7, 8};
+  const auto ca = GridClusters(v.fa, v.a.camera, identity);
+  const auto cb = GridClusters(v.fb, v.b.camera, identity);
+  // A wrong association the appearance pass might make (a repeated texture): the keypoints of a's
+  // top-left cell matched to those of b's bottom-right cell.
+  ClusterMatchResult wrong;
+  ClusterMatch bad{0, 8, {}};
+  for (std::size_t i = 0; i < 6 && i < ca[0].keypoints.size() && i < cb[8].keypoints.size(); ++i)
+    bad.matches.push_back({ca[0].keypoints[i], cb[8].keypoints[i], 1.0F});
+  ASSERT_EQ(bad.matches.size(), 6u);
+  wrong.clusters.push_back(bad);
+  const ClusterMatchResult guided = MatchClustersWithMotion(v.fa, ca, v.fb, cb, v.T_b_a, v.b.camera, wrong);
+  for (const ClusterMatch& m : guided.clusters) EXPECT_FALSE(m.cluster_a == 0 && m.cluster_b == 8);
+  // With a motion 0.5 m off, nothing lands where its partner is: no association at all.
+  const Pose3 off = Pose3(Eigen::Quaterniond::Identity(), Eigen::Vector3d(0.5, 0, 0)) * v.T_b_a;
+  const ClusterMatchResult lost = MatchClustersWithMotion(v.fa, ca, v.fb, cb, off, v.b.camera, MatchClusters(v.fa, ca, v.fb, cb));
+  EXPECT_TRUE(lost.clusters.empty());
+}
+
+TEST(GuidedClusterMatching, BadClustersAreClearErrors) {
+  const TwoViews v = LoopViews(40, 41);
+  std::vector<LandmarkCluster> bad(1);
+  bad[0].keypoints = {static_cast<int>(v.fa.size())};  // one past the end
+  EXPECT_THROW(MatchClustersWithMotion(v.fa, bad, v.fb, bad, v.T_b_a, v.b.camera, {}), InputError);
+  // No clusters: no association, not an error.
+  EXPECT_TRUE(MatchClustersWithMotion(v.fa, {}, v.fb, {}, v.T_b_a, v.b.camera, {}).clusters.empty());
+}
+
+}  // namespace
+}  // namespace cairn
