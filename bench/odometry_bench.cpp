@@ -10,7 +10,8 @@
 //                        [--detection-scale S] [--icp-source-points N] [--icp-huber K]
 //                        [--icp-boundary R]
 //                        [--keyframe-min-matches N] [--flann-checks N]
-//                        [--icp-depth-weighting 0|1]
+//                        [--icp-depth-weighting 0|1] [--icp-tolerance T] [--icp-max-iterations N]
+//                        [--synthetic-mode sift|orb|dsig]
 //                        [--trajectory traverse|loop] [--sensor MODEL] [--per-frame FILE] [--cache
 //                        DIR]
 //
@@ -59,12 +60,16 @@ using Clock = std::chrono::steady_clock;
 
 // Command-line overrides of the ICP options of the cairn methods (< 0: the default).
 double g_icp_huber = -1, g_icp_boundary = -1;
-int g_keyframe_min_matches = -1, g_flann_checks = -1, g_depth_weighting = -1;
+int g_keyframe_min_matches = -1, g_flann_checks = -1, g_depth_weighting = -1, g_icp_max_iterations = -1;
+double g_icp_tolerance = -1;  // > 0: both ICP convergence tolerances (metres and radians)
+std::string g_synthetic_mode;  // non-empty: the odometry mode of the synthetic runs (default sift)
 void ApplyOverrides(cairn::OdometryOptions* options) {
   if (g_depth_weighting >= 0) options->icp.depth_noise_weighting = g_depth_weighting != 0;
   if (g_flann_checks > 0) options->registration_flann_checks = g_flann_checks;
   if (g_keyframe_min_matches >= 0) options->keyframe_min_matches = g_keyframe_min_matches;
   if (g_icp_huber >= 0) options->icp.huber_k = g_icp_huber;
+  if (g_icp_max_iterations > 0) options->icp.max_iterations = g_icp_max_iterations;
+  if (g_icp_tolerance > 0) options->icp.translation_tolerance_m = options->icp.rotation_tolerance_rad = g_icp_tolerance;
   if (g_icp_boundary >= 0) options->icp.boundary_ratio = g_icp_boundary;
 }
 
@@ -130,8 +135,7 @@ RunResult RunOpenCv(const std::vector<cairn::Frame>& frames, cv::Ptr<cv::rgbd::O
 
 RunResult RunCairn(const std::vector<cairn::Frame>& frames, cairn::OdometryMode mode, double detection_scale,
                    int icp_source_points) {
-  cairn::OdometryOptions options;
-  options.mode = mode;
+  cairn::OdometryOptions options = cairn::OdometryOptions::ForMode(mode);
   if (detection_scale > 0) options.features.detection_scale = detection_scale;
   if (icp_source_points >= 0) options.icp.max_source_points = icp_source_points;
   ApplyOverrides(&options);
@@ -242,7 +246,8 @@ void RunSynthetic(std::size_t frames, const std::string& only_trajectory,
       sequence.noise_seed = scene.seed;
       const SyntheticSource source(scene, MakeTrajectory(trajectory_name, scene.room_size, to), sequence);
       const cairn::Trajectory& truth = source.trajectory();
-      cairn::OdometryOptions options;
+      cairn::OdometryOptions options = cairn::OdometryOptions::ForMode(
+          g_synthetic_mode.empty() ? cairn::OdometryMode::kSift : cairn::ParseOdometryMode(g_synthetic_mode));
       if (detection_scale > 0) options.features.detection_scale = detection_scale;
       if (icp_source_points >= 0) options.icp.max_source_points = icp_source_points;
       ApplyOverrides(&options);
@@ -366,6 +371,12 @@ int main(int argc, char** argv) {
       g_keyframe_min_matches = std::atoi(argv[++i]);
     else if (a == "--flann-checks" && i + 1 < argc)
       g_flann_checks = std::atoi(argv[++i]);
+    else if (a == "--synthetic-mode" && i + 1 < argc)
+      g_synthetic_mode = argv[++i];
+    else if (a == "--icp-tolerance" && i + 1 < argc)
+      g_icp_tolerance = std::atof(argv[++i]);
+    else if (a == "--icp-max-iterations" && i + 1 < argc)
+      g_icp_max_iterations = std::atoi(argv[++i]);
     else if (a == "--icp-depth-weighting" && i + 1 < argc)
       g_depth_weighting = std::atoi(argv[++i]);
     else folder = a;

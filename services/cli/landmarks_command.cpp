@@ -66,8 +66,7 @@ void RunLandmarks(const LandmarksArgs& args) {
   if (args.frame >= source.Size())
     throw InputError("--frame " + std::to_string(args.frame) + ": " + args.tum + " has " +
                      std::to_string(source.Size()) + " frames");
-  OdometryOptions options;
-  options.mode = ParseOdometryMode(args.mode);
+  OdometryOptions options = OdometryOptions::ForMode(ParseOdometryMode(args.mode));
   options.evaluate_recall = false;
   VisualOdometry odometry(options);
   std::map<int, std::size_t> keyframe_frame;  // keyframe id -> frame index

@@ -37,7 +37,7 @@ struct OdometryArgs {
   std::size_t max_frames = 0;
   bool single_keypoints = false;
   bool cluster_registration = false;
-  double detection_scale = 1.0;
+  double detection_scale = 0;  // 0: the mode's (OdometryOptions::ForMode)
   int icp_stride = 4;
   bool quiet = false;
 };
@@ -46,11 +46,10 @@ void RunOdometry(const OdometryArgs& args) {
   TumRgbdOptions source_options;
   source_options.intrinsics = args.intrinsics;
   TumRgbdSource source(args.tum, source_options);
-  OdometryOptions options;
-  options.mode = ParseOdometryMode(args.mode);
+  OdometryOptions options = OdometryOptions::ForMode(ParseOdometryMode(args.mode));
   options.use_clusters = !args.single_keypoints;
   options.register_with_clusters = args.cluster_registration;
-  options.features.detection_scale = args.detection_scale;
+  if (args.detection_scale > 0) options.features.detection_scale = args.detection_scale;
   options.icp_pixel_stride = args.icp_stride;
   VisualOdometry odometry(options);
 
@@ -126,9 +125,9 @@ void AddOdometryCommand(CLI::App& app) {
   cmd->add_flag("--cluster-registration", args->cluster_registration,
                 "Register with the cluster matches only, as seed 000 does (default: every keypoint)");
   cmd->add_option("--detection-scale", args->detection_scale,
-                  "Detect keypoints on the image resized by this factor (0.5: 4x faster SIFT)")
-      ->check(CLI::Range(0.1, 1.0))
-      ->capture_default_str();
+                  "Detect keypoints on the image resized by this factor (0.5: 4x faster SIFT; "
+                  "default: 1 for sift, 0.5 for orb)")
+      ->check(CLI::Range(0.1, 1.0));
   cmd->add_option("--icp-stride", args->icp_stride, "ICP uses every n-th depth pixel (rows and columns)")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();

@@ -46,6 +46,17 @@ const char* RegistrationName(Registration r) {
   return "unknown";
 }
 
+OdometryOptions OdometryOptions::ForMode(OdometryMode mode) {
+  OdometryOptions options;
+  options.mode = mode;
+  if (mode == OdometryMode::kOrb) {
+    options.features.detection_scale = 0.5;
+    options.icp.translation_tolerance_m = 3e-4;
+    options.icp.rotation_tolerance_rad = 3e-4;
+  }
+  return options;
+}
+
 OdometryStageTimes& OdometryStageTimes::operator+=(const OdometryStageTimes& o) {
   detect_intensity += o.detect_intensity;
   detect_depth += o.detect_depth;

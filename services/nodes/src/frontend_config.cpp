@@ -21,7 +21,12 @@ FrontendNodeOptions ReadFrontendNodeOptions(const std::filesystem::path& file) {
     std::string mode;
     section.Read("mode", mode);
     try {
-      options.odometry.mode = ParseOdometryMode(mode);
+      // The mode's defaults (the fast mode detects at half size); the keys below override them.
+      const OdometryOptions defaults = OdometryOptions::ForMode(ParseOdometryMode(mode));
+      options.odometry.mode = defaults.mode;
+      options.odometry.features.detection_scale = defaults.features.detection_scale;
+      options.odometry.icp.translation_tolerance_m = defaults.icp.translation_tolerance_m;
+      options.odometry.icp.rotation_tolerance_rad = defaults.icp.rotation_tolerance_rad;
     } catch (const InputError& e) {
       section.Fail("mode", e.what());
     }

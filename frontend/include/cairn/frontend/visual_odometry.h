@@ -111,6 +111,14 @@ struct OdometryOptions {
   // Synthetic frames (object ids and true poses): measure cluster and single-keypoint recall
   // against the keyframe (extra matching, timed separately, not part of `total`).
   bool evaluate_recall = true;
+
+  /// The defaults of a mode (mode set, everything else as above except): kOrb, the fast mode,
+  /// trades a little accuracy for time, with the intensity keypoints detected at half size
+  /// (features.detection_scale 0.5) and ICP stopped at steps of 0.3 mm / 0.3 mrad (tolerances 3e-4
+  /// instead of 1e-5). Measured with cairn_odometry_bench: fr1/xyz ATE 5.00 mm either way, at about
+  /// 18 instead of 24 ms a frame; on the 300-frame synthetic loop the final error 0.43 % instead of
+  /// 0.34 % of the path (Kinect) and 0.19 % instead of 0.25 % (structured light), one fallback each.
+  static OdometryOptions ForMode(OdometryMode mode);
 };
 
 /// Time spent in each stage of one frame, milliseconds (the analogue of seed 000 Table 2).
