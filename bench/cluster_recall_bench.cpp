@@ -63,8 +63,14 @@ struct Breakdown {
   int objects_with_keypoints = 0;  // (frame, object) pairs with >= 3 foreground keypoints with depth
   int objects_clustered = 0;       // of those, with a cluster
   double object_keypoints_clustered = 0;  // of those, fraction of the object's keypoints in its clusters (sum)
+  // By the cluster's keypoint count (3-5, 6-9, 10-19, >= 20): clusters in the overlap, matched right,
+  // no cluster in b, few true pairs.
+  int by_size[4][4] = {};
+  static int SizeBin(std::size_t keypoints) { return keypoints < 6 ? 0 : keypoints < 10 ? 1 : keypoints < 20 ? 2 : 3; }
   nlohmann::json Json() const {
     const double n = in_overlap > 0 ? in_overlap : 1;
+    nlohmann::json sizes = nlohmann::json::array();
+    for (const auto& bin : by_size) sizes.push_back({bin[0], bin[1], bin[2], bin[3]});
     return {{"in_overlap", in_overlap},
             {"matched_right", matched_right},
             {"matched_wrong", matched_wrong},
@@ -78,6 +84,7 @@ struct Breakdown {
             {"clusters_per_clustered_object", cluster_frames > 0 ? double(clusters_on_objects) / cluster_frames : 0},
             {"objects_split_fraction", cluster_frames > 0 ? double(objects_split) / cluster_frames : 0},
             {"object_coverage", objects_with_keypoints > 0 ? double(objects_clustered) / objects_with_keypoints : 0},
+            {"by_size_overlap_right_nocluster_fewpairs", sizes},
             {"object_keypoints_clustered",
              objects_with_keypoints > 0 ? object_keypoints_clustered / objects_with_keypoints : 0}};
   }
@@ -159,14 +166,16 @@ void Classify(const cairn::Frame& fa, const cairn::FeatureSet& a, const std::vec
     const auto it = partner.find(static_cast<int>(c));
     bool object_in_b = false;
     for (int o : object_of_b) object_in_b |= o == object;
+    int* bin = out->by_size[Breakdown::SizeBin(ca[c].keypoints.size())];
+    ++bin[0];
     if (it != partner.end() && object_of_b[static_cast<std::size_t>(it->second)] == object)
-      ++out->matched_right;
+      ++out->matched_right, ++bin[1];
     else if (it != partner.end())
       ++out->matched_wrong;
     else if (!object_in_b)
-      ++out->no_cluster_in_b;
+      ++out->no_cluster_in_b, ++bin[2];
     else if (true_pairs < options.min_keypoint_matches)
-      ++out->few_true_pairs;
+      ++out->few_true_pairs, ++bin[3];
     else if (ratio_right < options.min_keypoint_matches)
       ++out->ratio_test;
     else
@@ -334,6 +343,10 @@ int main(int argc, char** argv) {
     else if (arg == "--crease-sigma") options.clusters.region_crease_sigma_px = std::stod(next());
     else if (arg == "--region-step") options.clusters.region_step_m = std::stof(next());
     else if (arg == "--region-step-per-m2") options.clusters.region_step_per_m2 = std::stof(next());
+    else if (arg == "--min-keypoints") options.clusters.min_cluster_keypoints = std::stoi(next());
+    else if (arg == "--min-area") options.clusters.region_min_area_px = std::stoi(next());
+    else if (arg == "--clearance") options.clusters.keypoint_clearance_px = std::stoi(next());
+    else if (arg == "--concave-creases") options.clusters.region_crease_concave_only = true;
     else if (arg == "--regions-without-members") options.clusters.region_requires_depth_members = false;
     else if (arg == "--no-guided") options.guided_cluster_matching = false;
     else if (arg == "--guided-ratio") options.guided_matching.ratio = std::stof(next());

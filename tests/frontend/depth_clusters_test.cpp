@@ -347,6 +347,39 @@ TEST(DepthClusterRegions, StepsAndCreasesBoundRegionsNoiseDoesNot) {
   }
 }
 
+TEST(DepthClusterRegions, OnlyConcaveCreasesBoundRegions) {
+  // The roof's ridge is a valley seen from the camera (farthest at u = 100), as where two touching
+  // objects meet; turned over (nearest at u = 100) it is a convex edge, as between two faces of one box.
+  for (float noise : {0.0F, 0.002F}) {
+    const cv::Mat valley = RoofWithBlock(noise, 5);
+    cv::Mat ridge = valley.clone();
+    for (int v = 0; v < ridge.rows; ++v)
+      for (int u = 0; u < ridge.cols; ++u)
+        if (!(u >= 150 && v >= 80)) ridge.at<float>(v, u) = 2.4F - valley.at<float>(v, u);
+    const cv::Mat valid(valley.size(), CV_8UC1, cv::Scalar(255));
+    clusters::DepthRegionOptions options;
+    options.crease_threshold = DepthClusterOptions{}.region_crease_threshold;
+    options.crease_concave_only = true;
+    for (const cv::Mat* depth : {static_cast<const cv::Mat*>(&valley), static_cast<const cv::Mat*>(&ridge)}) {
+      const clusters::DepthEdgeMap edges = clusters::DepthEdges(*depth, valid, clusters::DepthEdgeOptions{});
+      const clusters::DepthRegions r = clusters::SegmentDepthRegions(*depth, valid, edges.edges, options);
+      const int l = r.labels.at<int>(40, 50), rr = r.labels.at<int>(40, 125);
+      EXPECT_GT(l, 0) << "noise " << noise;
+      EXPECT_GT(rr, 0) << "noise " << noise;
+      if (depth == &valley)
+        EXPECT_NE(l, rr) << "the valley bounds the regions, noise " << noise;
+      else
+        EXPECT_EQ(l, rr) << "the convex ridge does not, noise " << noise;
+      EXPECT_NE(rr, r.labels.at<int>(100, 175)) << "the step to the block still does";
+    }
+    // Every crease: the convex ridge bounds regions too.
+    options.crease_concave_only = false;
+    const clusters::DepthEdgeMap edges = clusters::DepthEdges(ridge, valid, clusters::DepthEdgeOptions{});
+    const clusters::DepthRegions all = clusters::SegmentDepthRegions(ridge, valid, edges.edges, options);
+    EXPECT_NE(all.labels.at<int>(40, 50), all.labels.at<int>(40, 125)) << "noise " << noise;
+  }
+}
+
 TEST(DepthClusterRegions, SilhouetteKeypointTakesTheNearerRegion) {
   const cv::Mat depth = RoofWithBlock(0.0F, 1);
   const cv::Mat valid(depth.size(), CV_8UC1, cv::Scalar(255));
@@ -521,6 +554,48 @@ TEST(DepthClusters, SupportPlaneIsBackground) {
   DepthClusterOptions keep_floor;
   keep_floor.remove_support_plane = false;
   EXPECT_GT(cv::countNonZero(DepthForegroundMask(frame, keep_floor) & floor), cv::countNonZero(floor) * 9 / 10);
+}
+
+TEST(DepthClusters, ABoxIsOneClusterAcrossItsConvexEdges) {
+  // The boxes on the floor seen from above show their tops and one or two sides each; the edges
+  // between the faces of a box are convex: with region_crease_concave_only they do not bound regions. Truth:
+  // the object ids. Each box is one cluster, pure; cut at every crease, the faces are separate
+  // regions and the faces without depth keypoints of their own lose their keypoints.
+  for (synthetic::SensorModel model : {synthetic::SensorModel::kNone, synthetic::SensorModel::kKinect}) {
+    const Frame frame =
+        RenderFrame(BoxesOnFloorScene(), synthetic::LookPose({0.0, 0.0, 1.0}, 0.0, 50.0 * M_PI / 180.0), model);
+    const Detected d = DetectFeatures(frame);
+    // box -> (clusters whose keypoints are mostly on it, keypoints in them)
+    auto per_box = [&](const DepthClusterOptions& options) {
+      std::map<int, std::pair<int, int>> count;
+      for (const LandmarkCluster& c : ClusterLandmarks(frame, d.depth, d.intensity, options)) {
+        std::map<int, int> on;
+        for (int k : c.keypoints) ++on[ObjectAt(frame, d.intensity.keypoints[static_cast<std::size_t>(k)].pixel)];
+        EXPECT_EQ(on.size(), 1U) << "cluster " << c.id << " spans " << on.size() << " objects";
+        const int box = std::max_element(on.begin(), on.end(), [](auto& a, auto& b) { return a.second < b.second; })->first;
+        ++count[box].first;
+        count[box].second += static_cast<int>(c.keypoints.size());
+      }
+      return count;
+    };
+    DepthClusterOptions concave_only;
+    concave_only.region_crease_concave_only = true;
+    std::map<int, std::pair<int, int>> concave = per_box(concave_only);
+    DepthClusterOptions every_crease;  // the default
+    std::map<int, std::pair<int, int>> all = per_box(every_crease);
+    int kept_concave = 0, kept_all = 0;
+    for (int box = 2; box <= 4; ++box) {
+      std::printf("%s box %d: %d cluster(s), %d keypoints; every crease: %d cluster(s), %d keypoints\n",
+                  synthetic::ToString(model).c_str(), box, concave[box].first, concave[box].second, all[box].first,
+                  all[box].second);
+      // At most one cluster per box (box 4 on exact depth has none either way: too few depth keypoints).
+      EXPECT_LE(concave[box].first, 1) << "box " << box;
+      EXPECT_GE(concave[box].second, all[box].second) << "box " << box;
+      kept_concave += concave[box].second;
+      kept_all += all[box].second;
+    }
+    EXPECT_GT(kept_concave, kept_all);
+  }
 }
 
 // ---- bad input -----------------------------------------------------------------------------------

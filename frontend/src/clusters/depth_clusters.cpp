@@ -455,6 +455,7 @@ std::vector<LandmarkCluster> ClusterLandmarks(const Frame& frame, const FeatureS
     region_options.min_area_px = options.region_min_area_px;
     region_options.crease_threshold = options.region_crease_threshold;
     region_options.crease_sigma_px = options.region_crease_sigma_px;
+    region_options.crease_concave_only = options.region_crease_concave_only;
     regions = clusters::SegmentDepthRegions(view.depth, view.valid, view.edges, region_options);
     for (DepthNode& node : nodes)
       node.region = clusters::RegionAt(regions, view.depth, node.pixel, node.z, options.region_search_px);

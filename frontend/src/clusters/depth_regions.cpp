@@ -1,5 +1,6 @@
 #include "depth_regions.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -12,7 +13,7 @@ float StepLimit(const DepthRegionOptions& o, float z) { return o.step_m + o.step
 
 }  // namespace
 
-cv::Mat CreaseStrength(const cv::Mat& depth, const cv::Mat& valid, double sigma_px) {
+cv::Mat CreaseStrength(const cv::Mat& depth, const cv::Mat& valid, double sigma_px, bool concave_only) {
   cv::Mat w(depth.size(), CV_32FC1, cv::Scalar(0)), m(depth.size(), CV_32FC1, cv::Scalar(0));
   for (int v = 0; v < depth.rows; ++v) {
     const float* z = depth.ptr<float>(v);
@@ -38,8 +39,17 @@ cv::Mat CreaseStrength(const cv::Mat& depth, const cv::Mat& valid, double sigma_
     const float *a = wxx.ptr<float>(v), *b = wxy.ptr<float>(v), *c = wyy.ptr<float>(v), *mv = ms.ptr<float>(v);
     float* out = strength.ptr<float>(v);
     for (int u = 0; u < depth.cols; ++u)
-      if (ok[u] != 0 && mv[u] > 0.9F)  // near holes the smoothed inverse depth is not trusted
-        out[u] = std::sqrt(a[u] * a[u] + 2.0F * b[u] * b[u] + c[u] * c[u]) * z[u];
+      if (ok[u] != 0 && mv[u] > 0.9F) {  // near holes the smoothed inverse depth is not trusted
+        if (concave_only) {
+          // The larger eigenvalue of [a b; b c]: > 0 where 1/z curves up across some direction, a
+          // valley seen from the camera (DepthRegionOptions::crease_concave_only).
+          const float half_difference = 0.5F * (a[u] - c[u]);
+          const float largest = 0.5F * (a[u] + c[u]) + std::sqrt(half_difference * half_difference + b[u] * b[u]);
+          out[u] = std::max(largest, 0.0F) * z[u];
+        } else {
+          out[u] = std::sqrt(a[u] * a[u] + 2.0F * b[u] * b[u] + c[u] * c[u]) * z[u];
+        }
+      }
   }
   return strength;
 }
@@ -71,7 +81,8 @@ DepthRegions SegmentDepthRegions(const cv::Mat& depth, const cv::Mat& valid, con
   }
   open.setTo(0, closed);
   if (options.crease_threshold > 0.0F)
-    open.setTo(0, CreaseStrength(depth, valid, options.crease_sigma_px) > options.crease_threshold);
+    open.setTo(0, CreaseStrength(depth, valid, options.crease_sigma_px, options.crease_concave_only) >
+                      options.crease_threshold);
   DepthRegions regions;
   cv::Mat stats, centroids;
   const int n = cv::connectedComponentsWithStats(open, regions.labels, stats, centroids, 4, CV_32S);

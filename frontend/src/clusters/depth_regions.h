@@ -25,6 +25,14 @@ struct DepthRegionOptions {
   // exceeds crease_threshold (1/px^2). 0 = no crease test.
   float crease_threshold = 0.0F;
   double crease_sigma_px = 3.0;
+  // Only concave creases bound regions: where the larger eigenvalue of that Hessian (times z)
+  // exceeds crease_threshold. On a surface seen from the camera, 1/z along an image line is the
+  // interpolation of 1/z along the 3D chord (both are affine on planes), so 1/z is concave (both
+  // eigenvalues <= 0) where the surface bulges toward the camera: the edges between the faces of
+  // one box, a cylinder's mantle. Where two touching objects meet (a slab leaning on a box, debris
+  // against it) the surface folds away from the camera, a valley: 1/z curves up across it.
+  // false = every crease (the norm of the Hessian) bounds regions.
+  bool crease_concave_only = false;
 };
 
 struct DepthRegions {
@@ -37,8 +45,9 @@ struct DepthRegions {
 DepthRegions SegmentDepthRegions(const cv::Mat& depth, const cv::Mat& valid, const cv::Mat& edges,
                                  const DepthRegionOptions& options);
 
-/// The crease strength |H(1/z)| * z per pixel (CV_32FC1; 0 outside `valid`), see crease_threshold.
-cv::Mat CreaseStrength(const cv::Mat& depth, const cv::Mat& valid, double sigma_px);
+/// The crease strength |H(1/z)| * z per pixel (CV_32FC1; 0 outside `valid`), see crease_threshold;
+/// with `concave_only`, max(0, largest eigenvalue of H(1/z)) * z (crease_concave_only).
+cv::Mat CreaseStrength(const cv::Mat& depth, const cv::Mat& valid, double sigma_px, bool concave_only = false);
 
 /// The region under a pixel: its own label, else the label of the pixel within `radius_px` whose
 /// depth is nearest to z (keypoints on a silhouette sit on the edge that bounds their region).

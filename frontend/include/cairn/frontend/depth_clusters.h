@@ -120,6 +120,15 @@ struct DepthClusterOptions {
   // plane). 0 = off. On the synthetic Kinect frames faces stay below about 3e-4, creases reach 2e-3.
   float region_crease_threshold = 1e-3F;
   double region_crease_sigma_px = 3.0;
+  // kRegions: only concave creases bound regions (depth_regions.h: a valley seen from the camera,
+  // where two touching objects meet); the convex edges between the faces of one box no longer cut
+  // it into one region per face. Off by default: measured (bench/cluster_recall_bench.cpp
+  // --concave-creases, first 100 / 80 frames) it raises recall on the traverse Kinect from 80 % to
+  // 90 % but lowers it on the structured-light traverse (76 -> 74 %) and the loop Kinect
+  // (56 -> 54 %), with precision 0.93-0.82 instead of 0.98-0.86: the valleys between touching
+  // objects are not continuous, and objects leak into each other through their gaps (lower
+  // thresholds cut noisy faces into specks on the structured-light frames).
+  bool region_crease_concave_only = false;
   // kRegions: a region is a cluster only when it holds a link component of depth keypoints (the
   // seed's depth cluster); false = every region with min_cluster_keypoints keypoints is one (a face
   // bounded by creases often has no depth keypoint of its own: they sit on its silhouette).
