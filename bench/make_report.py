@@ -489,15 +489,18 @@ def tables(results, groups):
             w("Default rubble scene, 640x480, SIFT mode. Error = position error of the last frame (and the "
               "largest over the run) relative to the first frame, against the distance travelled; target "
               "<= 1 % (seed 000: 4.8 % over 941 cm). Recall as seed 000 defines it, against the keyframe "
-              "(target >= 85 % for clusters; the seed measured 42 % for single keypoints).\n")
+              "(target >= 85 % for clusters; the seed measured 42 % for single keypoints); in brackets the "
+              "recall of the appearance-only matching, before the guided second pass.\n")
             w("| trajectory | sensor | frames | path [m] | final error [mm] | final [%] | max [%] | "
-              "keyframes | fallbacks | clusters/frame | cluster recall | keypoint recall | odometry [ms/frame] |")
+              "keyframes | fallbacks | clusters/frame | cluster recall (appearance only) | keypoint recall | "
+              "odometry [ms/frame] |")
             w("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
             for r in synthetic:
                 w(f"| {r['synthetic']} | {r['sensor']} | {r['frames']} | {r['path_m']:.2f} | "
                   f"{1000 * r['final_error_m']:.1f} | {r['final_error_percent']:.2f} | "
                   f"{r['max_error_percent']:.2f} | {r['keyframes']} | {r['fallbacks']} | "
-                  f"{r['clusters_per_frame']:.1f} | {100 * r['cluster_recall']:.0f} % | "
+                  f"{r['clusters_per_frame']:.1f} | {100 * r['cluster_recall']:.0f} % "
+                  f"({100 * r.get('appearance_cluster_recall', r['cluster_recall']):.0f} %) | "
                   f"{100 * r['keypoint_recall']:.0f} % | {r['odometry_ms_per_frame']:.0f} |")
             w("")
     return md

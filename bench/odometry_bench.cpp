@@ -254,7 +254,7 @@ void RunSynthetic(std::size_t frames, const std::string& only_trajectory,
       cairn::VisualOdometry odometry(options);
       double max_error = 0, odometry_ms = 0;
       int fallbacks = 0;
-      cairn::RecallCounts cluster_recall, keypoint_recall;
+      cairn::RecallCounts cluster_recall, keypoint_recall, appearance_recall;
       cairn::OdometryStageTimes stages;
       cairn::Pose3 T_world_camera;
       double clusters = 0;
@@ -274,6 +274,8 @@ void RunSynthetic(std::size_t frames, const std::string& only_trajectory,
         fallbacks += r.fallback_reason.empty() ? 0 : 1;
         clusters += r.clusters;
         if (r.cluster_recall) cluster_recall += *r.cluster_recall;
+        // The appearance-only pass (the seed's matching), before the guided pass replaced it.
+        appearance_recall += r.appearance_cluster_recall.value_or(r.cluster_recall.value_or(cairn::RecallCounts{}));
         if (r.keypoint_recall) keypoint_recall += *r.keypoint_recall;
         const cairn::Pose3 T_first_i = truth.front().T_world_body.inverse() * truth[i].T_world_body;
         max_error = std::max(max_error, (r.T_world_camera.translation - T_first_i.translation).norm());
@@ -323,6 +325,7 @@ void RunSynthetic(std::size_t frames, const std::string& only_trajectory,
                                   {"clusters_per_frame", clusters / truth.size()},
                                   {"cluster_recall", cluster_recall.Recall()},
                                   {"cluster_precision", cluster_recall.Precision()},
+                                  {"appearance_cluster_recall", appearance_recall.Recall()},
                                   {"keypoint_recall", keypoint_recall.Recall()},
                                   {"keypoint_precision", keypoint_recall.Precision()},
                                   {"odometry_ms_per_frame", odometry_ms / truth.size()},
