@@ -21,6 +21,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(SQLite3 REQUIRED)                  # backend graph store
 find_package(CycloneDDS 0.10 REQUIRED CONFIG)   # idl/ and the DDS nodes in services/
+include(CairnStaticSolverStack)                  # the cairn program's link (services/)
 
 # Where the tests and benchmarks look for the shared benchmark data (never copied into the tree).
 set(CAIRN_SHARED_DATASETS "${CMAKE_CURRENT_SOURCE_DIR}/../shared/datasets" CACHE PATH

@@ -9,6 +9,7 @@ PACKAGES=(
   libceres-dev            # Ceres 2.1 (built with SuiteSparse)
   libsuitesparse-dev      # CHOLMOD for the chordal initialisation
   libopenblas-dev         # OpenBLAS for CHOLMOD's supernodal factorisation (linked ahead of Ceres' ATLAS)
+  libgfortran-12-dev      # libgfortran.a: OpenBLAS' LAPACK linked into `cairn` (cmake/CairnStaticSolverStack.cmake)
   libopencv-dev libopencv-contrib-dev   # OpenCV 4.6 with contrib (ximgproc, rgbd)
   libopengv-dev           # three-point RANSAC (threept_arun)
   libnanoflann-dev        # kd-tree for ICP

@@ -12,6 +12,13 @@ add_executable(cairn cli/main.cpp ${CAIRN_CLI_COMMON} cli/optimize_command.cpp
   cli/graph_sim_command.cpp cli/eval_command.cpp cli/demo_command.cpp cli/report_command.cpp)
 target_link_libraries(cairn PRIVATE cairn_cli_report cairn::backend cairn::graph CLI11::CLI11
                       nlohmann_json::nlohmann_json Threads::Threads)
+if(CAIRN_STATIC_SOLVER_STACK_ENABLED)
+  # The archives (cmake/CairnStaticSolverStack.cmake) come right after cairn's own libraries and
+  # ahead of the shared ones that cairn::backend brings, so they resolve the solver's symbols;
+  # --as-needed then drops the shared libraries nothing refers to any more.
+  target_link_libraries(cairn PRIVATE ${CAIRN_STATIC_SOLVER_STACK_LIBRARIES})
+  target_link_options(cairn PRIVATE LINKER:--as-needed)
+endif()
 
 add_executable(cairn-sensor cli/sensor_main.cpp ${CAIRN_CLI_COMMON} cli/synth_command.cpp
   cli/decode_command.cpp cli/odometry_command.cpp

@@ -9,9 +9,29 @@
 extern "C" {
 void openblas_set_num_threads(int num_threads);
 int openblas_get_num_threads(void);
+// OpenBLAS' thread pool (driver/others/blas_server.c, not in its headers): joins the workers (its
+// fork handler calls it). Weak: null with a BLAS that lacks it. Not looked up with dlsym, which
+// cannot see it when OpenBLAS is linked into the executable (`cairn`,
+// cmake/CairnStaticSolverStack.cmake).
+int blas_thread_shutdown_(void) __attribute__((weak));
 }
 
 namespace cairn {
+namespace {
+
+// OpenBLAS 0.3.21 starts its whole pool again in every openblas_set_num_threads call once the pool
+// was shut down (and lazily in a threaded call); leaving the count alone when it is already set
+// keeps a stopped pool stopped through one-thread solves and their restore.
+void SetBlasThreads(int threads) {
+  if (openblas_get_num_threads() != threads) openblas_set_num_threads(threads);
+}
+
+}  // namespace
+
+void StopIdleBlasThreads() {
+  SetBlasThreads(1);
+  if (blas_thread_shutdown_ != nullptr) blas_thread_shutdown_();
+}
 
 LinearAlgebraThreadState CurrentLinearAlgebraThreads() {
   LinearAlgebraThreadState state;
@@ -27,13 +47,13 @@ void SetLinearAlgebraThreads(int threads) {
   // (OMP_NUM_THREADS does not).
   omp_set_max_active_levels(threads > 1 ? 1 : 0);
   omp_set_num_threads(threads);
-  openblas_set_num_threads(threads);
+  SetBlasThreads(threads);
 }
 
 void RestoreLinearAlgebraThreads(const LinearAlgebraThreadState& state) {
   omp_set_max_active_levels(state.openmp_max_active_levels);
   omp_set_num_threads(state.openmp_threads);
-  openblas_set_num_threads(state.openblas_threads);
+  SetBlasThreads(state.openblas_threads);
 }
 
 }  // namespace cairn

@@ -9,6 +9,7 @@
 #include <iostream>
 #include <string>
 
+#include "cairn/backend/linear_algebra_threads.h"
 #include "cli/commands.h"
 #include "cli/heap_pages.h"
 
@@ -40,6 +41,7 @@ int RunSensorProgram(char** argv) {
 int main(int argc, char** argv) {
   if (argc > 1 && IsSensorCommand(argv[1])) return RunSensorProgram(argv);
   cairn::cli::PreferLargeHeapPages();
+  cairn::StopIdleBlasThreads();  // BLAS runs on the solver's threads, one by default
 
   CLI::App app{"Cairn: factor-graph SLAM backend (pose-graph optimisation, evaluation, simulation)"};
   app.require_subcommand(1);

@@ -3,11 +3,13 @@
 // `cairn` runs this program for them (see main.cpp), so that the graph tools (optimize, eval,
 // graph-sim) start without loading OpenCV's ~150 shared libraries (0.1-0.2 s per process).
 
+#include "cairn/backend/linear_algebra_threads.h"
 #include "cli/commands.h"
 #include "cli/heap_pages.h"
 
 int main(int argc, char** argv) {
   cairn::cli::PreferLargeHeapPages();
+  cairn::StopIdleBlasThreads();  // BLAS runs on the solver's threads, one by default
   CLI::App app{"Cairn sensor tools (run as `cairn synth`, `cairn decode`)"};
   app.name("cairn");
   app.require_subcommand(1);

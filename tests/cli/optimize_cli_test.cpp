@@ -124,5 +124,20 @@ TEST_F(OptimizeCli, HeapSettingsDoNotChangeTheResult) {
   EXPECT_EQ(a, test::ReadAll(Path("without.g2o")));
 }
 
+// The program stops OpenBLAS' idle workers at start (linear_algebra_threads.h); more solver
+// threads start them again, up to more threads than the machine has, with the same solution.
+TEST_F(OptimizeCli, MoreThreadsGiveTheSameObjective) {
+  auto objective = [&](int threads) {
+    const auto r = RunCairn("optimize " + Path("in.g2o") + " -q --threads " +
+                                std::to_string(threads) + " --stats-json " + Path("t.json"),
+                            dir_);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    std::ifstream in(Path("t.json"));
+    return nlohmann::json::parse(in)["objective"].get<double>();
+  };
+  const double one = objective(1);
+  for (int threads : {2, 3, 8}) EXPECT_NEAR(objective(threads), one, 1e-9 * one) << threads;
+}
+
 }  // namespace
 }  // namespace cairn

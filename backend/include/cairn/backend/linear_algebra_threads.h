@@ -32,6 +32,15 @@ LinearAlgebraThreadState CurrentLinearAlgebraThreads();
 void SetLinearAlgebraThreads(int threads);
 void RestoreLinearAlgebraThreads(const LinearAlgebraThreadState& state);
 
+/// Runs BLAS on one thread (the optimisers' default) and stops OpenBLAS' worker threads. OpenBLAS
+/// (its pthread build) starts a worker per core as it loads, and each worker spins in sched_yield
+/// for OpenBLAS' thread timeout (about 0.1 s) before it sleeps, although Cairn runs BLAS on one
+/// thread unless asked for more: in a short `cairn optimize` (M3500: 0.08 s) the spinning worker
+/// takes as much CPU as the whole solve. One-thread solves keep the pool stopped;
+/// SetLinearAlgebraThreads(n > 1) starts it again. Does nothing more with a BLAS that has no such
+/// pool. Call first thing in main (cairn and cairn-sensor do), not while another thread runs BLAS.
+void StopIdleBlasThreads();
+
 /// Sets the thread count for its lifetime and restores the previous settings afterwards.
 class ScopedLinearAlgebraThreads {
  public:
