@@ -43,6 +43,12 @@ find_library(CAIRN_METIS_LIBRARY NAMES metis libmetis.so.5)     # CHOLMOD's nest
 find_library(CAIRN_UNWIND_LIBRARY NAMES libunwind.so unwind)   # glog's stack traces
 foreach(var CAIRN_METIS_LIBRARY CAIRN_UNWIND_LIBRARY)
   if(${var})
+    # libunwind also exports the C++ unwinder's _Unwind_* functions: libgcc_s goes ahead of it, so
+    # that exceptions keep unwinding through GCC's unwinder (as with the shared glog, which loads
+    # libunwind after libgcc_s).
+    if(var STREQUAL "CAIRN_UNWIND_LIBRARY")
+      list(APPEND _cairn_static_libraries gcc_s)
+    endif()
     list(APPEND _cairn_static_libraries ${${var}})
   else()
     list(APPEND _cairn_static_missing ${var})
