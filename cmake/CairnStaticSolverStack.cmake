@@ -6,7 +6,8 @@
 # its orderings, CXSparse, OpenBLAS (with its LAPACK) and gfortran, which a PIE executable can
 # take in; what stays shared: libgomp (the backend's GOMP_parallel forwards to it through
 # dlsym(RTLD_NEXT), backend/src/linear_algebra_threads.cpp), METIS (no archive in Debian), the
-# libunwind that glog's archive calls (its archive is not position-independent), libstdc++, libc.
+# libunwind that glog's archive calls (its archive is not position-independent), libgcc_s, libc
+# (services/CMakeLists.txt links libstdc++ statically into `cairn` as well).
 #
 # CAIRN_STATIC_SOLVER_STACK (cache): AUTO (default) uses the archives when every one is there and a
 # test program links with them, ON insists on them, OFF links the shared libraries as the library
