@@ -592,9 +592,14 @@ Reading the tables:
   METIS, NESDIS): fill and flops differ by under 15 %, so the ordering is not a lever. Two BLAS
   threads lose on this 2-core shared machine (threads spin while the other core is busy).
 - The 2D files are small: the factorisation is CHOLMOD's simplicial one (its own choice, and
-  the faster one here), and process start (about 10-15 ms of dynamic linking and page faults for
-  the Ceres, SuiteSparse and OpenBLAS libraries), the text parse and Ceres' fixed per-iteration
-  work are a large part of the total; this is where Cairn stays under 2x.
+  the faster one here), and process start, the text parse and Ceres' fixed per-iteration work
+  are a large part of the total; this is where Cairn stays under 2x. `cairn` now links the
+  solver stack statically (cmake/CairnStaticSolverStack.cmake: Ceres, glog, gflags, CHOLMOD,
+  OpenBLAS, gfortran; 9 shared libraries instead of 25), which halved `cairn --version` (16-17 ms
+  to 8 ms, perf stat), and stops OpenBLAS' idle worker at start (it spun in sched_yield for
+  0.1 s, 1,493 calls on M3500, while the BLAS runs on one thread). On M3500 the remaining time
+  is CHOLMOD's simplicial factorisation (three per solve, ~22 % of the samples), the chordal
+  initialisation (~12 %), the text read and write (~11 %) and allocation (~10 %).
 - The whole-process times include process start and the g2o text parse (`read` column); on the small
   2D files they are a visible part of the total.
 - cubicle: GTSAM's figure is with the translation-rotation cross blocks dropped; Cairn repairs the
@@ -614,14 +619,25 @@ Reading the tables:
   Reference points whose neighbourhood is one-sided now get no normal, ICP is Huber-weighted and
   weighted by depth noise (z^2). The source-point count matters more than it looks: on the demo's
   240-frame loop 4,500 points gave 39 mm ATE, 6,000 7.9 mm, 9,000 4.6 mm (fr1/xyz 5.0 mm with all).
-- Fast (ORB) mode and OpenCV's RgbdOdometry take about the same time per frame on fr1/xyz
-  (their ratio moves between about 0.8 and 1.1 from run to run on this shared machine); Cairn is
-  more accurate than both OpenCV methods and faster than ICPOdometry.
+- Fast (ORB) mode (OdometryOptions::ForMode): keypoints detected at half size, ICP stopped at
+  0.3 mm / 0.3 mrad steps, and ORB's LSH index without multi-probing (matching 9 -> 2-3 ms a
+  frame, the same trajectory); fr1/xyz ATE 5.00 mm either way, at about 18-22 instead of 24 ms a
+  frame on a quiet machine. On the synthetic 300-frame loop in orb mode the final error is 0.43 %
+  (Kinect) and 0.19 % (structured light) of the path instead of 0.34 % and 0.25 %. Its ratio to
+  RgbdOdometry's time still moves with the load of this shared machine (the table is one run).
 - Cluster recall: region growing on depth bounded by the Canny-Deriche edges and creases, with
-  the ratio test within candidate cluster pairs, raised it from 25-41 % to about 50-76 %; the
-  seed's 85 % is not reached. `cairn_cluster_recall_bench` breaks the misses down: most are
-  objects that have no cluster in the keyframe at all (only 30-40 % of the objects with keypoints
-  get one) or fewer than three true keypoint pairs with it.
+  the ratio test within candidate cluster pairs, raised it from 25-41 % to about 50-76 %; a
+  guided second pass once the frame is registered (MatchClustersWithMotion: keypoints sought
+  near where the motion puts them, descriptor distance at most twice the first pass's median)
+  adds 0-4 points and raises precision (loop, Kinect: 85.5 -> 89.9 %). The seed's 85 % is not
+  reached. `cairn_cluster_recall_bench` breaks the misses down: most are small clusters. On the
+  loop (Kinect, 80 frames, crease threshold 3e-4) clusters of 3-5 keypoints are matched right
+  16 % of the time (20 of 129; 74 have no cluster on their object in the keyframe), 6-9
+  keypoints 41 %, 10-19 70 %, 20 or more 85 % (211 of 247). Requiring 6 keypoints per landmark
+  gave 88-95 % on the traverse but 52-53 % on the loop, mostly by dropping clusters from the
+  count, so it is not the default. Without a descriptor limit the guided pass reaches 86 % on
+  the traverse (Kinect, 60 frames; 82 % with the limit): the extra pairs are keypoints at the
+  same place with unrelated descriptors, which is position, not matching, so the limit stays.
 - The machine is shared with other builds and tests; the min-max spread of each row shows how
   noisy a given measurement was. Compare orders of magnitude, as the issue says.
 """

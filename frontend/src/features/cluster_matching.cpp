@@ -197,10 +197,7 @@ ClusterMatchResult MatchClusters(const FeatureSet& features_a,
     result.candidate_matches = static_cast<int>(candidates.size());
     for (const KeypointMatch& m : candidates) votes[{cluster_of_a.at(m.a), cluster_of_b.at(m.b)}].push_back(m);
   }
-  result.clusters = internal::AssociateByVotes(votes, options.min_keypoint_matches, options.mutual_clusters);
-  int supporting = 0;
-  for (const ClusterMatch& match : result.clusters) supporting += static_cast<int>(match.matches.size());
-  result.dropped_disagreeing = result.candidate_matches - supporting;
+  internal::AssociateByVotes(votes, options.min_keypoint_matches, options.mutual_clusters, &result);
   return result;
 }
 

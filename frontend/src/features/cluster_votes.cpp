@@ -27,7 +27,7 @@ void CheckCompatible(const FeatureSet& a, const FeatureSet& b) {
                      DetectorName(b.kind) + ")");
 }
 
-std::vector<ClusterMatch> AssociateByVotes(const ClusterVotes& votes, int min_votes, bool mutual) {
+void AssociateByVotes(const ClusterVotes& votes, int min_votes, bool mutual, ClusterMatchResult* result) {
   std::map<int, std::pair<int, int>> best_for_a, best_for_b;  // cluster -> (partner, votes)
   for (const auto& [key, list] : votes) {
     const int n = static_cast<int>(list.size());
@@ -36,14 +36,16 @@ std::vector<ClusterMatch> AssociateByVotes(const ClusterVotes& votes, int min_vo
     auto& bb = best_for_b[key.second];
     if (n > bb.second) bb = {key.first, n};
   }
-  std::vector<ClusterMatch> associations;
+  result->clusters.clear();
+  int supporting = 0;
   for (const auto& [ca, best] : best_for_a) {
     const auto& [cb, n] = best;
     if (n < min_votes) continue;
     if (mutual && best_for_b.at(cb).first != ca) continue;
-    associations.push_back({ca, cb, votes.at({ca, cb})});
+    result->clusters.push_back({ca, cb, votes.at({ca, cb})});
+    supporting += n;
   }
-  return associations;
+  result->dropped_disagreeing = result->candidate_matches - supporting;
 }
 
 }  // namespace cairn::internal

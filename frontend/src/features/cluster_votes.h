@@ -27,7 +27,8 @@ using ClusterVotes = std::map<std::pair<int, int>, std::vector<KeypointMatch>>;
 
 /// Seed 000 Sect. 3.3: a cluster of a is associated with the cluster of b that most of its votes
 /// name, when they are at least min_votes and (mutual) that cluster's best partner is a as well.
-/// In order of the clusters of a.
-std::vector<ClusterMatch> AssociateByVotes(const ClusterVotes& votes, int min_votes, bool mutual);
+/// Sets result->clusters (in order of the clusters of a) and result->dropped_disagreeing (the
+/// votes that support no association, out of result->candidate_matches).
+void AssociateByVotes(const ClusterVotes& votes, int min_votes, bool mutual, ClusterMatchResult* result);
 
 }  // namespace cairn::internal

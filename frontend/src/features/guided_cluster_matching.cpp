@@ -109,13 +109,34 @@ ClusterMatchResult MatchClustersWithMotion(const FeatureSet& features_a,
     max_distance = options.max_distance_factor * distances[distances.size() / 2];
   }
 
-  // Each keypoint of a: the best candidate by descriptor, when it passes the ratio test among the
-  // candidates and the distance limit. Each keypoint of b is used once (the closer match keeps it).
+  // The appearance pass's associations that the motion confirms (at least min_keypoint_matches of
+  // their matches land where the motion puts them) stand, with those matches as their support.
+  auto agrees = [&](const KeypointMatch& m) {
+    const std::vector<int> near = candidates(m.a);
+    return std::find(near.begin(), near.end(), m.b) != near.end();
+  };
+  std::set<int> associated_a, associated_b;
+  for (const ClusterMatch& association : appearance.clusters) {
+    ClusterMatch confirmed{association.cluster_a, association.cluster_b, {}};
+    for (const KeypointMatch& m : association.matches)
+      if (agrees(m)) confirmed.matches.push_back(m);
+    if (static_cast<int>(confirmed.matches.size()) < options.min_keypoint_matches) continue;
+    associated_a.insert(confirmed.cluster_a);
+    associated_b.insert(confirmed.cluster_b);
+    result.clusters.push_back(std::move(confirmed));
+  }
+
+  // The other clusters: each keypoint of a sought among the keypoints of b's other clusters near
+  // where it must appear; the best candidate by descriptor, when it passes the ratio test among
+  // the candidates and the distance limit. Each keypoint of b is used once (the closer match
+  // keeps it).
   std::map<int, KeypointMatch> by_b;
   for (int a : membership_a.keypoints) {
+    if (associated_a.count(membership_a.cluster_of.at(a)) != 0) continue;
     float best = std::numeric_limits<float>::infinity(), second = best;
     int best_b = -1;
     for (int b : candidates(a)) {
+      if (associated_b.count(membership_b.cluster_of.at(b)) != 0) continue;
       const float d = descriptor_distance(a, b);
       if (d < best) {
         second = best, best = d, best_b = b;
@@ -129,14 +150,16 @@ ClusterMatchResult MatchClustersWithMotion(const FeatureSet& features_a,
     const auto [at, added] = by_b.emplace(best_b, m);
     if (!added && m.distance < at->second.distance) at->second = m;
   }
-  // Matches of the appearance pass that agree with the motion, for keypoints still unmatched.
+  // Matches of the appearance pass between those clusters that agree with the motion, for
+  // keypoints still unmatched.
   std::set<int> matched_a;
   for (const auto& [b, m] : by_b) matched_a.insert(m.a);
   for (const KeypointMatch& m : appearance_matches) {
     if (matched_a.count(m.a) != 0 || by_b.count(m.b) != 0) continue;
-    if (membership_a.cluster_of.count(m.a) == 0 || membership_b.cluster_of.count(m.b) == 0) continue;
-    const std::vector<int> near = candidates(m.a);
-    if (std::find(near.begin(), near.end(), m.b) == near.end()) continue;
+    const auto ca = membership_a.cluster_of.find(m.a);
+    const auto cb = membership_b.cluster_of.find(m.b);
+    if (ca == membership_a.cluster_of.end() || cb == membership_b.cluster_of.end()) continue;
+    if (associated_a.count(ca->second) != 0 || associated_b.count(cb->second) != 0 || !agrees(m)) continue;
     by_b.emplace(m.b, m);
     matched_a.insert(m.a);
   }
@@ -144,11 +167,17 @@ ClusterMatchResult MatchClustersWithMotion(const FeatureSet& features_a,
   internal::ClusterVotes votes;
   for (const auto& [b, m] : by_b)
     votes[{membership_a.cluster_of.at(m.a), membership_b.cluster_of.at(m.b)}].push_back(m);
-  result.candidate_matches = static_cast<int>(by_b.size());
-  result.clusters = internal::AssociateByVotes(votes, options.min_keypoint_matches, options.mutual_clusters);
+  ClusterMatchResult guided;
+  guided.candidate_matches = static_cast<int>(by_b.size());
+  internal::AssociateByVotes(votes, options.min_keypoint_matches, options.mutual_clusters, &guided);
+  // Both lists in order of the clusters of a.
+  result.clusters.insert(result.clusters.end(), guided.clusters.begin(), guided.clusters.end());
+  std::sort(result.clusters.begin(), result.clusters.end(),
+            [](const ClusterMatch& x, const ClusterMatch& y) { return x.cluster_a < y.cluster_a; });
   int supporting = 0;
-  for (const ClusterMatch& match : result.clusters) supporting += static_cast<int>(match.matches.size());
-  result.dropped_disagreeing = result.candidate_matches - supporting;
+  for (const ClusterMatch& association : result.clusters) supporting += static_cast<int>(association.matches.size());
+  result.candidate_matches = supporting + guided.dropped_disagreeing;
+  result.dropped_disagreeing = guided.dropped_disagreeing;
   return result;
 }
 

@@ -68,11 +68,12 @@ ClusterMatchResult MatchClusters(const FeatureSet& features_a,
 /// The second pass of the cluster matching, once the registration knows the motion between the
 /// views (guided matching, as ORB-SLAM's search by projection): every clustered keypoint of view a
 /// is moved into view b (T_b_a), and its match is sought only among the clustered keypoints of b
-/// near where it must appear. Within so small a window the ratio test compares a handful of
-/// candidates instead of every keypoint of the view, so keypoints that a repeated texture made
-/// ambiguous in the appearance-only pass (MatchClusters) match again; and matches of that pass
-/// that disagree with the motion are dropped. Clusters are associated by the seed's rule on the
-/// result (at least min_keypoint_matches keypoint matches, mutual best partners).
+/// near where it must appear. The associations of the appearance-only pass (MatchClusters) stand
+/// when at least min_keypoint_matches of their matches land where the motion puts them (their
+/// other matches are dropped), and are dropped otherwise; the clusters left over are matched again
+/// among themselves this way, within a window small enough that keypoints a repeated texture made
+/// ambiguous match again, and associated by the seed's rule (at least min_keypoint_matches
+/// keypoint matches, mutual best partners).
 struct GuidedClusterMatchOptions {
   // A keypoint of b is a candidate when its projection lies within window_px of the predicted
   // projection (both undistorted, PinholeCamera::Project: keypoint detection and the registration
