@@ -627,10 +627,11 @@ Reading the tables:
   RgbdOdometry's time still moves with the load of this shared machine (the table is one run).
 - Cluster recall: region growing on depth bounded by the Canny-Deriche edges and creases, with
   the ratio test within candidate cluster pairs, raised it from 25-41 % to about 50-76 %; a
-  guided second pass once the frame is registered (MatchClustersWithMotion: keypoints sought
-  near where the motion puts them, descriptor distance at most twice the first pass's median)
-  adds 0-4 points and raises precision (loop, Kinect: 85.5 -> 89.9 %). The seed's 85 % is not
-  reached. `cairn_cluster_recall_bench` breaks the misses down: most are small clusters. On the
+  guided second pass once the frame is registered (MatchClustersWithMotion: the first pass's
+  associations stand when the motion confirms them, the other clusters are matched again near
+  where the motion puts their keypoints, descriptor distance at most twice the first pass's
+  median) adds about 3 points on the loop and raises its precision (Kinect, 80 frames: 85.5 ->
+  90 %); on the traverse it changes recall by under a point. The seed's 85 % is not reached. `cairn_cluster_recall_bench` breaks the misses down: most are small clusters. On the
   loop (Kinect, 80 frames, crease threshold 3e-4) clusters of 3-5 keypoints are matched right
   16 % of the time (20 of 129; 74 have no cluster on their object in the keyframe), 6-9
   keypoints 41 %, 10-19 70 %, 20 or more 85 % (211 of 247). Requiring 6 keypoints per landmark

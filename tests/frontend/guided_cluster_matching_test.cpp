@@ -137,10 +137,25 @@ TEST(GuidedClusterMatching, AnAssociationThatDisagreesWithTheMotionIsDropped) {
     bad.matches.push_back({ca[0].keypoints[i], cb[8].keypoints[i], 1.0F});
   ASSERT_EQ(bad.matches.size(), 6u);
   wrong.clusters.push_back(bad);
+  // A right association whose keypoint matches are all wrong (a checkerboard matched a square off):
+  // the centre cell with itself (3 frames move it by a fraction of its size), the keypoints
+  // paired in reverse order.
+  ClusterMatch off_by_a_square{4, 4, {}};
+  for (std::size_t i = 0; i < 6 && i < ca[4].keypoints.size() && i < cb[4].keypoints.size(); ++i)
+    off_by_a_square.matches.push_back({ca[4].keypoints[i], cb[4].keypoints[cb[4].keypoints.size() - 1 - i], 1.0F});
+  wrong.clusters.push_back(off_by_a_square);
   const ClusterMatchResult guided = MatchClustersWithMotion(v.fa, ca, v.fb, cb, v.T_b_a, v.b.camera, wrong);
-  for (const ClusterMatch& m : guided.clusters) EXPECT_FALSE(m.cluster_a == 0 && m.cluster_b == 8);
-  // With a motion 0.5 m off, nothing lands where its partner is: no association at all.
-  const Pose3 off = Pose3(Eigen::Quaterniond::Identity(), Eigen::Vector3d(0.5, 0, 0)) * v.T_b_a;
+  bool centre_kept = false;
+  for (const ClusterMatch& m : guided.clusters) {
+    EXPECT_FALSE(m.cluster_a == 0 && m.cluster_b == 8);
+    // Kept as it was (its own matches), not found again by the guided search.
+    centre_kept |= m.cluster_a == 4 && m.cluster_b == 4 && m.matches.size() == off_by_a_square.matches.size() &&
+                   m.matches.front().b == off_by_a_square.matches.front().b;
+  }
+  EXPECT_TRUE(centre_kept) << "the motion moves the centre cell onto itself";
+  // With a motion 1.5 m off sideways (every keypoint moves by more than a cell's width), nothing
+  // lands where its partner is, nor on its partner's cell: no association at all.
+  const Pose3 off = Pose3(Eigen::Quaterniond::Identity(), Eigen::Vector3d(1.5, 0, 0)) * v.T_b_a;
   const ClusterMatchResult lost = MatchClustersWithMotion(v.fa, ca, v.fb, cb, off, v.b.camera, MatchClusters(v.fa, ca, v.fb, cb));
   EXPECT_TRUE(lost.clusters.empty());
 }

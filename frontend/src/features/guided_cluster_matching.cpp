@@ -115,12 +115,36 @@ ClusterMatchResult MatchClustersWithMotion(const FeatureSet& features_a,
     const std::vector<int> near = candidates(m.a);
     return std::find(near.begin(), near.end(), m.b) != near.end();
   };
+  // An association whose matches the motion does not confirm (a repeated texture, a checkerboard,
+  // matches a square off on the right object) still stands when the motion moves the cluster of a
+  // onto the cluster of b: at least min_keypoint_matches of its keypoints land within
+  // overlap_window_px of one of that cluster's keypoints.
+  auto overlaps = [&](int cluster_a, int cluster_b) {
+    int landing = 0;
+    for (int a : clusters_a[static_cast<std::size_t>(cluster_a)].keypoints) {
+      const Keypoint& keypoint = features_a.keypoints[static_cast<std::size_t>(a)];
+      if (!keypoint.has_depth) continue;
+      const Eigen::Vector3d p_b = T_b_a * keypoint.point_camera;
+      if (p_b.z() <= 0.0) continue;
+      const double tolerance = options.depth_tolerance_m + options.depth_tolerance_per_m2 * p_b.z() * p_b.z();
+      for (int b : projected_b.Near(camera_b.Project(p_b).cast<float>(), options.overlap_window_px, p_b.z(), tolerance))
+        if (membership_b.cluster_of.at(b) == cluster_b) {
+          ++landing;
+          break;
+        }
+      if (landing >= options.min_keypoint_matches) return true;
+    }
+    return false;
+  };
   std::set<int> associated_a, associated_b;
   for (const ClusterMatch& association : appearance.clusters) {
     ClusterMatch confirmed{association.cluster_a, association.cluster_b, {}};
     for (const KeypointMatch& m : association.matches)
       if (agrees(m)) confirmed.matches.push_back(m);
-    if (static_cast<int>(confirmed.matches.size()) < options.min_keypoint_matches) continue;
+    if (static_cast<int>(confirmed.matches.size()) < options.min_keypoint_matches) {
+      if (!overlaps(association.cluster_a, association.cluster_b)) continue;
+      confirmed.matches = association.matches;
+    }
     associated_a.insert(confirmed.cluster_a);
     associated_b.insert(confirmed.cluster_b);
     result.clusters.push_back(std::move(confirmed));

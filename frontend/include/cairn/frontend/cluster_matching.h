@@ -70,7 +70,8 @@ ClusterMatchResult MatchClusters(const FeatureSet& features_a,
 /// is moved into view b (T_b_a), and its match is sought only among the clustered keypoints of b
 /// near where it must appear. The associations of the appearance-only pass (MatchClusters) stand
 /// when at least min_keypoint_matches of their matches land where the motion puts them (their
-/// other matches are dropped), and are dropped otherwise; the clusters left over are matched again
+/// other matches are dropped) or the motion moves the one cluster onto the other, and are dropped
+/// otherwise (a similar texture on another landmark); the clusters left over are matched again
 /// among themselves this way, within a window small enough that keypoints a repeated texture made
 /// ambiguous match again, and associated by the seed's rule (at least min_keypoint_matches
 /// keypoint matches, mutual best partners).
@@ -80,6 +81,10 @@ struct GuidedClusterMatchOptions {
   // each add about a pixel) and its depth within depth_tolerance_m + depth_tolerance_per_m2 * z^2
   // of the predicted depth (depth noise and quantisation grow with z^2).
   float window_px = 4.0F;
+  // An appearance association whose keypoint matches the motion does not confirm still stands
+  // when the motion moves at least min_keypoint_matches keypoints of cluster a within this many
+  // pixels of keypoints of cluster b (the right landmark, matched a checkerboard square off).
+  float overlap_window_px = 12.0F;
   double depth_tolerance_m = 0.02;
   double depth_tolerance_per_m2 = 0.01;
   // Lowe's ratio test among the candidates in the window (a lone candidate passes); 1 = the
