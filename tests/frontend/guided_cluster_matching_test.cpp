@@ -165,6 +165,12 @@ TEST(GuidedClusterMatching, BadClustersAreClearErrors) {
   std::vector<LandmarkCluster> bad(1);
   bad[0].keypoints = {static_cast<int>(v.fa.size())};  // one past the end
   EXPECT_THROW(MatchClustersWithMotion(v.fa, bad, v.fb, bad, v.T_b_a, v.b.camera, {}), InputError);
+  // An appearance result that names clusters these views do not have.
+  std::vector<LandmarkCluster> one(1);
+  one[0].keypoints = {0};
+  ClusterMatchResult foreign;
+  foreign.clusters.push_back({0, 5, {}});
+  EXPECT_THROW(MatchClustersWithMotion(v.fa, one, v.fb, one, v.T_b_a, v.b.camera, foreign), InputError);
   // No clusters: no association, not an error.
   EXPECT_TRUE(MatchClustersWithMotion(v.fa, {}, v.fb, {}, v.T_b_a, v.b.camera, {}).clusters.empty());
 }

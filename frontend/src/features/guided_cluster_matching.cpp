@@ -7,6 +7,7 @@
 #include <map>
 #include <memory>
 #include <set>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -14,6 +15,7 @@
 #include <opencv2/core.hpp>
 
 #include "cairn/frontend/cluster_matching.h"
+#include "cairn/graph/error.h"
 #include "cluster_votes.h"
 
 namespace cairn {
@@ -89,15 +91,29 @@ ClusterMatchResult MatchClustersWithMotion(const FeatureSet& features_a,
   auto descriptor_distance = [&](int a, int b) {
     return static_cast<float>(cv::norm(features_a.descriptors.row(a), features_b.descriptors.row(b), norm));
   };
-  // The keypoints of b near where keypoint a must appear.
-  auto candidates = [&](int a) -> std::vector<int> {
+  // The clustered keypoints of b within radius_px of where keypoint a must appear (and at its
+  // depth).
+  auto near_prediction = [&](int a, float radius_px) -> std::vector<int> {
     const Keypoint& keypoint = features_a.keypoints[static_cast<std::size_t>(a)];
     if (!keypoint.has_depth) return {};
     const Eigen::Vector3d p_b = T_b_a * keypoint.point_camera;
     if (p_b.z() <= 0.0) return {};
     const double tolerance = options.depth_tolerance_m + options.depth_tolerance_per_m2 * p_b.z() * p_b.z();
-    return projected_b.Near(camera_b.Project(p_b).cast<float>(), options.window_px, p_b.z(), tolerance);
+    return projected_b.Near(camera_b.Project(p_b).cast<float>(), radius_px, p_b.z(), tolerance);
   };
+  auto candidates = [&](int a) { return near_prediction(a, options.window_px); };
+  // The appearance result must describe these clusters.
+  for (const ClusterMatch& association : appearance.clusters) {
+    if (association.cluster_a < 0 || association.cluster_a >= static_cast<int>(clusters_a.size()) ||
+        association.cluster_b < 0 || association.cluster_b >= static_cast<int>(clusters_b.size()))
+      throw InputError("guided matching: the appearance association " + std::to_string(association.cluster_a) +
+                       " -> " + std::to_string(association.cluster_b) + " names a cluster out of range");
+    for (const KeypointMatch& m : association.matches)
+      if (m.a < 0 || m.a >= static_cast<int>(features_a.size()) || m.b < 0 ||
+          m.b >= static_cast<int>(features_b.size()))
+        throw InputError("guided matching: an appearance match names keypoint " + std::to_string(m.a) + " -> " +
+                         std::to_string(m.b) + ", out of range");
+  }
 
   // The descriptor distance of a right match in these two views: the appearance pass's median.
   float max_distance = std::numeric_limits<float>::infinity();
@@ -122,12 +138,7 @@ ClusterMatchResult MatchClustersWithMotion(const FeatureSet& features_a,
   auto overlaps = [&](int cluster_a, int cluster_b) {
     int landing = 0;
     for (int a : clusters_a[static_cast<std::size_t>(cluster_a)].keypoints) {
-      const Keypoint& keypoint = features_a.keypoints[static_cast<std::size_t>(a)];
-      if (!keypoint.has_depth) continue;
-      const Eigen::Vector3d p_b = T_b_a * keypoint.point_camera;
-      if (p_b.z() <= 0.0) continue;
-      const double tolerance = options.depth_tolerance_m + options.depth_tolerance_per_m2 * p_b.z() * p_b.z();
-      for (int b : projected_b.Near(camera_b.Project(p_b).cast<float>(), options.overlap_window_px, p_b.z(), tolerance))
+      for (int b : near_prediction(a, options.overlap_window_px))
         if (membership_b.cluster_of.at(b) == cluster_b) {
           ++landing;
           break;
