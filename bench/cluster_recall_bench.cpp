@@ -48,6 +48,7 @@
 #include "cairn/frontend/synthetic/sequence.h"
 #include "cairn/frontend/synthetic/trajectories.h"
 #include "cairn/frontend/visual_odometry.h"
+#include "synthetic_bench_source.h"
 
 namespace {
 
@@ -259,13 +260,7 @@ void Run(std::size_t frames, std::size_t limit, const std::string& trajectory_na
          const cairn::OdometryOptions& options, long dump_frame, const std::string& dump_prefix) {
   using namespace cairn::synthetic;
   const Scene scene = GenerateRubbleScene(SceneOptions{});
-  TrajectoryOptions to;
-  to.frames = frames;
-  SequenceOptions sequence;  // the frames `cairn synth` writes (noise seeded by the scene)
-  sequence.camera = SyntheticCamera(640, 480, model);
-  sequence.sensor.model = model;
-  sequence.noise_seed = scene.seed;
-  const SyntheticSource source(scene, MakeTrajectory(trajectory_name, scene.room_size, to), sequence);
+  const SyntheticSource source = RubbleBenchSequence(scene, trajectory_name, frames, model);
   const cairn::Trajectory& truth = source.trajectory();
   cairn::VisualOdometry odometry(options);
   std::map<int, cairn::Frame> keyframe_frames;

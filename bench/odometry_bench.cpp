@@ -50,6 +50,7 @@
 #include "cairn/frontend/synthetic/trajectories.h"
 #include "cairn/frontend/tum_rgbd_source.h"
 #include "cairn/frontend/visual_odometry.h"
+#include "synthetic_bench_source.h"
 #include "cairn/graph/trajectory.h"
 #include "cairn/graph/trajectory_metrics.h"
 #include "cli/heap_pages.h"
@@ -238,13 +239,7 @@ void RunSynthetic(std::size_t frames, const std::string& only_trajectory,
     if (!only_trajectory.empty() && only_trajectory != trajectory_name) continue;
     for (SensorModel model : {SensorModel::kKinect, SensorModel::kStructuredLight}) {
       if (!only_sensor.empty() && only_sensor != ToString(model)) continue;
-      TrajectoryOptions to;
-      to.frames = frames;
-      SequenceOptions sequence;  // the frames `cairn synth` writes (noise seeded by the scene)
-      sequence.camera = SyntheticCamera(640, 480, model);
-      sequence.sensor.model = model;
-      sequence.noise_seed = scene.seed;
-      const SyntheticSource source(scene, MakeTrajectory(trajectory_name, scene.room_size, to), sequence);
+      const SyntheticSource source = RubbleBenchSequence(scene, trajectory_name, frames, model);
       const cairn::Trajectory& truth = source.trajectory();
       cairn::OdometryOptions options = cairn::OdometryOptions::ForMode(
           g_synthetic_mode.empty() ? cairn::OdometryMode::kSift : cairn::ParseOdometryMode(g_synthetic_mode));
@@ -267,7 +262,7 @@ void RunSynthetic(std::size_t frames, const std::string& only_trajectory,
           std::filesystem::create_directories(folder);
           cache_path = folder + "/" + std::to_string(i) + ".bin";
         }
-        const cairn::Frame frame = CachedFrame(cache_path, [&] { return source.FrameAt(i); }, sequence.camera);
+        const cairn::Frame frame = CachedFrame(cache_path, [&] { return source.FrameAt(i); }, source.Camera());
         const cairn::OdometryFrameResult r = odometry.Process(frame);
         odometry_ms += r.times.total;
         stages += r.times;

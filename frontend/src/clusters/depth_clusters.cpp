@@ -101,6 +101,17 @@ void CheckInputs(const Frame& frame, const FeatureSet& depth_features, const Fea
   CheckFeatures(intensity_features, "intensity", frame.image);
 }
 
+clusters::DepthRegionOptions RegionOptionsFrom(const DepthClusterOptions& o) {
+  clusters::DepthRegionOptions r;
+  r.step_m = o.region_step_m;
+  r.step_per_m2 = o.region_step_per_m2;
+  r.min_area_px = o.region_min_area_px;
+  r.crease_threshold = o.region_crease_threshold;
+  r.crease_sigma_px = o.region_crease_sigma_px;
+  r.crease_concave_only = o.region_crease_concave_only;
+  return r;
+}
+
 clusters::LinkOptions LinkOptionsFrom(const DepthClusterOptions& o) {
   clusters::LinkOptions l;
   l.window_initial_px = o.window_initial_px;
@@ -449,14 +460,7 @@ std::vector<LandmarkCluster> ClusterLandmarks(const Frame& frame, const FeatureS
   }
   clusters::DepthRegions regions;
   if (need_regions) {
-    clusters::DepthRegionOptions region_options;
-    region_options.step_m = options.region_step_m;
-    region_options.step_per_m2 = options.region_step_per_m2;
-    region_options.min_area_px = options.region_min_area_px;
-    region_options.crease_threshold = options.region_crease_threshold;
-    region_options.crease_sigma_px = options.region_crease_sigma_px;
-    region_options.crease_concave_only = options.region_crease_concave_only;
-    regions = clusters::SegmentDepthRegions(view.depth, view.valid, view.edges, region_options);
+    regions = clusters::SegmentDepthRegions(view.depth, view.valid, view.edges, RegionOptionsFrom(options));
     for (DepthNode& node : nodes)
       node.region = clusters::RegionAt(regions, view.depth, node.pixel, node.z, options.region_search_px);
   }
