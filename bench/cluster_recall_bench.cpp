@@ -349,6 +349,7 @@ int main(int argc, char** argv) {
     else if (arg == "--guided-depth") options.guided_matching.depth_tolerance_m = std::stod(next());
     else if (arg == "--guided-distance-factor") options.guided_matching.max_distance_factor = std::stof(next());
     else if (arg == "--guided-no-mutual") options.guided_matching.mutual_clusters = false;
+    else if (arg == "--keyframe-min-matches") options.keyframe_min_matches = std::stoi(next());
     else if (arg == "--no-rigid") options.matching.rigid_check_threshold_m = 0;
     else if (arg == "--global-ratio") options.matching.ratio_within_cluster_pairs = false;
     else if (arg == "--no-mutual") options.matching.mutual_clusters = false;
