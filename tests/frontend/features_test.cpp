@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <set>
 #include <utility>
 #include <vector>
@@ -198,4 +199,32 @@ TEST(DescriptorIndex, ReusedForManyViewsMatchesLikeMatchKeypoints) {
 }
 
 }  // namespace
+TEST(DescriptorIndex, BuildDependsOnTheDescriptorsOnlyNotOnTheThreadsRandomState) {
+  // FLANN draws its randomised trees from cv::theRNG(): without a fixed seed an index built after
+  // other OpenCV work matched differently from one built first.
+  const Frame a = RubbleFrame(0), b = RubbleFrame(3);
+  const FeatureDetector detector;
+  const FeatureSet fa = detector.Detect(IntensityImage(a), cv::Mat(), a.depth, cv::Mat(), a.camera);
+  const FeatureSet fb = detector.Detect(IntensityImage(b), cv::Mat(), b.depth, cv::Mat(), b.camera);
+  ASSERT_GT(fa.size(), 100u);
+  ASSERT_GT(fb.size(), 100u);
+  std::vector<int> all_a(fa.size()), all_b(fb.size());
+  std::iota(all_a.begin(), all_a.end(), 0);
+  std::iota(all_b.begin(), all_b.end(), 0);
+  const auto matches_after = [&](int draws) {
+    for (int i = 0; i < draws; ++i) cv::theRNG().next();
+    cv::RNG before = cv::theRNG();
+    const DescriptorIndex index(fb, all_b, /*flann_checks=*/8);  // few checks: the trees matter
+    cv::RNG after = cv::theRNG();
+    EXPECT_EQ(before.next(), after.next()) << "the thread's generator is left as it was";
+    std::vector<std::pair<int, int>> pairs;
+    for (const KeypointMatch& m : index.Match(fa, all_a)) pairs.emplace_back(m.a, m.b);
+    return pairs;
+  };
+  const auto first = matches_after(0);
+  ASSERT_GT(first.size(), 20u);
+  EXPECT_EQ(matches_after(1), first);
+  EXPECT_EQ(matches_after(12345), first);
+}
+
 }  // namespace cairn

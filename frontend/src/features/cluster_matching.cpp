@@ -10,6 +10,7 @@
 
 #include "cairn/graph/error.h"
 #include "cluster_votes.h"
+#include "flann_seed.h"
 
 namespace cairn {
 
@@ -119,6 +120,7 @@ DescriptorIndex::DescriptorIndex(const FeatureSet& features, std::vector<int> su
   impl_->matcher =
       std::make_unique<cv::FlannBasedMatcher>(index_params, cv::makePtr<cv::flann::SearchParams>(flann_checks));
   impl_->matcher->add(std::vector<cv::Mat>{impl_->descriptors});
+  const internal::ScopedFlannSeed seed;  // the trees depend on the descriptors only
   impl_->matcher->train();
 }
 DescriptorIndex::DescriptorIndex(DescriptorIndex&&) noexcept = default;

@@ -8,6 +8,7 @@
 #include <opencv2/flann.hpp>
 
 #include "cairn/graph/error.h"
+#include "flann_seed.h"
 
 namespace cairn {
 
@@ -146,6 +147,7 @@ struct DsigIndex::Impl {
 
 DsigIndex::DsigIndex(const DsigFeatures& features) : impl_(std::make_unique<Impl>()) {
   impl_->signatures = features.signatures;
+  const internal::ScopedFlannSeed seed;  // the trees depend on the signatures only
   if (!impl_->signatures.empty())
     impl_->index = std::make_unique<cv::flann::Index>(impl_->signatures, cv::flann::KDTreeIndexParams(4),
                                                       cvflann::FLANN_DIST_L1);
