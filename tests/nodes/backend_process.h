@@ -321,4 +321,87 @@ inline SequenceNumber Acknowledged(const dds::NodeStatusRecord& s, StreamKind ki
   return 0;
 }
 
+// ---- a two-robot script ------------------------------------------------------------------------
+
+// Two robots' samples in publication order (each robot: keyframe k, then odometry k-1 -> k; a
+// loop back to keyframe 0 at the end); every stream's sequence numbers run 1..n.
+struct Script {
+  std::vector<KeyframeRecord> keyframes;
+  std::vector<ConstraintRecord> constraints;
+  std::vector<std::pair<bool, std::size_t>> order;  // (is keyframe, index)
+};
+
+inline Script MakeScript(int n) {
+  Script s;
+  for (int k = 0; k < n; ++k) {
+    for (RobotId robot : {0, 1}) {
+      s.order.push_back({true, s.keyframes.size()});
+      s.keyframes.push_back(Keyframe(robot, k, k + 1, n));
+      if (k == 0) continue;
+      s.order.push_back({false, s.constraints.size()});
+      s.constraints.push_back(Between(robot, k - 1, k, k, n));
+    }
+  }
+  for (RobotId robot : {0, 1}) {
+    s.order.push_back({false, s.constraints.size()});
+    s.constraints.push_back(Between(robot, n - 1, 0, n, n, ConstraintKind::kLoop));
+  }
+  return s;
+}
+
+inline SequenceNumber Ack(const dds::NodeStatusRecord& s, bool keyframes, RobotId robot) {
+  return Acknowledged(s, keyframes ? StreamKind::kKeyframes : StreamKind::kConstraints, robot);
+}
+
+// Sample j of the script (its publication order) onto the bus.
+inline void SendStep(const TestBus& bus, const Script& script, std::size_t j) {
+  const auto& [is_keyframe, i] = script.order[j];
+  if (is_keyframe) {
+    bus.Send(script.keyframes[i]);
+  } else {
+    bus.Send(script.constraints[i]);
+  }
+}
+
+// The whole script submitted to `reference` in publication order, then a full update.
+inline void SubmitScript(GraphService& reference, const Script& script) {
+  for (const auto& [is_keyframe, i] : script.order) {
+    if (is_keyframe) {
+      reference.Submit(script.keyframes[i]);
+    } else {
+      reference.Submit(script.constraints[i]);
+    }
+  }
+  reference.Update(UpdateMode::kFull);
+}
+
+// Every stream of both robots acknowledged up to n (MakeScript(n)).
+inline bool AllAcknowledged(const dds::NodeStatusRecord& s, int n) {
+  for (bool keyframes : {true, false})
+    for (RobotId robot : {0, 1})
+      if (Ack(s, keyframes, robot) != static_cast<SequenceNumber>(n)) return false;
+  return true;
+}
+
+// What a producer does for a node (re)started on a store: resends every sample above the
+// acknowledged point of its stream until node `name` acknowledges all (keyframes are volatile:
+// those sent while no backend ran are gone; a resend may also reach the new reader before
+// discovery completes, hence the repetition). Returns the last status of `name` seen (starting
+// from `status`).
+inline dds::NodeStatusRecord ResendUntilAcknowledged(const TestBus& bus, const std::string& name,
+                                                     const Script& script, int n, dds::NodeStatusRecord status) {
+  const auto done = [n](const dds::NodeStatusRecord& s) { return AllAcknowledged(s, n); };
+  const auto deadline = std::chrono::steady_clock::now() + kTimeout;
+  while (!done(status) && std::chrono::steady_clock::now() < deadline) {
+    for (std::size_t j = 0; j < script.order.size(); ++j) {
+      const auto& [is_keyframe, i] = script.order[j];
+      const SequenceNumber seq = is_keyframe ? script.keyframes[i].sequence : script.constraints[i].sequence;
+      const RobotId robot = is_keyframe ? script.keyframes[i].robot : script.constraints[i].producer;
+      if (seq > Ack(status, is_keyframe, robot)) SendStep(bus, script, j);
+    }
+    if (auto s = bus.WaitForStatus(name, done, std::chrono::seconds(2))) status = *s;
+  }
+  return status;
+}
+
 }  // namespace cairn::nodes::test

@@ -3,7 +3,6 @@
 // acknowledged point, and the final poses equal those of an uninterrupted in-process run.
 
 #include <atomic>
-#include <map>
 #include <thread>
 
 #include "nodes/backend_process.h"
@@ -11,39 +10,9 @@
 namespace cairn::nodes {
 namespace {
 
-using test::Between;
-using test::Keyframe;
-
-// Two robots' samples in publication order (each robot: keyframe k, then odometry k-1 -> k; a
-// loop back to keyframe 0 at the end).
-struct Script {
-  std::vector<KeyframeRecord> keyframes;
-  std::vector<ConstraintRecord> constraints;
-  std::vector<std::pair<bool, std::size_t>> order;  // (is keyframe, index)
-};
-
-Script MakeScript(int n) {
-  Script s;
-  for (int k = 0; k < n; ++k) {
-    for (RobotId robot : {0, 1}) {
-      s.order.push_back({true, s.keyframes.size()});
-      s.keyframes.push_back(Keyframe(robot, k, k + 1, n));
-      if (k == 0) continue;
-      s.order.push_back({false, s.constraints.size()});
-      s.constraints.push_back(Between(robot, k - 1, k, k, n));
-    }
-  }
-  for (RobotId robot : {0, 1}) {
-    s.order.push_back({false, s.constraints.size()});
-    s.constraints.push_back(Between(robot, n - 1, 0, n, n, ConstraintKind::kLoop));
-  }
-  return s;
-}
-
-SequenceNumber Ack(const dds::NodeStatusRecord& s, bool keyframes, RobotId robot) {
-  return test::Acknowledged(s, keyframes ? StreamKind::kKeyframes : StreamKind::kConstraints,
-                            robot);
-}
+using test::Ack;
+using test::MakeScript;
+using test::Script;
 
 TEST(BackendNodeProcess, SigkilledAndRestartedOnItsStoreItLosesNothingAcknowledged) {
   const test::TempDir dir;
@@ -54,14 +23,6 @@ TEST(BackendNodeProcess, SigkilledAndRestartedOnItsStoreItLosesNothingAcknowledg
 
   GraphService reference(test::ReferenceOptions());  // uninterrupted, in process
   test::TestBus bus;
-  auto send = [&](std::size_t j) {
-    const auto& [is_keyframe, i] = script.order[j];
-    if (is_keyframe) {
-      bus.Send(script.keyframes[i]);
-    } else {
-      bus.Send(script.constraints[i]);
-    }
-  };
 
   // ---- first run: a paced producer, killed once a third is acknowledged ----
   std::optional<dds::NodeStatusRecord> before_kill;
@@ -72,18 +33,11 @@ TEST(BackendNodeProcess, SigkilledAndRestartedOnItsStoreItLosesNothingAcknowledg
     const auto baseline = bus.Handshake("first");
     ASSERT_TRUE(baseline) << first.Log();
     test::TestBus::AddProbes(reference, *baseline);
-    for (const auto& [is_keyframe, i] : script.order) {
-      if (is_keyframe) {
-        reference.Submit(script.keyframes[i]);
-      } else {
-        reference.Submit(script.constraints[i]);
-      }
-    }
-    reference.Update(UpdateMode::kFull);
+    test::SubmitScript(reference, script);
     std::atomic<bool> stop_sending{false};
     std::thread producer([&] {
       for (std::size_t j = 0; j < total && !stop_sending; ++j) {
-        send(j);
+        test::SendStep(bus, script, j);
         std::this_thread::sleep_for(std::chrono::milliseconds(3));  // pacing, not a wait
       }
     });
@@ -113,29 +67,11 @@ TEST(BackendNodeProcess, SigkilledAndRestartedOnItsStoreItLosesNothingAcknowledg
           << "acknowledged before the kill, lost after it (keyframes " << keyframes << ", robot "
           << robot << ")";
 
-  // The producer resends from the acknowledged point of each stream until all is acknowledged
-  // (keyframes are volatile: those sent while no backend ran are gone; a resend may also reach
-  // the new reader before discovery completes, hence the repetition).
-  auto done = [&](const dds::NodeStatusRecord& s) {
-    return Ack(s, true, 0) == n && Ack(s, true, 1) == n && Ack(s, false, 0) == n &&
-           Ack(s, false, 1) == n;
-  };
-  std::optional<dds::NodeStatusRecord> status = replayed;
-  const auto deadline = std::chrono::steady_clock::now() + test::kTimeout;
-  while (!done(*status) && std::chrono::steady_clock::now() < deadline) {
-    for (std::size_t j = 0; j < total; ++j) {
-      const auto& [is_keyframe, i] = script.order[j];
-      const SequenceNumber seq =
-          is_keyframe ? script.keyframes[i].sequence : script.constraints[i].sequence;
-      const RobotId robot =
-          is_keyframe ? script.keyframes[i].robot : script.constraints[i].producer;
-      if (seq > Ack(*status, is_keyframe, robot)) send(j);
-    }
-    if (auto s = bus.WaitForStatus("second", done, std::chrono::seconds(2))) status = s;
-  }
-  ASSERT_TRUE(done(*status)) << second.Log();
-  EXPECT_EQ(status->rejected, 0u) << status->last_error;
-  EXPECT_EQ(status->health, dds::Health::kOk) << status->last_error;
+  // The producer resends from the acknowledged point of each stream until all is acknowledged.
+  const dds::NodeStatusRecord status = test::ResendUntilAcknowledged(bus, "second", script, n, *replayed);
+  ASSERT_TRUE(test::AllAcknowledged(status, n)) << second.Log();
+  EXPECT_EQ(status.rejected, 0u) << status.last_error;
+  EXPECT_EQ(status.health, dds::Health::kOk) << status.last_error;
 
   const auto poses = bus.LateJoinerPoses();
   ASSERT_EQ(poses.size(), 1u);
