@@ -43,6 +43,25 @@ std::optional<Initialization> InitializationFromString(const std::string& text) 
   return std::nullopt;
 }
 
+const char* ToString(SolverEngine engine) {
+  switch (engine) {
+    case SolverEngine::kAuto:
+      return "auto";
+    case SolverEngine::kCeres:
+      return "ceres";
+    case SolverEngine::kSparseLm:
+      return "sparse-lm";
+  }
+  return "unknown";
+}
+
+std::optional<SolverEngine> SolverEngineFromString(const std::string& text) {
+  if (text == "auto") return SolverEngine::kAuto;
+  if (text == "ceres") return SolverEngine::kCeres;
+  if (text == "sparse-lm") return SolverEngine::kSparseLm;
+  return std::nullopt;
+}
+
 std::optional<RobustLoss> RobustLossFromString(const std::string& text) {
   RobustLoss loss;
   const auto colon = text.find(':');

@@ -10,6 +10,7 @@
 #include "cairn/backend/initialization.h"
 #include "cairn/backend/linear_algebra_threads.h"
 #include "cairn/graph/error.h"
+#include "optimize_steps.h"
 #include "pose_problem.h"
 #include "solver_settings.h"
 
@@ -38,6 +39,28 @@ void ValidateGraph(const BasicPoseGraph<PoseT>& graph) {
 template void ValidateGraph(const PoseGraph3&);
 template void ValidateGraph(const PoseGraph2&);
 
+template <class PoseT>
+void RunInitialization(BasicPoseGraph<PoseT>& graph, const OptimizerOptions& options,
+                       const std::set<VertexId>& gauge, OptimizationSummary& summary) {
+  const auto start = std::chrono::steady_clock::now();
+  switch (options.initialization) {
+    case Initialization::kChordal:
+      InitializeChordal(graph, gauge);
+      break;
+    case Initialization::kOdometry:
+      InitializeFromSpanningTree(graph, gauge);
+      break;
+    case Initialization::kNone:
+      break;
+  }
+  summary.init_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+template void RunInitialization(PoseGraph3&, const OptimizerOptions&, const std::set<VertexId>&,
+                                OptimizationSummary&);
+template void RunInitialization(PoseGraph2&, const OptimizerOptions&, const std::set<VertexId>&,
+                                OptimizationSummary&);
+
 }  // namespace internal
 
 namespace {
@@ -65,39 +88,17 @@ class ProgressCallback : public ceres::IterationCallback {
   const std::function<void(const IterationReport&)>& f_;
 };
 
+// The Ceres path of Optimize, from the input objective on (see OptimizeWithSparseLm).
 template <class PoseT>
-OptimizationSummary OptimizeImpl(BasicPoseGraph<PoseT>& graph, const OptimizerOptions& options) {
-  std::string error;
-  if (!options.IsValid(&error)) throw InputError("optimizer options: " + error);
-  internal::ValidateGraph(graph);
-  const ScopedLinearAlgebraThreads linear_algebra_threads(options.num_threads);
-
-  OptimizationSummary summary;
-  summary.objective_kind = options.objective;
-  summary.initialization = options.initialization;
-  summary.poses = graph.numVertices();
-  summary.edges = graph.numConstraints();
+void OptimizeWithCeres(BasicPoseGraph<PoseT>& graph, const OptimizerOptions& options,
+                       const std::set<VertexId>& gauge, OptimizationSummary& summary) {
   // The cost functions are built once, at the input values; initialisation then only moves poses.
   internal::PoseProblemData<PoseT> data(options.objective, options.loss_by_kind);
   internal::LoadGraph(graph, data);
   summary.information_repaired = data.information_repaired();
   summary.input_objective = data.Objective();
 
-  const std::set<VertexId> gauge = GaugeVertices(graph);
-  summary.fixed_poses = gauge.size();
-
-  const auto init_start = Clock::now();
-  switch (options.initialization) {
-    case Initialization::kChordal:
-      InitializeChordal(graph, gauge);
-      break;
-    case Initialization::kOdometry:
-      InitializeFromSpanningTree(graph, gauge);
-      break;
-    case Initialization::kNone:
-      break;
-  }
-  summary.init_seconds = SecondsSince(init_start);
+  internal::RunInitialization(graph, options, gauge, summary);
 
   const auto solve_start = Clock::now();
   if (options.initialization != Initialization::kNone)
@@ -132,6 +133,35 @@ OptimizationSummary OptimizeImpl(BasicPoseGraph<PoseT>& graph, const OptimizerOp
   for (auto& [id, pose] : graph.vertices) pose = data.Pose(id);
   summary.final_objective = data.Objective();
   summary.solve_seconds = SecondsSince(solve_start);
+}
+
+template <class PoseT>
+OptimizationSummary OptimizeImpl(BasicPoseGraph<PoseT>& graph, const OptimizerOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw InputError("optimizer options: " + error);
+  constexpr int kDimension = PoseT::kDimension;
+  if (options.solver == SolverEngine::kSparseLm && !SparseLmApplies(kDimension, options))
+    throw InputError(
+        "optimizer options: the sparse-lm solver handles 2D graphs with the default or g2o "
+        "objective and no robust loss (use solver auto or ceres)");
+  internal::ValidateGraph(graph);
+  const ScopedLinearAlgebraThreads linear_algebra_threads(options.num_threads);
+
+  OptimizationSummary summary;
+  summary.objective_kind = options.objective;
+  summary.initialization = options.initialization;
+  summary.solver = ResolveSolverEngine(kDimension, options);
+  summary.poses = graph.numVertices();
+  summary.edges = graph.numConstraints();
+  const std::set<VertexId> gauge = GaugeVertices(graph);
+  summary.fixed_poses = gauge.size();
+  if constexpr (kDimension == 2) {
+    if (summary.solver == SolverEngine::kSparseLm) {
+      internal::OptimizeWithSparseLm(graph, options, gauge, summary);
+      return summary;
+    }
+  }
+  OptimizeWithCeres(graph, options, gauge, summary);
   return summary;
 }
 
@@ -139,6 +169,18 @@ OptimizationSummary OptimizeImpl(BasicPoseGraph<PoseT>& graph, const OptimizerOp
 
 double DefaultFunctionTolerance(ObjectiveKind objective) {
   return objective == ObjectiveKind::kSeSync ? 1e-9 : 1e-6;
+}
+
+bool SparseLmApplies(int dimension, const OptimizerOptions& options) {
+  if (dimension != 2 || options.objective == ObjectiveKind::kSeSync) return false;
+  for (const auto& loss : options.loss_by_kind)
+    if (loss.type != RobustLoss::Type::kNone) return false;
+  return true;
+}
+
+SolverEngine ResolveSolverEngine(int dimension, const OptimizerOptions& options) {
+  if (options.solver != SolverEngine::kAuto) return options.solver;
+  return SparseLmApplies(dimension, options) ? SolverEngine::kSparseLm : SolverEngine::kCeres;
 }
 
 bool OptimizerOptions::IsValid(std::string* error) const {
@@ -162,9 +204,9 @@ bool OptimizerOptions::IsValid(std::string* error) const {
 std::string OptimizationSummary::BriefReport() const {
   std::ostringstream out;
   out << "objective " << ToString(objective_kind) << ": " << initial_objective << " -> "
-      << final_objective << " in " << iterations << " iterations (" << termination << "), init "
-      << ToString(initialization) << " " << init_seconds << " s, solve " << solve_seconds << " s, "
-      << poses << " poses, " << edges << " edges";
+      << final_objective << " in " << iterations << " iterations (" << termination << ", "
+      << ToString(solver) << "), init " << ToString(initialization) << " " << init_seconds
+      << " s, solve " << solve_seconds << " s, " << poses << " poses, " << edges << " edges";
   return out.str();
 }
 

@@ -89,21 +89,25 @@ class ChordalPose2Residual {
   double sqrt_tau_;
 };
 
-// RelativePose2Residual with analytic Jacobians. With u = R(th_i)^T (t_j - t_i):
+// RelativePose2Residual with analytic Jacobians, as plain arithmetic: what both RelativePose2Cost
+// (the Ceres engine) and the sparse Levenberg-Marquardt engine evaluate, so the two minimise the
+// same function to the last bit. With u = R(th_i)^T (t_j - t_i):
 //   d e_t / dt_j = R~^T R_i^T = -d e_t / dt_i,  d e_t / dth_i = R~^T [u_y, -u_x],
 //   d e_th / dth_j = 1 = -d e_th / dth_i (the wrap is piecewise constant); then r = U e.
-class RelativePose2Cost final : public ceres::SizedCostFunction<3, 3, 3> {
+class RelativePose2Error {
  public:
-  RelativePose2Cost(const Pose2& T_i_j_measured, const Eigen::Matrix3d& sqrt_info)
+  using RowMajor3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
+
+  RelativePose2Error(const Pose2& T_i_j_measured, const Eigen::Matrix3d& sqrt_info)
       : measured_(T_i_j_measured),
         cos_measured_(std::cos(T_i_j_measured.theta)),
         sin_measured_(std::sin(T_i_j_measured.theta)),
         sqrt_info_(sqrt_info) {}
 
-  bool Evaluate(double const* const* parameters, double* residuals,
-                double** jacobians) const override {
-    const double* pose_i = parameters[0];
-    const double* pose_j = parameters[1];
+  // Weighted residual r (3) of poses [x, y, theta]; d r / d pose_i and d r / d pose_j (3 x 3,
+  // row-major) when the pointers are not null.
+  void Evaluate(const double* pose_i, const double* pose_j, double* residuals, double* jacobian_i,
+                double* jacobian_j) const {
     // The same operations as RelativePose2Residual::operator()<double>.
     const double dx = pose_j[0] - pose_i[0];
     const double dy = pose_j[1] - pose_i[1];
@@ -116,7 +120,7 @@ class RelativePose2Cost final : public ceres::SizedCostFunction<3, 3, 3> {
         WrapAngleJet(pose_j[2] - pose_i[2] - measured_.theta);
     Eigen::Map<Eigen::Vector3d> residual(residuals);
     residual = sqrt_info_ * e;
-    if (jacobians == nullptr) return true;
+    if (jacobian_i == nullptr && jacobian_j == nullptr) return;
 
     // B = R~^T R_i^T = R(th_i + th~)^T.
     const double c = cm * ci - sm * si, s = cm * si + sm * ci;
@@ -127,15 +131,13 @@ class RelativePose2Cost final : public ceres::SizedCostFunction<3, 3, 3> {
     // d u / dth_i = [-s_i dx + c_i dy, -c_i dx - s_i dy] = [u_y + t~_y, -(u_x + t~_x)].
     const double dux = uy + measured_.translation.y();
     const double duy = -(ux + measured_.translation.x());
-    using RowMajor3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
-    if (jacobians[0] != nullptr) {
+    if (jacobian_i != nullptr) {
       Eigen::Matrix3d J_i = -J_j;
       J_i(0, 2) = cm * dux + sm * duy;
       J_i(1, 2) = -sm * dux + cm * duy;
-      Eigen::Map<RowMajor3>(jacobians[0]).noalias() = sqrt_info_ * J_i;
+      Eigen::Map<RowMajor3>(jacobian_i).noalias() = sqrt_info_ * J_i;
     }
-    if (jacobians[1] != nullptr) Eigen::Map<RowMajor3>(jacobians[1]).noalias() = sqrt_info_ * J_j;
-    return true;
+    if (jacobian_j != nullptr) Eigen::Map<RowMajor3>(jacobian_j).noalias() = sqrt_info_ * J_j;
   }
 
  private:
@@ -143,6 +145,24 @@ class RelativePose2Cost final : public ceres::SizedCostFunction<3, 3, 3> {
   double cos_measured_;
   double sin_measured_;
   Eigen::Matrix3d sqrt_info_;
+};
+
+// RelativePose2Error as a Ceres cost function.
+class RelativePose2Cost final : public ceres::SizedCostFunction<3, 3, 3> {
+ public:
+  RelativePose2Cost(const Pose2& T_i_j_measured, const Eigen::Matrix3d& sqrt_info)
+      : error_(T_i_j_measured, sqrt_info) {}
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    error_.Evaluate(parameters[0], parameters[1], residuals,
+                    jacobians != nullptr ? jacobians[0] : nullptr,
+                    jacobians != nullptr ? jacobians[1] : nullptr);
+    return true;
+  }
+
+ private:
+  RelativePose2Error error_;
 };
 
 // ChordalPose2Residual with analytic Jacobians (derivatives of the cosines and sines).

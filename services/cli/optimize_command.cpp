@@ -23,6 +23,7 @@ struct OptimizeArgs {
   std::string output;
   std::string objective = "default";
   std::string init = "chordal";
+  std::string solver = "auto";
   int max_iterations = OptimizerOptions{}.max_iterations;
   int threads = 1;
   std::optional<double> function_tolerance;
@@ -51,6 +52,7 @@ void RunOptimize(const OptimizeArgs& args) {
   OptimizerOptions options;
   options.objective = *ObjectiveKindFromString(args.objective);
   options.initialization = *InitializationFromString(args.init);
+  options.solver = *SolverEngineFromString(args.solver);
   options.max_iterations = args.max_iterations;
   options.num_threads = args.threads;
   options.function_tolerance = args.function_tolerance;
@@ -121,6 +123,7 @@ void RunOptimize(const OptimizeArgs& args) {
     j["fixed_poses"] = summary.fixed_poses;
     j["objective_kind"] = ToString(summary.objective_kind);
     j["initialization"] = ToString(summary.initialization);
+    j["solver"] = ToString(summary.solver);
     j["input_objective"] = summary.input_objective;
     j["initial_objective"] = summary.initial_objective;
     j["objective"] = summary.final_objective;
@@ -159,6 +162,12 @@ void AddOptimizeCommand(CLI::App& app) {
   cmd->add_option("--init", args->init, "Initialisation: chordal, odometry or none (file values)")
       ->check(CLI::IsMember({"chordal", "odometry", "none"}))
       ->capture_default_str();
+  cmd->add_option("--solver", args->solver,
+                  "Levenberg-Marquardt engine: sparse-lm (2D default/g2o objective without robust "
+                  "losses, directly on CHOLMOD), ceres (any graph), auto = sparse-lm where it "
+                  "applies, else ceres")
+      ->check(CLI::IsMember({"auto", "ceres", "sparse-lm"}))
+      ->capture_default_str();
   cmd->add_option("--max-iterations", args->max_iterations,
                   "Levenberg-Marquardt iterations at most")
       ->check(CLI::NonNegativeNumber)
@@ -186,7 +195,7 @@ void AddOptimizeCommand(CLI::App& app) {
       ->check(CLI::IsMember({"auto", "repair", "keep", "reject"}))
       ->capture_default_str();
   cmd->add_flag("-q,--quiet", args->quiet, "No progress or read report on stderr");
-  cmd->add_flag("-v,--verbose", args->verbose, "Print Ceres' full solver report on stderr");
+  cmd->add_flag("-v,--verbose", args->verbose, "Print the solver's full report on stderr");
   cmd->callback([args] { RunOptimize(*args); });
 }
 

@@ -17,8 +17,8 @@ namespace cairn {
 namespace {
 
 namespace fs = std::filesystem;
-using ::testing::HasSubstr;
 using test::RunCairn;
+using ::testing::HasSubstr;
 
 class OptimizeCli : public ::testing::Test {
  protected:
@@ -111,8 +111,8 @@ TEST(DemoCli, RunsTheMainJobAndWritesItsReport) {
 }
 
 // The program's heap settings (services/cli/heap_pages.h) change where memory comes from, never a
-// result: with them and with the user's own malloc tuning (which switches them off) the written graph
-// is byte for byte the same.
+// result: with them and with the user's own malloc tuning (which switches them off) the written
+// graph is byte for byte the same.
 TEST_F(OptimizeCli, HeapSettingsDoNotChangeTheResult) {
   const auto with = RunCairn("optimize " + Path("in.g2o") + " -o " + Path("with.g2o"), dir_);
   ASSERT_EQ(with.exit_code, 0) << with.output;
@@ -137,6 +137,39 @@ TEST_F(OptimizeCli, MoreThreadsGiveTheSameObjective) {
   };
   const double one = objective(1);
   for (int threads : {2, 3, 8}) EXPECT_NEAR(objective(threads), one, 1e-9 * one) << threads;
+}
+
+// --solver picks the engine, the stats name it; auto takes sparse-lm for a 2D graph and Ceres for
+// 3D; both engines reach the same optimum; sparse-lm where it does not apply is a clear error.
+TEST_F(OptimizeCli, SolverOptionSelectsTheEngine) {
+  SyntheticGraphOptions o;
+  o.kind = SyntheticKind::kManhattan;
+  o.poses = 400;
+  o.seed = 5;
+  WriteG2o(Path("in2d.g2o"), GenerateSyntheticGraph(o).noisy);
+  auto run = [&](const std::string& input, const std::string& solver) {
+    const auto r = RunCairn("optimize " + Path(input) + " -q --solver " + solver +
+                                " --stats-json " + Path("solver.json"),
+                            dir_);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    std::ifstream in(Path("solver.json"));
+    return nlohmann::json::parse(in);
+  };
+  const nlohmann::json automatic = run("in2d.g2o", "auto");
+  EXPECT_EQ(automatic["solver"], "sparse-lm");
+  const nlohmann::json ceres = run("in2d.g2o", "ceres");
+  EXPECT_EQ(ceres["solver"], "ceres");
+  EXPECT_NEAR(automatic["objective"].get<double>(), ceres["objective"].get<double>(),
+              1e-9 * ceres["objective"].get<double>());
+  EXPECT_EQ(automatic["iterations"], ceres["iterations"]);
+  EXPECT_EQ(run("in.g2o", "auto")["solver"], "ceres");
+
+  const auto r = RunCairn("optimize " + Path("in.g2o") + " -q --solver sparse-lm", dir_);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_THAT(r.output, HasSubstr("sparse-lm"));
+  const auto bad = RunCairn("optimize " + Path("in2d.g2o") + " -q --solver newton", dir_);
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_THAT(bad.output, HasSubstr("--solver"));
 }
 
 }  // namespace

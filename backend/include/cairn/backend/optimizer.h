@@ -1,6 +1,9 @@
 #pragma once
-// Batch pose-graph optimisation with Ceres (Levenberg-Marquardt, SPARSE_NORMAL_CHOLESKY with
-// SuiteSparse), for SE(3) and natively for SE(2) graphs.
+// Batch pose-graph optimisation by Levenberg-Marquardt, for SE(3) and natively for SE(2) graphs.
+// Two engines: Ceres (SPARSE_NORMAL_CHOLESKY with SuiteSparse), which handles every case, and a
+// dedicated sparse Levenberg-Marquardt on CHOLMOD for 2D graphs under the default (= g2o) objective
+// without robust losses, which reproduces Ceres' iterations (same residuals, damping, step
+// acceptance and convergence tests) without its per-problem set-up.
 
 #include <array>
 #include <cstddef>
@@ -32,6 +35,15 @@ struct RobustLoss {
 std::optional<RobustLoss> RobustLossFromString(const std::string& text);  // "none", "huber:2.5"
 std::string ToString(const RobustLoss& loss);
 
+// The engine that runs Levenberg-Marquardt.
+enum class SolverEngine {
+  kAuto,      // kSparseLm where it applies (SparseLmApplies), kCeres otherwise
+  kCeres,     // Ceres' trust-region minimiser: every dimension, objective and loss
+  kSparseLm,  // sparse_lm_2d.h: 2D, objective default or g2o, no robust loss
+};
+const char* ToString(SolverEngine engine);
+std::optional<SolverEngine> SolverEngineFromString(const std::string& text);  // "auto", ...
+
 // One line of solver progress, for a terminal.
 struct IterationReport {
   int iteration = 0;
@@ -52,7 +64,7 @@ struct OptimizerOptions {
   // handful of iterations (2-4 on the standard benchmarks instead of 8-21 with Ceres' 1e4); LM
   // shrinks the region as soon as a step fails.
   double initial_trust_region_radius = 1e10;
-  // Threads for Ceres' Jacobian evaluation and linear algebra.
+  // Threads for Ceres' Jacobian evaluation and linear algebra (sparse-lm: CHOLMOD's BLAS only).
   int num_threads = 1;
   // Ceres convergence tolerances: relative decrease of the cost, max-norm of the projected
   // gradient, relative step size. Unset function_tolerance means the objective's own default
@@ -67,6 +79,9 @@ struct OptimizerOptions {
   // Robust loss per constraint kind, indexed by ConstraintKind (odometry, loop, prior).
   std::array<RobustLoss, 3> loss_by_kind{};
 
+  // Which engine runs the solve. kSparseLm on a graph it does not handle is an InputError.
+  SolverEngine solver = SolverEngine::kAuto;
+
   // Called after every iteration (from the solving thread); may be empty.
   std::function<void(const IterationReport&)> on_iteration;
 
@@ -76,9 +91,16 @@ struct OptimizerOptions {
 
 double DefaultFunctionTolerance(ObjectiveKind objective);
 
+// True when the sparse Levenberg-Marquardt engine handles a graph of this dimension (2 or 3)
+// under these options: 2D, objective kDefault or kG2o (identical in 2D), no robust loss.
+bool SparseLmApplies(int dimension, const OptimizerOptions& options);
+// The engine Optimize runs for a graph of this dimension: options.solver, with kAuto resolved.
+SolverEngine ResolveSolverEngine(int dimension, const OptimizerOptions& options);
+
 struct OptimizationSummary {
   ObjectiveKind objective_kind = ObjectiveKind::kDefault;
   Initialization initialization = Initialization::kChordal;
+  SolverEngine solver = SolverEngine::kCeres;  // the engine that ran (never kAuto)
   std::size_t poses = 0;
   std::size_t edges = 0;
   std::size_t fixed_poses = 0;     // gauge: FIX vertices, or one per connected component
@@ -89,8 +111,8 @@ struct OptimizationSummary {
   double init_seconds = 0.0;
   double solve_seconds = 0.0;
   std::string termination;               // "convergence", "no_convergence", "failure", ...
-  std::string message;                   // Ceres' message
-  std::string solver_report;             // Ceres' full report (timings per stage, orderings)
+  std::string message;                   // the engine's termination message (Ceres' wording)
+  std::string solver_report;             // the engine's full report (timings per stage, ...)
   bool usable = false;                   // the poses written back are a usable solution
   std::size_t information_repaired = 0;  // indefinite matrices clamped to PSD
 
