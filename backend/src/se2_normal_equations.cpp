@@ -24,6 +24,12 @@ cholmod_sparse LowerView(int n, std::vector<int>& colptr, std::vector<int>& rows
   return A;
 }
 
+cholmod_sparse UpperView(int n, std::vector<int>& colptr, std::vector<int>& rows, double* values) {
+  cholmod_sparse A = LowerView(n, colptr, rows, values);
+  A.stype = 1;
+  return A;
+}
+
 std::string StatusText(const cholmod_common& common) {
   return "CHOLMOD status " + std::to_string(common.status);
 }
@@ -61,37 +67,13 @@ Se2NormalEquations::Se2NormalEquations(int num_free, const std::vector<int>& end
     vertex_colptr[j + 1] = static_cast<int>(vertex_rows.size());
   }
 
-  // Block pattern: column 3 j + c holds rows 3 j + c .. 3 j + 2, then 3 i .. 3 i + 2 for every
-  // neighbour i > j.
-  colptr_.assign(3 * m + 1, 0);
-  for (int j = 0; j < m; ++j) {
-    const int count = vertex_colptr[j + 1] - vertex_colptr[j] - 1;
-    for (int c = 0; c < 3; ++c) colptr_[3 * j + c + 1] = colptr_[3 * j + c] + (3 - c) + 3 * count;
-  }
-  rows_.resize(colptr_.back());
-  for (int j = 0; j < m; ++j)
-    for (int c = 0; c < 3; ++c) {
-      int q = colptr_[3 * j + c];
-      for (int r = c; r < 3; ++r) rows_[q++] = 3 * j + r;
-      for (int p = vertex_colptr[j] + 1; p < vertex_colptr[j + 1]; ++p)
-        for (int r = 0; r < 3; ++r) rows_[q++] = 3 * vertex_rows[p] + r;
-    }
-  offdiag_.assign(3 * num_edges, -1);
-  for (std::size_t k = 0; k < num_edges; ++k) {
-    const int a = ends_i_[k], b = ends_j_[k];
-    if (a < 0 || b < 0) continue;
-    const int lo = std::min(a, b), hi = std::max(a, b);
-    const auto first = vertex_rows.begin() + vertex_colptr[lo] + 1;
-    const auto last = vertex_rows.begin() + vertex_colptr[lo + 1];
-    const int q = static_cast<int>(std::lower_bound(first, last, hi) - first);
-    for (int c = 0; c < 3; ++c) offdiag_[3 * k + c] = colptr_[3 * lo + c] + (3 - c) + 3 * q;
-  }
-  values_.assign(rows_.size(), 0.0);
-  damped_.assign(rows_.size(), 0.0);
   gradient_.assign(3 * m, 0.0);
+  rhs_.assign(3 * m, 0.0);
+  rank_.assign(m, 0);
+  colptr_.assign(3 * m + 1, 0);
   if (m == 0) return;
 
-  // Minimum-degree ordering of the pose graph, expanded pose by pose.
+  // Minimum-degree ordering of the pose graph.
   cholmod_sparse vertex_pattern = LowerView(m, vertex_colptr, vertex_rows, nullptr);
   std::vector<int> vertex_order(m);
   if (!cholmod_amd(&vertex_pattern, nullptr, 0, vertex_order.data(), &common_)) {
@@ -99,13 +81,46 @@ Se2NormalEquations::Se2NormalEquations(int num_free, const std::vector<int>& end
     cholmod_finish(&common_);
     throw InputError("sparse Levenberg-Marquardt: CHOLMOD's ordering failed (" + status + ")");
   }
-  std::vector<int> order(3 * m);
-  for (int q = 0; q < m; ++q)
-    for (int r = 0; r < 3; ++r) order[3 * q + r] = 3 * vertex_order[q] + r;
+  for (int q = 0; q < m; ++q) rank_[vertex_order[q]] = q;
+
+  // Upper triangle in that order, by block column J: the neighbours I < J (3 rows each, in
+  // increasing order), then the diagonal block's rows 3 J .. 3 J + c of column 3 J + c.
+  std::vector<std::vector<int>> earlier(m);
+  for (int j = 0; j < m; ++j)
+    for (int p = vertex_colptr[j] + 1; p < vertex_colptr[j + 1]; ++p) {
+      const int a = rank_[j], b = rank_[vertex_rows[p]];
+      earlier[std::max(a, b)].push_back(std::min(a, b));
+    }
+  for (auto& list : earlier) std::sort(list.begin(), list.end());
+  for (int J = 0; J < m; ++J) {
+    const int count = static_cast<int>(earlier[J].size());
+    for (int c = 0; c < 3; ++c) colptr_[3 * J + c + 1] = colptr_[3 * J + c] + 3 * count + c + 1;
+  }
+  rows_.resize(colptr_.back());
+  for (int J = 0; J < m; ++J)
+    for (int c = 0; c < 3; ++c) {
+      int q = colptr_[3 * J + c];
+      for (int I : earlier[J])
+        for (int r = 0; r < 3; ++r) rows_[q++] = 3 * I + r;
+      for (int r = 0; r <= c; ++r) rows_[q++] = 3 * J + r;
+    }
+  offdiag_.assign(3 * num_edges, -1);
+  for (std::size_t k = 0; k < num_edges; ++k) {
+    const int a = ends_i_[k], b = ends_j_[k];
+    if (a < 0 || b < 0) continue;
+    const int lo = std::min(rank_[a], rank_[b]), hi = std::max(rank_[a], rank_[b]);
+    const auto& list = earlier[hi];
+    const int q = static_cast<int>(std::lower_bound(list.begin(), list.end(), lo) - list.begin());
+    for (int c = 0; c < 3; ++c) offdiag_[3 * k + c] = colptr_[3 * hi + c] + 3 * q;
+  }
+  values_.assign(rows_.size(), 0.0);
+  damped_.assign(rows_.size(), 0.0);
+
   common_.nmethods = 1;
-  common_.method[0].ordering = CHOLMOD_GIVEN;
-  cholmod_sparse pattern = LowerView(3 * m, colptr_, rows_, nullptr);
-  factor_ = cholmod_analyze_p(&pattern, order.data(), nullptr, 0, &common_);
+  common_.method[0].ordering = CHOLMOD_NATURAL;
+  common_.postorder = 0;  // keep the order as given: no permuted copy per factorisation
+  cholmod_sparse pattern = UpperView(3 * m, colptr_, rows_, nullptr);
+  factor_ = cholmod_analyze(&pattern, &common_);
   if (factor_ == nullptr) {
     const std::string status = StatusText(common_);
     cholmod_finish(&common_);
@@ -136,19 +151,20 @@ void Se2NormalEquations::Add(std::size_t k, const double* r, const double* J_i, 
     const double* A = J[e];
     for (int c = 0; c < 3; ++c) {
       gradient_[3 * v + c] += A[c] * r[0] + A[3 + c] * r[1] + A[6 + c] * r[2];
-      double* column = &values_[DiagonalEntry(v, c, c)];
-      for (int row = c; row < 3; ++row)
-        column[row - c] += A[row] * A[c] + A[3 + row] * A[3 + c] + A[6 + row] * A[6 + c];
+      double* column = &values_[DiagonalEntry(v, 0, c)];
+      for (int row = 0; row <= c; ++row)
+        column[row] += A[row] * A[c] + A[3 + row] * A[3 + c] + A[6 + row] * A[6 + c];
     }
   }
   if (ends[0] < 0 || ends[1] < 0) return;
-  // Block (max end, min end) = J_max^T J_min.
-  const double* Hi = ends[0] > ends[1] ? J_i : J_j;
-  const double* Lo = ends[0] > ends[1] ? J_j : J_i;
+  // Block (earlier end, later end) = J_earlier^T J_later.
+  const bool i_first = rank_[ends[0]] < rank_[ends[1]];
+  const double* Lo = i_first ? J_i : J_j;
+  const double* Hi = i_first ? J_j : J_i;
   for (int c = 0; c < 3; ++c) {
     double* column = &values_[offdiag_[3 * k + c]];
     for (int row = 0; row < 3; ++row)
-      column[row] += Hi[row] * Lo[c] + Hi[3 + row] * Lo[3 + c] + Hi[6 + row] * Lo[6 + c];
+      column[row] += Lo[row] * Hi[c] + Lo[3 + row] * Hi[3 + c] + Lo[6 + row] * Hi[6 + c];
   }
 }
 
@@ -166,7 +182,7 @@ bool Se2NormalEquations::SolveDamped(const std::vector<double>& damping, std::ve
   std::copy(values_.begin(), values_.end(), damped_.begin());
   for (int v = 0; v < num_free_; ++v)
     for (int c = 0; c < 3; ++c) damped_[DiagonalEntry(v, c, c)] += damping[3 * v + c];
-  cholmod_sparse A = LowerView(n, colptr_, rows_, damped_.data());
+  cholmod_sparse A = UpperView(n, colptr_, rows_, damped_.data());
   if (!cholmod_factorize(&A, factor_, &common_) || common_.status != CHOLMOD_OK ||
       factor_->minor < factor_->n) {
     if (why)
@@ -180,7 +196,9 @@ bool Se2NormalEquations::SolveDamped(const std::vector<double>& damping, std::ve
   b.ncol = 1;
   b.nzmax = b.nrow;
   b.d = b.nrow;
-  b.x = gradient_.data();
+  for (int v = 0; v < num_free_; ++v)
+    for (int c = 0; c < 3; ++c) rhs_[3 * rank_[v] + c] = gradient_[3 * v + c];
+  b.x = rhs_.data();
   b.xtype = CHOLMOD_REAL;
   b.dtype = CHOLMOD_DOUBLE;
   if (!cholmod_solve2(CHOLMOD_A, factor_, &b, nullptr, &solution_, nullptr, &workspace_y_,
@@ -189,7 +207,8 @@ bool Se2NormalEquations::SolveDamped(const std::vector<double>& damping, std::ve
     return false;
   }
   const double* x = static_cast<const double*>(solution_->x);
-  std::copy(x, x + n, y.begin());
+  for (int v = 0; v < num_free_; ++v)
+    for (int c = 0; c < 3; ++c) y[3 * v + c] = x[3 * rank_[v] + c];
   return true;
 }
 

@@ -7,6 +7,9 @@
 //
 // Ordering: approximate minimum degree of the pose graph (the block structure), expanded to the 3
 // scalars of each pose, which is the ordering Ceres' SPARSE_NORMAL_CHOLESKY with SuiteSparse uses.
+// H is stored by its upper triangle with the poses already in that order, so CHOLMOD factorises it
+// as given (natural ordering) without transposing or permuting a copy on every factorisation.
+// The interface (Add, Gradient, Diagonal, SolveDamped) is in the caller's free-pose order.
 
 #include <cstddef>
 #include <string>
@@ -49,16 +52,20 @@ class Se2NormalEquations {
   double FactorFlops() const { return common_.fl; }
 
  private:
-  // Position in values_ of entry (r, c) of the diagonal block of free pose v (r >= c).
-  std::size_t DiagonalEntry(int v, int r, int c) const { return colptr_[3 * v + c] + (r - c); }
+  // Position in values_ of entry (r, c), r <= c, of the diagonal block of free pose v (the
+  // diagonal block ends each of its pose's columns).
+  std::size_t DiagonalEntry(int v, int r, int c) const {
+    return colptr_[3 * rank_[v] + c + 1] - (c + 1) + r;
+  }
 
   int num_free_;
   std::vector<int> ends_i_, ends_j_;
-  // Per constraint with two free ends, 3 entries: entry (r, c) of its block (max end, min end)
-  // is at values_[offdiag_[3 k + c] + r]. -1 when an end is fixed.
+  std::vector<int> rank_;  // per free pose: its position in the elimination order
+  // Per constraint with two free ends, 3 entries: entry (r, c) of its block (earlier end in the
+  // order, later end) is at values_[offdiag_[3 k + c] + r]. -1 when an end is fixed.
   std::vector<int> offdiag_;
   std::vector<int> colptr_, rows_;
-  std::vector<double> values_, damped_, gradient_;
+  std::vector<double> values_, damped_, gradient_, rhs_;
   cholmod_common common_;
   cholmod_factor* factor_ = nullptr;
   cholmod_dense* solution_ = nullptr;
