@@ -159,15 +159,12 @@ SparseLmResult MinimizeSparseLm2d(std::vector<double>& poses, const std::vector<
   double evaluate_seconds = 0.0, linear_seconds = 0.0;
   int linear_solves = 0;
   auto report = [&] {
-    std::string text = "sparse-lm (CHOLMOD ";
-    text += problem.Normal().Supernodal() ? "supernodal" : "simplicial";
-    text += Format(
-        ", AMD ordering of the pose graph, %.0f entries in L, %.3g flops per "
-        "factorisation): ",
-        problem.Normal().FactorEntries(), problem.Normal().FactorFlops());
-    text += "" + std::to_string(n) + " parameters, " + std::to_string(edges.size()) +
-            " residual blocks, " + std::to_string(result.iterations) + " iterations, " +
-            std::to_string(linear_solves) + " linear solves\n";
+    std::string text = "sparse-lm (3x3-block Cholesky, AMD ordering of the pose graph, " +
+                       std::to_string(problem.Normal().FactorBlocks()) +
+                       " blocks in L): " + std::to_string(n) + " parameters, " +
+                       std::to_string(edges.size()) + " residual blocks, " +
+                       std::to_string(result.iterations) + " iterations, " +
+                       std::to_string(linear_solves) + " linear solves\n";
     text += Format(
         "  set-up (pattern, ordering, analysis)  %.6f s\n  residuals and normal "
         "equations       %.6f s\n",

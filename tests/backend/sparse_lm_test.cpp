@@ -135,13 +135,15 @@ void ExpectSameAsCeres(const PoseGraph2& graph, const OptimizerOptions& options,
             ceres.summary.message.substr(0, ceres.summary.message.find(' ')))
       << sparse.summary.message << " / " << ceres.summary.message;
   // The progress callback sees the same iterations. Intermediate iterates agree less closely than
-  // the optimum on ill-conditioned files (input_INTEL, input_MITb: 1e-7 relative, the rounding of
-  // two different factorisations amplified by the conditioning), hence 1e-6 here.
+  // the optimum on ill-conditioned files: input_INTEL starts at an objective of 2.2e7 (gradient
+  // 7e9), and its first Gauss-Newton step lands at 1283.257 with Ceres' factorisation and 1283.259
+  // with the block one (2e-6 relative; the rounding of two factorisations amplified by the
+  // conditioning); both then reach the same optimum. Hence 1e-5 here.
   ASSERT_EQ(sparse.reports.size(), ceres.reports.size());
   for (std::size_t k = 0; k < sparse.reports.size(); ++k) {
     EXPECT_EQ(sparse.reports[k].iteration, ceres.reports[k].iteration);
     EXPECT_NEAR(sparse.reports[k].objective, ceres.reports[k].objective,
-                1e-6 * ceres.reports[k].objective);
+                1e-5 * ceres.reports[k].objective);
   }
 }
 
