@@ -100,7 +100,7 @@ Se2NormalEquations::Se2NormalEquations(int num_free, const std::vector<int>& end
     upper_entry_[k] = static_cast<int>(std::lower_bound(first, last, lo) - block_rows_.begin());
   }
   upper_.assign(9 * block_rows_.size(), 0.0);
-  cholesky_ = std::make_unique<BlockCholesky3>(m, block_colptr_, block_rows_);
+  cholesky_ = std::make_unique<BlockCholesky<3>>(m, block_colptr_, block_rows_);
 }
 
 void Se2NormalEquations::SetZero() {

@@ -4,7 +4,7 @@
 // one block per distinct pair of free poses joined by a constraint), its ordering and the symbolic
 // factorisation are computed once; each evaluation then only adds every constraint's Jacobian
 // products into place, and each Levenberg-Marquardt trial refactorises H + diag(d) into the same
-// factor (block_cholesky_3.h). Internal.
+// factor (block_cholesky.h). Internal.
 //
 // Ordering: CHOLMOD's approximate minimum degree of the pose graph (the block structure), which is
 // the ordering Ceres' SPARSE_NORMAL_CHOLESKY with SuiteSparse uses. H is stored in that order; the
@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "block_cholesky_3.h"
+#include "block_cholesky.h"
 
 namespace cairn::internal {
 
@@ -57,7 +57,7 @@ class Se2NormalEquations {
   std::vector<double> diagonal_, damped_diagonal_;  // 9 per pose, in the elimination order
   std::vector<int> upper_entry_;  // per constraint: its block in upper_, -1 if an end is fixed
   std::vector<double> gradient_, rhs_;
-  std::unique_ptr<BlockCholesky3> cholesky_;
+  std::unique_ptr<BlockCholesky<3>> cholesky_;
 };
 
 }  // namespace cairn::internal
