@@ -1,9 +1,12 @@
 // Chordal initialisation, Carlone et al. ICRA 2015 (see initialization.h).
 //
-// Both linear systems are assembled directly in CHOLMOD's compressed-column form (lower triangle)
-// from one sparsity pattern, the graph of the unknown vertices: the translation Laplacian has it,
-// the rotation system has it with every entry a D x D block. One fill-reducing ordering (CHOLMOD's
-// default analysis of the Laplacian) serves both, expanded block-wise for the rotations.
+// Both linear systems share one sparsity pattern, the graph of the unknown vertices: the
+// translation Laplacian has it, the rotation system has it with every entry a D x D block, and one
+// fill-reducing ordering serves both. 3D: assembled in CHOLMOD's compressed-column form (lower
+// triangle), ordered by CHOLMOD's default analysis of the Laplacian, expanded block-wise for the
+// rotations. 2D: factorised by the block Cholesky of block_cholesky.h (2 x 2 blocks for the
+// rotations, scalars for the translations) in the graph's minimum-degree order, the same AMD order;
+// at these sizes CHOLMOD's set-up per factorisation costs more than the factorisation.
 
 #include <algorithm>
 #include <string>
@@ -13,8 +16,10 @@
 #include <Eigen/Core>
 #include <Eigen/SVD>
 
+#include "block_cholesky.h"
 #include "cairn/backend/initialization.h"
 #include "cairn/graph/error.h"
+#include "ordered_graph_pattern.h"
 #include "sqrt_information.h"
 
 namespace cairn {
@@ -279,6 +284,122 @@ void SetRotation(Pose2& pose, const Eigen::Matrix2d& R) {
   pose.theta = std::atan2(R(1, 0), R(0, 0));
 }
 
+// Solves H X = B for the unknown vertices' blocks (N rows each, in unknown order) with H given in
+// `pattern`'s order; throws InputError naming `what` if H is not positive definite.
+template <int N>
+Eigen::MatrixXd SolveInOrder(const internal::OrderedGraphPattern& pattern,
+                             internal::BlockCholesky<N>& cholesky,
+                             const std::vector<double>& diagonal, const std::vector<double>& upper,
+                             const Eigen::MatrixXd& B, const char* what) {
+  if (!cholesky.Factorize(diagonal.data(), upper.data()))
+    throw InputError(std::string("chordal initialisation: the ") + what +
+                     " system is singular (a connected component without an anchor, or "
+                     "constraints with zero information)");
+  const int m = static_cast<int>(pattern.rank.size());
+  Eigen::MatrixXd X(B.rows(), B.cols());
+  std::vector<double> column(N * m);
+  for (int c = 0; c < B.cols(); ++c) {
+    for (int v = 0; v < m; ++v)
+      for (int r = 0; r < N; ++r) column[N * pattern.rank[v] + r] = B(N * v + r, c);
+    cholesky.Solve(column.data());
+    for (int v = 0; v < m; ++v)
+      for (int r = 0; r < N; ++r) X(N * v + r, c) = column[N * pattern.rank[v] + r];
+  }
+  if (!X.allFinite())
+    throw InputError(std::string("chordal initialisation: solving the ") + what + " system failed");
+  return X;
+}
+
+// The 2D systems (the same equations as the 3D code below, with D = 2) by block Cholesky.
+void InitializeChordal2d(PoseGraph2& graph, const VertexIndex<Pose2>& index,
+                         const std::vector<EdgeEnds>& edges, std::vector<Pose2*>& pose_of_slot,
+                         std::vector<Eigen::Matrix2d>& rotation) {
+  const int m = index.NumUnknowns();
+  std::vector<int> ends_i(edges.size()), ends_j(edges.size());
+  for (std::size_t e = 0; e < edges.size(); ++e) {
+    ends_i[e] = edges[e].i;
+    ends_j[e] = edges[e].j;
+  }
+  const internal::OrderedGraphPattern pattern = internal::OrderGraphPattern(m, ends_i, ends_j);
+  const std::size_t entries = pattern.rows.size();
+
+  // ---- 1. rotations: 2 x 2 blocks, column-major; diagonal blocks full.
+  std::vector<double> diagonal(4 * m, 0.0), upper(4 * entries, 0.0);
+  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(2 * m, 2);
+  auto diagonal_block = [&](int v) {
+    return Eigen::Map<Eigen::Matrix2d>(&diagonal[4 * pattern.rank[v]]);
+  };
+  for (std::size_t e = 0; e < edges.size(); ++e) {
+    const auto& c = graph.constraints[e];
+    const double k = Kappa(c);
+    const Eigen::Matrix2d Rm = MeasuredRotation(c);
+    const int i = edges[e].i, j = edges[e].j;
+    for (int v : {i, j})
+      if (v >= 0) diagonal_block(v) += k * Eigen::Matrix2d::Identity();
+    if (i >= 0 && j >= 0) {
+      if (i == j) {
+        diagonal_block(i) -= k * (Rm + Rm.transpose());
+      } else {
+        // H_ij = -k R~ (rows of i, columns of j); stored as the block (earlier, later).
+        Eigen::Map<Eigen::Matrix2d> H(&upper[4 * static_cast<std::size_t>(pattern.edge_entry[e])]);
+        if (pattern.rank[i] < pattern.rank[j])
+          H -= k * Rm;
+        else
+          H -= k * Rm.transpose();
+      }
+    } else if (i >= 0) {
+      B.block<2, 2>(2 * i, 0) += k * Rm * rotation[edges[e].slot_j].transpose();
+    } else if (j >= 0) {
+      B.block<2, 2>(2 * j, 0) += k * Rm.transpose() * rotation[edges[e].slot_i].transpose();
+    }
+  }
+  internal::BlockCholesky<2> rotation_cholesky(m, pattern.colptr, pattern.rows);
+  const Eigen::MatrixXd X =
+      SolveInOrder(pattern, rotation_cholesky, diagonal, upper, B, "rotation");
+  for (std::size_t s = 0; s < index.NumSlots(); ++s) {
+    const int v = index.Unknown(static_cast<int>(s));
+    if (v < 0) continue;
+    const Eigen::Matrix2d R = ProjectToSO<2>(X.block<2, 2>(2 * v, 0).transpose());
+    SetRotation(*pose_of_slot[s], R);
+    rotation[s] = R;
+  }
+
+  // ---- 2. translations: the weighted Laplacian, one column per coordinate.
+  std::vector<double> laplacian_diagonal(m, 0.0), laplacian_upper(entries, 0.0);
+  Eigen::MatrixXd b = Eigen::MatrixXd::Zero(m, 2);
+  for (std::size_t e = 0; e < edges.size(); ++e) {
+    const auto& c = graph.constraints[e];
+    const double w = Tau(c);
+    const int i = edges[e].i, j = edges[e].j;
+    const Eigen::Vector2d d = rotation[edges[e].slot_i] * c.T_from_to.translation;
+    if (i >= 0) {
+      laplacian_diagonal[pattern.rank[i]] += w;
+      b.row(i) -= w * d.transpose();
+    }
+    if (j >= 0) {
+      laplacian_diagonal[pattern.rank[j]] += w;
+      b.row(j) += w * d.transpose();
+    }
+    if (i >= 0 && j >= 0) {
+      if (i == j)
+        laplacian_diagonal[pattern.rank[i]] -= 2.0 * w;
+      else
+        laplacian_upper[pattern.edge_entry[e]] -= w;
+    } else if (i >= 0) {
+      b.row(i) += w * pose_of_slot[edges[e].slot_j]->translation.transpose();
+    } else if (j >= 0) {
+      b.row(j) += w * pose_of_slot[edges[e].slot_i]->translation.transpose();
+    }
+  }
+  internal::BlockCholesky<1> translation_cholesky(m, pattern.colptr, pattern.rows);
+  const Eigen::MatrixXd T = SolveInOrder(pattern, translation_cholesky, laplacian_diagonal,
+                                         laplacian_upper, b, "translation");
+  for (std::size_t s = 0; s < index.NumSlots(); ++s) {
+    const int v = index.Unknown(static_cast<int>(s));
+    if (v >= 0) pose_of_slot[s]->translation = T.row(v).transpose();
+  }
+}
+
 template <class PoseT>
 void InitializeChordalImpl(BasicPoseGraph<PoseT>& graph, const std::set<VertexId>& anchors) {
   constexpr int D = PoseT::kDimension;
@@ -297,6 +418,10 @@ void InitializeChordalImpl(BasicPoseGraph<PoseT>& graph, const std::set<VertexId
   std::vector<MatrixD> rotation(index.NumSlots());
   for (std::size_t s = 0; s < index.NumSlots(); ++s)
     rotation[s] = pose_of_slot[s]->rotationMatrix();
+  if constexpr (D == 2) {
+    InitializeChordal2d(graph, index, edges, pose_of_slot, rotation);
+    return;
+  }
 
   VertexPattern pattern = BuildPattern(m, edges);
   Cholmod cholmod;

@@ -2,103 +2,23 @@
 
 #include <algorithm>
 
-#include <cholmod.h>
-
-#include "cairn/graph/error.h"
+#include "ordered_graph_pattern.h"
 
 namespace cairn::internal {
-namespace {
-
-// Approximate minimum degree order of a graph given by its strict lower adjacency (column j:
-// neighbours i > j, increasing): order[q] = the vertex eliminated q-th.
-std::vector<int> MinimumDegreeOrder(int n, std::vector<int> colptr, std::vector<int> rows) {
-  cholmod_common common;
-  cholmod_start(&common);
-  common.print = 0;
-  cholmod_sparse A{};
-  A.nrow = A.ncol = static_cast<std::size_t>(n);
-  A.nzmax = rows.size();
-  A.p = colptr.data();
-  A.i = rows.data();
-  A.stype = -1;
-  A.itype = CHOLMOD_INT;
-  A.xtype = CHOLMOD_PATTERN;
-  A.dtype = CHOLMOD_DOUBLE;
-  A.sorted = 1;
-  A.packed = 1;
-  std::vector<int> order(n);
-  const int ok = cholmod_amd(&A, nullptr, 0, order.data(), &common);
-  const int status = common.status;
-  cholmod_finish(&common);
-  if (!ok)
-    throw InputError("sparse Levenberg-Marquardt: CHOLMOD's ordering failed (CHOLMOD status " +
-                     std::to_string(status) + ")");
-  return order;
-}
-
-}  // namespace
 
 Se2NormalEquations::Se2NormalEquations(int num_free, const std::vector<int>& ends_i,
                                        const std::vector<int>& ends_j)
     : num_free_(num_free), ends_i_(ends_i), ends_j_(ends_j) {
   const int m = num_free_;
-  const std::size_t num_edges = ends_i_.size();
   gradient_.assign(3 * m, 0.0);
   rhs_.assign(3 * m, 0.0);
   diagonal_.assign(9 * m, 0.0);
   damped_diagonal_.assign(9 * m, 0.0);
-  rank_.assign(m, 0);
-  upper_entry_.assign(num_edges, -1);
-  block_colptr_.assign(m + 1, 0);
-  if (m == 0) return;
-
-  // The pose graph of the free poses by column, lower triangle: neighbours i > j of j, sorted and
-  // deduplicated (repeated constraints share a block).
-  std::vector<int> start(m + 1, 0);
-  for (std::size_t k = 0; k < num_edges; ++k) {
-    const int a = ends_i_[k], b = ends_j_[k];
-    if (a >= 0 && b >= 0) ++start[std::min(a, b) + 1];
-  }
-  for (int j = 0; j < m; ++j) start[j + 1] += start[j];
-  std::vector<int> neighbours(start[m]), fill(start.begin(), start.end() - 1);
-  for (std::size_t k = 0; k < num_edges; ++k) {
-    const int a = ends_i_[k], b = ends_j_[k];
-    if (a >= 0 && b >= 0) neighbours[fill[std::min(a, b)]++] = std::max(a, b);
-  }
-  std::vector<int> colptr(m + 1, 0), rows;
-  rows.reserve(neighbours.size());
-  for (int j = 0; j < m; ++j) {
-    const auto begin = neighbours.begin() + start[j], end = neighbours.begin() + start[j + 1];
-    std::sort(begin, end);
-    rows.insert(rows.end(), begin, std::unique(begin, end));
-    colptr[j + 1] = static_cast<int>(rows.size());
-  }
-
-  const std::vector<int> order = MinimumDegreeOrder(m, colptr, rows);
-  for (int q = 0; q < m; ++q) rank_[order[q]] = q;
-
-  // The upper block triangle in that order: block column J lists its neighbours I < J.
-  for (int j = 0; j < m; ++j)
-    for (int p = colptr[j]; p < colptr[j + 1]; ++p)
-      ++block_colptr_[std::max(rank_[j], rank_[rows[p]]) + 1];
-  for (int J = 0; J < m; ++J) block_colptr_[J + 1] += block_colptr_[J];
-  block_rows_.assign(block_colptr_[m], 0);
-  std::vector<int> next(block_colptr_.begin(), block_colptr_.end() - 1);
-  for (int j = 0; j < m; ++j)
-    for (int p = colptr[j]; p < colptr[j + 1]; ++p) {
-      const int a = rank_[j], b = rank_[rows[p]];
-      block_rows_[next[std::max(a, b)]++] = std::min(a, b);
-    }
-  for (int J = 0; J < m; ++J)
-    std::sort(block_rows_.begin() + block_colptr_[J], block_rows_.begin() + block_colptr_[J + 1]);
-  for (std::size_t k = 0; k < num_edges; ++k) {
-    const int a = ends_i_[k], b = ends_j_[k];
-    if (a < 0 || b < 0) continue;
-    const int lo = std::min(rank_[a], rank_[b]), hi = std::max(rank_[a], rank_[b]);
-    const auto first = block_rows_.begin() + block_colptr_[hi];
-    const auto last = block_rows_.begin() + block_colptr_[hi + 1];
-    upper_entry_[k] = static_cast<int>(std::lower_bound(first, last, lo) - block_rows_.begin());
-  }
+  OrderedGraphPattern pattern = OrderGraphPattern(m, ends_i_, ends_j_);
+  rank_ = std::move(pattern.rank);
+  block_colptr_ = std::move(pattern.colptr);
+  block_rows_ = std::move(pattern.rows);
+  upper_entry_ = std::move(pattern.edge_entry);
   upper_.assign(9 * block_rows_.size(), 0.0);
   cholesky_ = std::make_unique<BlockCholesky<3>>(m, block_colptr_, block_rows_);
 }

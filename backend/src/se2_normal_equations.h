@@ -6,8 +6,9 @@
 // products into place, and each Levenberg-Marquardt trial refactorises H + diag(d) into the same
 // factor (block_cholesky.h). Internal.
 //
-// Ordering: CHOLMOD's approximate minimum degree of the pose graph (the block structure), which is
-// the ordering Ceres' SPARSE_NORMAL_CHOLESKY with SuiteSparse uses. H is stored in that order; the
+// Ordering: CHOLMOD's approximate minimum degree of the pose graph (the block structure,
+// ordered_graph_pattern.h), which is the ordering Ceres' SPARSE_NORMAL_CHOLESKY with SuiteSparse
+// uses. H is stored in that order; the
 // interface (Add, Gradient, Diagonal, SolveDamped) is in the caller's free-pose order.
 
 #include <cstddef>
