@@ -1,6 +1,7 @@
 #pragma once
-// Levenberg-Marquardt for 2D pose graphs directly on CHOLMOD (se2_normal_equations.h): the batch
-// engine for the default (= g2o) objective without robust losses. Internal.
+// Levenberg-Marquardt for 2D pose graphs on their block-sparse normal equations
+// (se2_normal_equations.h: AMD ordering by CHOLMOD, 3x3-block Cholesky): the batch engine for the
+// default (= g2o) objective without robust losses. Internal.
 //
 // It takes the steps Ceres 2.1's trust-region minimiser takes with LEVENBERG_MARQUARDT,
 // SPARSE_NORMAL_CHOLESKY and no Jacobi scaling, from the same residuals (RelativePose2Error):
@@ -16,7 +17,9 @@
 //    |c(x) - c(x + dx)| <= function_tolerance c(x) (both before the step is taken, which it then
 //    is not), or max |g| <= gradient_tolerance at an accepted point, or radius <= min radius;
 //    no convergence after max_iterations; failure after max_consecutive_invalid_steps.
-// The costs exclude constraints between two fixed poses (Ceres removes them as constant).
+// The costs exclude constraints between two fixed poses (Ceres removes them as constant). One
+// difference in what is reported, not in the steps: the progress report of a rejected step carries
+// the gradient of the last accepted point, where Ceres reports 0.
 
 #include <functional>
 #include <string>
@@ -60,7 +63,7 @@ struct SparseLmResult {
 };
 
 // Minimises sum |r|^2 over the poses `poses` ([x, y, theta] per slot, updated in place) whose
-// `fixed` entry is 0. Throws InputError if CHOLMOD cannot analyse the problem.
+// `fixed` entry is 0. Throws InputError if CHOLMOD cannot order the pose graph.
 SparseLmResult MinimizeSparseLm2d(std::vector<double>& poses, const std::vector<char>& fixed,
                                   const std::vector<Se2Edge>& edges,
                                   const SparseLmOptions& options);

@@ -164,7 +164,7 @@ void AddOptimizeCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--solver", args->solver,
                   "Levenberg-Marquardt engine: sparse-lm (2D default/g2o objective without robust "
-                  "losses, directly on CHOLMOD), ceres (any graph), auto = sparse-lm where it "
+                  "losses, block-sparse Cholesky), ceres (any graph), auto = sparse-lm where it "
                   "applies, else ceres")
       ->check(CLI::IsMember({"auto", "ceres", "sparse-lm"}))
       ->capture_default_str();

@@ -1,7 +1,7 @@
 #pragma once
 // Batch pose-graph optimisation by Levenberg-Marquardt, for SE(3) and natively for SE(2) graphs.
 // Two engines: Ceres (SPARSE_NORMAL_CHOLESKY with SuiteSparse), which handles every case, and a
-// dedicated sparse Levenberg-Marquardt on CHOLMOD for 2D graphs under the default (= g2o) objective
+// dedicated block-sparse Levenberg-Marquardt for 2D graphs under the default (= g2o) objective
 // without robust losses, which reproduces Ceres' iterations (same residuals, damping, step
 // acceptance and convergence tests) without its per-problem set-up.
 
@@ -64,7 +64,7 @@ struct OptimizerOptions {
   // handful of iterations (2-4 on the standard benchmarks instead of 8-21 with Ceres' 1e4); LM
   // shrinks the region as soon as a step fails.
   double initial_trust_region_radius = 1e10;
-  // Threads for Ceres' Jacobian evaluation and linear algebra (sparse-lm: CHOLMOD's BLAS only).
+  // Threads for Ceres' Jacobian evaluation and linear algebra (sparse-lm: single-threaded).
   int num_threads = 1;
   // Ceres convergence tolerances: relative decrease of the cost, max-norm of the projected
   // gradient, relative step size. Unset function_tolerance means the objective's own default
