@@ -576,8 +576,8 @@ Reading the tables:
 - Cairn's defaults converge in a handful of Levenberg-Marquardt iterations from the chordal
   initialisation (the trust region starts at 1e10, so the first steps are Gauss-Newton steps), and
   the objectives agree with the reference minima, so the iteration count is not where time goes.
-  Per iteration the sparse Cholesky factorisation (SPARSE_NORMAL_CHOLESKY, SuiteSparse/CHOLMOD,
-  one thread) takes most of the solve; Jacobian evaluation is a small share. The chordal
+  In 3D (Ceres) the sparse Cholesky factorisation of each iteration (SPARSE_NORMAL_CHOLESKY,
+  SuiteSparse/CHOLMOD, one thread) takes most of the solve; Jacobian evaluation is a small share. The chordal
   initialisation is itself two sparse factorisations and is visible in the init column.
 - Two costs outside the arithmetic used to double the 3D solves on these virtual machines, where
   a system call or a first-touch page fault costs several microseconds (found with strace and
@@ -591,15 +591,22 @@ Reading the tables:
 - Fill-reducing orderings were compared on the benchmark graphs' block pattern (CHOLMOD AMD,
   METIS, NESDIS): fill and flops differ by under 15 %, so the ordering is not a lever. Two BLAS
   threads lose on this 2-core shared machine (threads spin while the other core is busy).
-- The 2D files are small: the factorisation is CHOLMOD's simplicial one (its own choice, and
-  the faster one here), and process start, the text parse and Ceres' fixed per-iteration work
-  are a large part of the total; this is where Cairn stays under 2x. `cairn` now links the
-  solver stack statically (cmake/CairnStaticSolverStack.cmake: Ceres, glog, gflags, CHOLMOD,
-  OpenBLAS, gfortran; 9 shared libraries instead of 25), which halved `cairn --version` (16-17 ms
-  to 8 ms, perf stat), and stops OpenBLAS' idle worker at start (it spun in sched_yield for
-  0.1 s, 1,493 calls on M3500, while the BLAS runs on one thread). On M3500 the remaining time
-  is CHOLMOD's simplicial factorisation (three per solve, ~22 % of the samples), the chordal
-  initialisation (~12 %), the text read and write (~11 %) and allocation (~10 %).
+- 2D graphs (`default`/`g2o` objective, no robust loss) are solved by Cairn's own sparse
+  Levenberg-Marquardt (`--solver auto` = `sparse-lm`; backend/src/sparse_lm_2d.cpp), with
+  Ceres' trust-region rules and tolerances, so both engines stop at the same optimum (tests:
+  objective within 1e-9 relative, poses within 1e-6 on the six shared 2D files). Ceres spent
+  most of a 2D solve outside the arithmetic: building its program, J^T J by a general sparse
+  product, and CHOLMOD's scalar simplicial factorisation, which copies, permutes and transposes
+  H on each call. sparse-lm assembles H once per iteration into a fixed 3x3-block pattern in
+  CHOLMOD's AMD order and factorises it by blocks (backend/src/block_cholesky.cpp, symbolic part
+  once, no allocation per iteration); the 2D chordal initialisation uses the same factorisation.
+  Measured with perf stat, old and new alternated: intel solve 18 -> 3.5 ms, init 3.3 -> 1.9 ms,
+  whole process 39-42 -> 24-29 ms; M3500 solve 32 -> 9 ms, init 13 -> 9 ms, whole process
+  68-74 -> 44-50 ms. `--solver ceres` keeps the Ceres path for comparison; 3D, `se-sync`,
+  robust losses and the incremental service stay on Ceres. `cairn` links the solver stack
+  statically (cmake/CairnStaticSolverStack.cmake; `cairn --version` 16-17 -> 8 ms) and stops
+  OpenBLAS' idle worker at start. What is left on the 2D files is process start (~8 ms), the
+  text read (7-12 ms) and write (3-5 ms).
 - The whole-process times include process start and the g2o text parse (`read` column); on the small
   2D files they are a visible part of the total.
 - cubicle: GTSAM's figure is with the translation-rotation cross blocks dropped; Cairn repairs the
