@@ -91,6 +91,8 @@ struct Breakdown {
   }
 };
 
+bool g_explain = false;  // --explain: one line per unmatched overlap cluster on stderr
+
 std::vector<int> ClusterOf(const std::vector<cairn::LandmarkCluster>& clusters, std::size_t keypoints) {
   std::vector<int> of(keypoints, -1);
   for (std::size_t c = 0; c < clusters.size(); ++c)
@@ -171,12 +173,26 @@ void Classify(const cairn::Frame& fa, const cairn::FeatureSet& a, const std::vec
     ++bin[0];
     if (it != partner.end() && object_of_b[static_cast<std::size_t>(it->second)] == object)
       ++out->matched_right, ++bin[1];
-    else if (it != partner.end())
+    else if (it != partner.end()) {
       ++out->matched_wrong;
-    else if (!object_in_b)
+      if (g_explain)
+        std::cerr << "matched_wrong frame t=" << fa.timestamp << " keyframe t=" << fb.timestamp << " object " << object
+                  << " -> " << object_of_b[static_cast<std::size_t>(it->second)] << " keypoints "
+                  << ca[c].keypoints.size() << "\n";
+    }
+    else if (!object_in_b) {
       ++out->no_cluster_in_b, ++bin[2];
-    else if (true_pairs < options.min_keypoint_matches)
+      if (g_explain)
+        std::cerr << "no_cluster_in_b frame t=" << fa.timestamp << " keyframe t=" << fb.timestamp << " object " << object
+                  << " keypoints " << ca[c].keypoints.size() << "\n";
+    }
+    else if (true_pairs < options.min_keypoint_matches) {
       ++out->few_true_pairs, ++bin[3];
+      if (g_explain)
+        std::cerr << "few_true_pairs frame t=" << fa.timestamp << " keyframe t=" << fb.timestamp << " object " << object
+                  << " keypoints " << ca[c].keypoints.size() << " visible " << visible << " true_pairs " << true_pairs
+                  << "\n";
+    }
     else if (ratio_right < options.min_keypoint_matches)
       ++out->ratio_test;
     else
@@ -286,7 +302,7 @@ void Run(std::size_t frames, std::size_t limit, const std::string& trajectory_na
                d.cluster_matches, options.matching, &breakdown);
     }
     if (r.is_keyframe) keyframe_frames[odometry.Keyframes().back().id] = frame;
-    std::cerr << "\r" << trajectory_name << " " << ToString(model) << " " << i + 1 << "/" << n << std::flush;
+    if (!g_explain) std::cerr << "\r" << trajectory_name << " " << ToString(model) << " " << i + 1 << "/" << n << std::flush;
   }
   std::cerr << "\n";
   std::cout << nlohmann::json{{"synthetic", trajectory_name},
@@ -329,7 +345,13 @@ int main(int argc, char** argv) {
     else if (arg == "--sensor") only_sensor = next();
     // Experiments with the clustering and matching settings.
     else if (arg == "--ratio") options.matching.ratio = std::stof(next());
+    else if (arg == "--max-features") options.features.max_features = std::stoi(next());
+    else if (arg == "--spread-cell") options.features.spread_cell_px = std::stoi(next());
+    else if (arg == "--sift-contrast") options.features.sift_contrast_threshold = std::stod(next());
+    else if (arg == "--depth-sift-contrast") options.depth_sift_contrast_threshold = std::stod(next());
     else if (arg == "--purity") purity = true;
+    else if (arg == "--explain") g_explain = true;
+    else if (arg == "--plane-max-behind") options.clusters.support_plane_max_behind_fraction = std::stof(next());
     else if (arg == "--dump-frame") dump_frame = std::stol(next());
     else if (arg == "--dump-prefix") dump_prefix = next();
     else if (arg == "--segments") options.clusters.connectivity = cairn::ClusterConnectivity::kSegments;

@@ -556,6 +556,35 @@ TEST(DepthClusters, SupportPlaneIsBackground) {
   EXPECT_GT(cv::countNonZero(DepthForegroundMask(frame, keep_floor) & floor), cv::countNonZero(floor) * 9 / 10);
 }
 
+TEST(DepthClusters, SupportPlaneIsTheFloorNotALargerSlabFace) {
+  // A slab leaning back in front of the camera fills more of the view than the floor around it:
+  // the largest plane is the slab's face, but the floor shows behind it, so the support plane is
+  // the floor (DepthClusterOptions::support_plane_max_behind_fraction).
+  const synthetic::Scene scene = synthetic::ParseSceneJson(R"({
+    "primitives": [
+      {"kind": "box", "role": "floor", "object_id": 1, "position": [0, 0, -0.05], "size": [8, 8, 0.1]},
+      {"kind": "box", "object_id": 2, "position": [1.1, 0.0, 0.5], "rotation_vector": [0, 0.2, 0],
+       "size": [0.05, 1.0, 1.0]}
+    ]})",
+                                                           "slab_on_floor");
+  const Frame frame = RenderFrame(scene, synthetic::LookPose({0.0, 0.0, 1.0}, 0.0, 30.0 * M_PI / 180.0));
+  const cv::Mat floor = frame.object_ids == 1, slab = frame.object_ids == 2;
+  ASSERT_GT(cv::countNonZero(slab), cv::countNonZero(floor)) << "the slab must be the largest plane";
+  ASSERT_GT(cv::countNonZero(floor), 20000);
+  const cv::Mat foreground = DepthForegroundMask(frame);
+  EXPECT_LT(cv::countNonZero(foreground & floor), cv::countNonZero(floor) / 50) << "floor left in the foreground";
+  EXPECT_GT(cv::countNonZero(foreground & slab), cv::countNonZero(slab) * 95 / 100) << "slab removed";
+  // Without the test the slab's face is taken for the support plane.
+  DepthClusterOptions largest_plane;
+  largest_plane.support_plane_max_behind_fraction = 1.0F;
+  const cv::Mat old_foreground = DepthForegroundMask(frame, largest_plane);
+  EXPECT_LT(cv::countNonZero(old_foreground & slab), cv::countNonZero(slab) / 10);
+  EXPECT_GT(cv::countNonZero(old_foreground & floor), cv::countNonZero(floor) / 2);
+  DepthClusterOptions bad;
+  bad.support_plane_max_behind_fraction = 1.5F;
+  EXPECT_THROW(DepthForegroundMask(frame, bad), InputError);
+}
+
 TEST(DepthClusters, ABoxIsOneClusterAcrossItsConvexEdges) {
   // The boxes on the floor seen from above show their tops and one or two sides each; the edges
   // between the faces of a box are convex: with region_crease_concave_only they do not bound regions. Truth:

@@ -55,8 +55,10 @@ void CheckOptions(const DepthClusterOptions& o) {
   if (o.links_per_keypoint < 1) Fail("options: links_per_keypoint must be >= 1");
   CheckSegmentOptions(o.segment);
   if (o.support_plane_distance_m < 0.0F || o.support_plane_distance_relative < 0.0F ||
-      !(o.support_plane_min_fraction > 0.0F && o.support_plane_min_fraction <= 1.0F))
-    Fail("options: support plane distances must be >= 0 and support_plane_min_fraction in (0, 1]");
+      !(o.support_plane_min_fraction > 0.0F && o.support_plane_min_fraction <= 1.0F) ||
+      !(o.support_plane_max_behind_fraction >= 0.0F && o.support_plane_max_behind_fraction <= 1.0F))
+    Fail("options: support plane distances must be >= 0, support_plane_min_fraction in (0, 1] and "
+         "support_plane_max_behind_fraction in [0, 1]");
   if (o.merge_radius_px < 0.0F) Fail("options: merge_radius_px must be >= 0");
   if (o.min_connections < 0) Fail("options: min_connections must be >= 0");
   if (o.min_cluster_members < 1) Fail("options: min_cluster_members must be >= 1");
@@ -134,6 +136,7 @@ cv::Mat Foreground(const Frame& frame, const DepthClusterOptions& options) {
     plane_options.distance_m = options.support_plane_distance_m;
     plane_options.distance_relative = options.support_plane_distance_relative;
     plane_options.min_fraction = options.support_plane_min_fraction;
+    plane_options.max_behind_fraction = options.support_plane_max_behind_fraction;
     const clusters::SupportPlane plane =
         clusters::FindSupportPlane(frame.depth, foreground, frame.camera, plane_options);
     clusters::RemovePlanePixels(frame.depth, frame.camera, plane, plane_options, foreground);

@@ -73,6 +73,19 @@ SupportPlane FindSupportPlane(const cv::Mat& depth, const cv::Mat& foreground, c
       if (std::abs(n.dot(p) - d) <= Tolerance(options, p.z())) ++inliers;
     return inliers;
   };
+  // Points behind the plane, seen from the camera (the origin: signed distance -d).
+  const bool test_behind = options.max_behind_fraction < 1.0F;
+  const double max_behind = options.max_behind_fraction * static_cast<double>(points.size());
+  auto too_much_behind = [&](const Eigen::Vector3d& n, double d) {
+    if (!test_behind) return false;
+    const double camera_side = d > 0.0 ? -1.0 : 1.0;
+    int behind = 0;
+    for (const Eigen::Vector3d& p : points) {
+      const double s = (n.dot(p) - d) * camera_side;
+      if (s < -options.behind_factor * Tolerance(options, p.z()) && ++behind > max_behind) return true;
+    }
+    return false;
+  };
   int best_inliers = 0;
   Eigen::Vector3d best_normal = Eigen::Vector3d::UnitZ();
   double best_offset = 0.0;
@@ -81,7 +94,7 @@ SupportPlane FindSupportPlane(const cv::Mat& depth, const cv::Mat& foreground, c
     double d = 0.0;
     if (!PlaneThrough(points[draw()], points[draw()], points[draw()], &n, &d)) continue;
     const int inliers = count_inliers(n, d);
-    if (inliers > best_inliers) {
+    if (inliers > best_inliers && !too_much_behind(n, d)) {
       best_inliers = inliers;
       best_normal = n;
       best_offset = d;

@@ -20,6 +20,12 @@ struct SupportPlaneOptions {
   float distance_relative = 0.005F;
   // The plane is background only if it holds at least this fraction of the foreground pixels.
   float min_fraction = 0.2F;
+  // The support plane is the one the scene stands on: at most this fraction of the sampled
+  // foreground lies behind it (farther from the camera than the plane by more than
+  // behind_factor times the inlier distance). A large face of an object (a slab, a box's side)
+  // can hold more pixels than the floor, but the floor around it shows behind it. 1 = no test.
+  float max_behind_fraction = 1.0F;
+  float behind_factor = 3.0F;
   int iterations = 200;
   int grid_step_px = 8;  // RANSAC runs on every grid_step-th pixel in each direction
   std::uint64_t seed = 1;

@@ -36,8 +36,8 @@ namespace {
 
 cv::Ptr<cv::Feature2D> MakeFeature2D(const FeatureOptions& o) {
   switch (o.detector) {
-    case DetectorKind::kSift:
-      return cv::SIFT::create(o.max_features, 3, o.sift_contrast_threshold);
+    case DetectorKind::kSift:  // spreading the budget selects among all detections itself
+      return cv::SIFT::create(o.spread_cell_px > 0 ? 0 : o.max_features, 3, o.sift_contrast_threshold);
     case DetectorKind::kOrb: {
       const int n = o.max_features > 0 ? o.max_features : 5000;
       return cv::ORB::create(n, 1.2F, 8, 19, 0, 2, cv::ORB::HARRIS_SCORE, 31,
@@ -76,6 +76,46 @@ bool DepthAt(const cv::Mat& depth, const cv::Mat& valid, const cv::Point2f& p, f
   return best > 0.0F;
 }
 
+// The indices of the keypoints kept, at most `budget` (FeatureOptions::spread_cell_px): with
+// cell_px > 0, the strongest of each cell_px square cell of the image first, up to an equal share
+// of the budget, then the strongest of the rest; with cell_px <= 0, the strongest.
+std::vector<int> SelectKeypoints(const std::vector<cv::KeyPoint>& keypoints, int budget, cv::Size image,
+                                 double cell_px) {
+  std::vector<int> order(keypoints.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  // Ties broken by index, so the selection does not depend on the sort's implementation.
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return keypoints[a].response > keypoints[b].response; });
+  if (static_cast<int>(order.size()) <= budget) return order;
+  if (!(cell_px > 0.0)) {
+    order.resize(static_cast<std::size_t>(budget));
+    return order;
+  }
+  const int columns = std::max(1, static_cast<int>(std::ceil(image.width / cell_px)));
+  const int rows = std::max(1, static_cast<int>(std::ceil(image.height / cell_px)));
+  const int share = std::max(1, budget / (columns * rows));
+  std::vector<int> in_cell(static_cast<std::size_t>(columns * rows), 0);
+  std::vector<bool> kept(keypoints.size(), false);
+  std::vector<int> selected;
+  selected.reserve(static_cast<std::size_t>(budget));
+  for (int i : order) {
+    if (static_cast<int>(selected.size()) >= budget) break;
+    const cv::Point2f& p = keypoints[static_cast<std::size_t>(i)].pt;
+    const int c = std::clamp(static_cast<int>(p.x / cell_px), 0, columns - 1);
+    const int r = std::clamp(static_cast<int>(p.y / cell_px), 0, rows - 1);
+    int& n = in_cell[static_cast<std::size_t>(r * columns + c)];
+    if (n >= share) continue;
+    ++n;
+    kept[static_cast<std::size_t>(i)] = true;
+    selected.push_back(i);
+  }
+  for (int i : order) {
+    if (static_cast<int>(selected.size()) >= budget) break;
+    if (!kept[static_cast<std::size_t>(i)]) selected.push_back(i);
+  }
+  return selected;
+}
+
 void CheckImages(const cv::Mat& grey, const cv::Mat& mask, const cv::Mat& depth,
                  const cv::Mat& valid) {
   if (grey.empty()) throw InputError("feature detection: the image is empty");
@@ -103,6 +143,7 @@ void CheckImages(const cv::Mat& grey, const cv::Mat& mask, const cv::Mat& depth,
 FeatureDetector::FeatureDetector(const FeatureOptions& options)
     : options_(options), impl_(std::make_unique<Impl>()) {
   if (options.max_features < 0) throw InputError("feature options: max_features must be >= 0");
+  if (options.spread_cell_px < 0) throw InputError("feature options: spread_cell_px must be >= 0");
   if (!(options.detection_scale > 0.05 && options.detection_scale <= 1.0))
     throw InputError("feature options: detection_scale must be in (0.05, 1]");
   impl_->feature2d = MakeFeature2D(options);
@@ -117,11 +158,26 @@ FeatureSet FeatureDetector::Detect(const cv::Mat& grey, const cv::Mat& mask, con
   std::vector<cv::KeyPoint> cv_keypoints;
   cv::Mat descriptors;
   const double scale = options_.detection_scale;
+  const bool spread = options_.spread_cell_px > 0 && options_.max_features > 0 &&
+                      options_.detector != DetectorKind::kOrb;
+  // SIFT with a spread budget: every detection, the selection, then descriptors for those only
+  // (AKAZE describes everything and is selected below).
+  auto detect_and_compute = [&](const cv::Mat& image, const cv::Mat& image_mask) {
+    if (!spread || options_.detector != DetectorKind::kSift) {
+      impl_->feature2d->detectAndCompute(image, image_mask, cv_keypoints, descriptors);
+      return;
+    }
+    std::vector<cv::KeyPoint> all;
+    impl_->feature2d->detect(image, all, image_mask);
+    for (int i : SelectKeypoints(all, options_.max_features, image.size(), options_.spread_cell_px * scale))
+      cv_keypoints.push_back(all[static_cast<std::size_t>(i)]);
+    impl_->feature2d->compute(image, cv_keypoints, descriptors);
+  };
   if (scale != 1.0) {
     cv::Mat small_grey, small_mask;
     cv::resize(grey, small_grey, cv::Size(), scale, scale, cv::INTER_AREA);
     if (!mask.empty()) cv::resize(mask, small_mask, small_grey.size(), 0, 0, cv::INTER_NEAREST);
-    impl_->feature2d->detectAndCompute(small_grey, small_mask, cv_keypoints, descriptors);
+    detect_and_compute(small_grey, small_mask);
     // Pixel centres: u_full = (u_small + 0.5) / scale - 0.5.
     for (cv::KeyPoint& k : cv_keypoints) {
       k.pt.x = static_cast<float>((k.pt.x + 0.5) / scale - 0.5);
@@ -129,16 +185,14 @@ FeatureSet FeatureDetector::Detect(const cv::Mat& grey, const cv::Mat& mask, con
       k.size = static_cast<float>(k.size / scale);
     }
   } else {
-    impl_->feature2d->detectAndCompute(grey, mask, cv_keypoints, descriptors);
+    detect_and_compute(grey, mask);
   }
   if (options_.detector == DetectorKind::kAkaze && options_.max_features > 0 &&
       static_cast<int>(cv_keypoints.size()) > options_.max_features) {
-    // AKAZE has no cap of its own: keep the strongest responses.
-    std::vector<int> order(cv_keypoints.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
-    std::partial_sort(order.begin(), order.begin() + options_.max_features, order.end(),
-                      [&](int a, int b) { return cv_keypoints[a].response > cv_keypoints[b].response; });
-    order.resize(options_.max_features);
+    // AKAZE has no cap of its own: keep the strongest responses (spread over the image when asked;
+    // the keypoints are at full resolution here).
+    const std::vector<int> order =
+        SelectKeypoints(cv_keypoints, options_.max_features, grey.size(), spread ? options_.spread_cell_px : 0.0);
     std::vector<cv::KeyPoint> kept;
     cv::Mat kept_desc(static_cast<int>(order.size()), descriptors.cols, descriptors.type());
     for (std::size_t i = 0; i < order.size(); ++i) {

@@ -93,6 +93,15 @@ struct DepthClusterOptions {
   float support_plane_distance_m = 0.015F;
   float support_plane_distance_relative = 0.005F;
   float support_plane_min_fraction = 0.2F;
+  // The support plane has at most this fraction of the sampled foreground behind it (farther from
+  // the camera than 3x its inlier distance): the floor, not the largest face of an object on it.
+  // 1 = off. On the loop a slab filling much of the view was taken for the plane (keyframe at
+  // frame 89: the slab removed, the floor left as one large cluster); with 0.05, first 100 frames
+  // (bench/cluster_recall_bench.cpp): loop recall 56.9 -> 59.7 % (Kinect), 48.8 -> 50.5 %
+  // (structured light), precision 0.887 -> 0.899 / 0.885 -> 0.884; the traverses unchanged. Over
+  // the 300 frames (cairn_odometry_bench --synthetic 300) loop recall 59.3 / 55.0 % (56 / 50 %
+  // before), traverses 75.7 / 65.7 %; fr1/xyz ATE 5.01 mm (SIFT) / 5.00 mm (orb).
+  float support_plane_max_behind_fraction = 0.05F;
 
   // Step 2: Canny-Deriche. alpha (1/px) is the Deriche filter's sharpness (larger = less smoothing),
   // omega (> 0, small) its oscillation (-> 0 gives Deriche's original filter). The hysteresis

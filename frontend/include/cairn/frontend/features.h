@@ -44,6 +44,11 @@ struct FeatureSet {
 struct FeatureOptions {
   DetectorKind detector = DetectorKind::kSift;
   int max_features = 1500;  // strongest kept; 0 = all
+  // SIFT and AKAZE with max_features > 0: the budget is spread over the image, a grid of
+  // spread_cell_px square cells, instead of going to the strongest responses wherever they are:
+  // each cell first keeps its strongest keypoints up to an equal share of max_features, the budget
+  // the cells leave unused goes to the strongest of the rest. 0 = the strongest max_features.
+  int spread_cell_px = 0;
   // SIFT's contrast threshold (OpenCV's default 0.04 finds few keypoints on dim RGB-D images).
   double sift_contrast_threshold = 0.02;
   float orb_fast_threshold = 12.0F;
