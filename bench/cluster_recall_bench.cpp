@@ -365,6 +365,7 @@ int main(int argc, char** argv) {
     else if (arg == "--clearance") options.clusters.keypoint_clearance_px = std::stoi(next());
     else if (arg == "--concave-creases") options.clusters.region_crease_concave_only = true;
     else if (arg == "--regions-without-members") options.clusters.region_requires_depth_members = false;
+    else if (arg == "--regions-need-members") options.clusters.region_requires_depth_members = true;
     else if (arg == "--no-guided") options.guided_cluster_matching = false;
     else if (arg == "--guided-ratio") options.guided_matching.ratio = std::stof(next());
     else if (arg == "--guided-window") options.guided_matching.window_px = std::stof(next());

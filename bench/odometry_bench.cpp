@@ -64,7 +64,10 @@ double g_icp_huber = -1, g_icp_boundary = -1;
 int g_keyframe_min_matches = -1, g_flann_checks = -1, g_depth_weighting = -1, g_icp_max_iterations = -1;
 double g_icp_tolerance = -1;  // > 0: both ICP convergence tolerances (metres and radians)
 std::string g_synthetic_mode;  // non-empty: the odometry mode of the synthetic runs (default sift)
+int g_min_cluster_keypoints = -1, g_regions_need_members = -1;  // >= 0: DepthClusterOptions overrides
 void ApplyOverrides(cairn::OdometryOptions* options) {
+  if (g_min_cluster_keypoints > 0) options->clusters.min_cluster_keypoints = g_min_cluster_keypoints;
+  if (g_regions_need_members >= 0) options->clusters.region_requires_depth_members = g_regions_need_members != 0;
   if (g_depth_weighting >= 0) options->icp.depth_noise_weighting = g_depth_weighting != 0;
   if (g_flann_checks > 0) options->registration_flann_checks = g_flann_checks;
   if (g_keyframe_min_matches >= 0) options->keyframe_min_matches = g_keyframe_min_matches;
@@ -375,6 +378,10 @@ int main(int argc, char** argv) {
       g_icp_tolerance = std::atof(argv[++i]);
     else if (a == "--icp-max-iterations" && i + 1 < argc)
       g_icp_max_iterations = std::atoi(argv[++i]);
+    else if (a == "--min-cluster-keypoints" && i + 1 < argc)
+      g_min_cluster_keypoints = std::atoi(argv[++i]);
+    else if (a == "--regions-need-members" && i + 1 < argc)
+      g_regions_need_members = std::atoi(argv[++i]);
     else if (a == "--icp-depth-weighting" && i + 1 < argc)
       g_depth_weighting = std::atoi(argv[++i]);
     else folder = a;

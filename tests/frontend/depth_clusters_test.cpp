@@ -723,6 +723,7 @@ TEST(DepthClusterInput, HandPlacedKeypointsOnTwoPlanes) {
       KeypointsAt({{45, 35}, {40, 45}, {50, 50}, {145, 35}, {140, 45}, {150, 50}, {100, 110}});
   DepthClusterOptions options;
   options.remove_support_plane = false;
+  options.min_cluster_keypoints = 3;  // three intensity keypoints a cluster (the seed's minimum)
   ClusteringReport report;
   const std::vector<LandmarkCluster> clusters = ClusterLandmarks(frame, depth, intensity, options, &report);
   ASSERT_EQ(clusters.size(), 2U);
@@ -826,6 +827,7 @@ TEST(DepthClusters, RubbleScenePurity) {
   for (std::size_t i = 0; i < loop.size(); i += 30) views.push_back(loop[i]);
   DepthClusterOptions segments;
   segments.connectivity = ClusterConnectivity::kSegments;
+  segments.min_cluster_keypoints = 3;  // the seed's minimum, as these figures were measured
   RubbleStats exact = RunRubble(views, synthetic::SensorModel::kNone, segments);
   exact.Print("rubble, exact depth, segments");
   EXPECT_GE(exact.clusters, 4 * exact.frames);

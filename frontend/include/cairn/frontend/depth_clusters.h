@@ -141,6 +141,17 @@ struct DepthClusterOptions {
   // kRegions: a region is a cluster only when it holds a link component of depth keypoints (the
   // seed's depth cluster); false = every region with min_cluster_keypoints keypoints is one (a face
   // bounded by creases often has no depth keypoint of its own: they sit on its silhouette).
+  // false with min_cluster_keypoints 6 (below), measured together, first 100 frames
+  // (bench/cluster_recall_bench.cpp --regions-without-members --min-keypoints 6), recall /
+  // precision / clusters matched right: traverse Kinect 80.2 % / 0.997 / 736 -> 88.7 % / 1.000 /
+  // 840, structured light 76.1 % / 0.980 / 592 -> 83.5 % / 0.987 / 546, loop Kinect 59.7 % /
+  // 0.899 / 383 -> 67.8 % / 0.919 / 386, structured light 50.5 % / 0.884 / 220 -> 63.0 % / 0.903 /
+  // 223; over 300 frames (cairn_odometry_bench) 87.6 / 79.9 / 68.2 / 65.0 %. Not the default:
+  // the ICP runs on the clusters' points (icp_on_landmarks_only), and with either change the
+  // 300-frame loop (Kinect) drifts 1.5-1.6 % instead of 0.1 %: one keyframe step (frame 167 to
+  // keyframe 153, 55 RANSAC inliers; RANSAC does not see the clusters) is registered 70 mm off.
+  // Alone (min_cluster_keypoints 3) the loop Kinect matches 478 clusters instead of 383, most
+  // of the new ones small and unmatched: recall 58.6 %.
   bool region_requires_depth_members = true;
 
   // Depth keypoints within merge_radius_px of each other (and within segment.depth_threshold_m in depth)
@@ -175,7 +186,14 @@ struct DepthClusterOptions {
   // changes with the viewpoint).
   int keypoint_clearance_px = 2;
   int assignment_neighbours = 3;
-  int min_cluster_keypoints = 3;  // intensity keypoints needed for a landmark
+  // Intensity keypoints needed for a landmark. Clusters of 3-5 keypoints were a quarter of the
+  // clusters in the overlap on the loop and matched 16-19 % of the time (Kinect, 100 frames): with
+  // typical repeatability few of them show the 3 matches the seed's rule needs, they are seldom
+  // clustered in the keyframe too, and they are far from the seed's object-scale landmarks (6 a
+  // pose from 964 keypoints). 6 (with region_requires_depth_members false, above) keeps as many
+  // clusters matched on the loops and more on the Kinect traverse, 46 fewer on the
+  // structured-light traverse, but the loop drifts (see above); 3 = the seed's minimum.
+  int min_cluster_keypoints = 3;
 };
 
 /// Step 1 on pixels: CV_8UC1, 255 on the foreground (valid depth inside the working range, off the
