@@ -1,6 +1,7 @@
 // Keypoints on intensity and depth grey images; cluster matching with the seed's three-match rule.
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <numeric>
 #include <set>
@@ -82,6 +83,44 @@ TEST(FeatureDetector, OrbAndAkazeGiveBinaryDescriptors) {
     EXPECT_LE(f.size(), 500u) << DetectorName(kind);
     EXPECT_TRUE(f.BinaryDescriptors()) << DetectorName(kind);
   }
+}
+
+TEST(FeatureDetector, SpreadBudgetReachesTheWeaklyTexturedHalf) {
+  // Strong random texture on the left half, the same texture at a third of the contrast on the
+  // right: the strongest 300 keypoints are nearly all on the left; spread over 80 px cells
+  // (FeatureOptions::spread_cell_px), the right half keeps most of its keypoints (fewer than its
+  // cells' share), and the budget is kept.
+  cv::Mat noise(480, 640, CV_8UC1);
+  cv::RNG rng(3);
+  rng.fill(noise, cv::RNG::UNIFORM, 0, 256);
+  cv::GaussianBlur(noise, noise, cv::Size(), 2.0);
+  cv::Mat image = noise.clone();
+  cv::Mat right = image.colRange(320, 640);
+  right.convertTo(right, CV_8U, 0.35, 83);
+  const PinholeCamera cam;
+  auto right_half = [](const FeatureSet& f) {
+    int n = 0;
+    for (const Keypoint& k : f.keypoints) n += k.pixel.x() >= 320.0F ? 1 : 0;
+    return n;
+  };
+  FeatureOptions strongest;
+  strongest.max_features = 300;
+  FeatureOptions spread = strongest;
+  spread.spread_cell_px = 80;
+  const FeatureSet a = FeatureDetector(strongest).Detect(image, cv::Mat(), cv::Mat(), cv::Mat(), cam);
+  const FeatureSet b = FeatureDetector(spread).Detect(image, cv::Mat(), cv::Mat(), cv::Mat(), cam);
+  ASSERT_EQ(b.size(), 300U);
+  EXPECT_EQ(b.descriptors.rows, 300);
+  FeatureOptions all = strongest;
+  all.max_features = 0;
+  const int weak = right_half(FeatureDetector(all).Detect(image, cv::Mat(), cv::Mat(), cv::Mat(), cam));
+  std::printf("right half: %d keypoints; strongest 300: %d, spread: %d\n", weak, right_half(a), right_half(b));
+  ASSERT_GE(weak, 20) << "the weak half needs keypoints";
+  EXPECT_LT(right_half(a), weak / 4) << "the strongest are on the strong half";
+  EXPECT_GE(right_half(b), weak * 3 / 4) << "spread, the weak half gets most of its keypoints";
+  FeatureOptions bad;
+  bad.spread_cell_px = -1;
+  EXPECT_THROW(FeatureDetector{bad}, InputError);
 }
 
 TEST(FeatureDetector, BadImagesAreClearErrors) {
