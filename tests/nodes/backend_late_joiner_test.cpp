@@ -58,9 +58,13 @@ TEST(BackendNodeProcess, ALateJoiningSubscriberReceivesTheLatestPoses) {
   test::BackendProcess restarted(test::WriteBackendConfig(dir.path(), "second", store),
                                  dir.path() / "second.log");
   ASSERT_TRUE(restarted.started());
+  // The node publishes the replayed poses and a status at start; its first spin re-optimises the
+  // replayed graph (a full update) and publishes those poses before its next status. Waiting for a
+  // second status keeps the late joiner from catching both publications (it did, under load).
+  int statuses = 0;
   const auto status = bus.WaitForStatus("second", [&](const dds::NodeStatusRecord& s) {
     return test::Acknowledged(s, StreamKind::kKeyframes, 1) == n &&
-           test::Acknowledged(s, StreamKind::kConstraints, 1) == n - 1;
+           test::Acknowledged(s, StreamKind::kConstraints, 1) == n - 1 && ++statuses >= 2;
   });
   ASSERT_TRUE(status) << restarted.Log();
   EXPECT_EQ(status->accepted, 0u);  // the constraints' transient-local history: duplicates
