@@ -331,8 +331,8 @@ def tables(results, groups):
     w("### Every shared benchmark file, default settings\n")
     w("Default objective (full-angle rotation residual, as GTSAM/SE-Sync read g2o's information), "
       "chordal initialisation, Levenberg-Marquardt. Times in seconds; read/init/solve are the "
-      "medians of the in-process timers of `--stats-json`; peak RSS is the maximum over the runs "
-      "(GNU time, whole process). In 2D the default objective equals g2o's chi2, so REFERENCE "
+      "medians of the in-process timers of `--stats-json`; peak RSS is from one more run under "
+      "GNU time (whole process). In 2D the default objective equals g2o's chi2, so REFERENCE "
       "§3.3's chi2 minima are the check; for 3D files REFERENCE.md has no minimum of this "
       "objective.\n")
     w("| file | poses | edges | wall median (min-max) | read | init | solve | iterations "
@@ -717,7 +717,8 @@ def main():
             "- Shared benchmark files: every `shared/datasets/posegraph/{3d,2d}/*.g2o`, run as a "
             "whole process, `cairn optimize FILE -q --stats-json STATS.json` (default settings; "
             f"median of {read('repeats.txt', '5')} runs, min and max in brackets), timed from "
-            "outside (fork to exit), peak RSS from GNU time `%M`. The objective, iterations and the "
+            "outside (fork to exit, bash's EPOCHREALTIME read without a fork), peak RSS from GNU time "
+            "`%M` in one extra run (the wrapper's fork and exec added ~4 ms to a run). The objective, iterations and the "
             "init/solve split come from the JSON. The six files of the issue's table run again with "
             "`--objective g2o` (g2o's chi2, to compare with g2o) and seven files with "
             "`--objective se-sync` (to compare with SE-Sync's certified f*).",

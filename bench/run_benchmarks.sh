@@ -72,29 +72,33 @@ echo "bench/run_benchmarks.sh $(basename "$build") --repeats $repeats$( ((quick)
 date '+%Y-%m-%d %H:%M %Z' >"$out/started.txt"
 load_start="$(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null || echo '?')"
 
-now_ns() { date +%s%N; }
+# Wall times come from bash 5's EPOCHREALTIME (microseconds, read without a fork): `date +%s%N`
+# in command substitutions before and after a run added ~9 ms to every wall time (measured on
+# intel: 39 ms with them, 30 ms without).
 
 # run_optimize SUITE NAME FILE OBJECTIVE REPEATS: time `cairn optimize` REPEATS times.
 run_optimize() {
   local suite="$1" name="$2" file="$3" objective="$4" n="$5"
   local extra=()
   [[ "$objective" == default ]] || extra=(--objective "$objective")
+  # Peak memory from one more run under GNU time (also a warm-up), the wall times from bare runs:
+  # the wrapper's own fork and exec added ~4 ms, a tenth of a small 2D file's whole process.
+  local rss=""
+  if [[ -n "$gnu_time" ]]; then
+    local tfile="$out/raw/${suite}__${name}__${objective}.time"
+    "$gnu_time" -f %M -o "$tfile" "$cairn" optimize "$file" -q "${extra[@]}" >/dev/null 2>&1 || true
+    [[ -s "$tfile" ]] && rss="$(tail -n 1 "$tfile")"
+  fi
   local r
   for ((r = 1; r <= n; r++)); do
     local tag="${suite}__${name}__${objective}__r${r}"
-    local json="$out/raw/$tag.json" tfile="$out/raw/$tag.time" log="$out/logs/$tag.log"
-    local start end rc=0 rss=""
-    start="$(now_ns)"
-    if [[ -n "$gnu_time" ]]; then
-      "$gnu_time" -f %M -o "$tfile" "$cairn" optimize "$file" -q --stats-json "$json" "${extra[@]}" \
-        >"$log" 2>&1 || rc=$?
-    else
-      "$cairn" optimize "$file" -q --stats-json "$json" "${extra[@]}" >"$log" 2>&1 || rc=$?
-    fi
-    end="$(now_ns)"
-    [[ -n "$gnu_time" && -s "$tfile" ]] && rss="$(tail -n 1 "$tfile")"
+    local json="$out/raw/$tag.json" log="$out/logs/$tag.log"
+    local start end rc=0
+    start="${EPOCHREALTIME/./}"
+    "$cairn" optimize "$file" -q --stats-json "$json" "${extra[@]}" >"$log" 2>&1 || rc=$?
+    end="${EPOCHREALTIME/./}"
     local wall
-    wall="$(awk -v a="$start" -v b="$end" 'BEGIN { printf "%.4f", (b - a) / 1e9 }')"
+    wall="$(awk -v a="$start" -v b="$end" 'BEGIN { printf "%.4f", (b - a) / 1e6 }')"
     echo "$suite,$name,$file,$objective,$r,$wall,$rss,$rc,$json" >>"$runs"
     if ((rc != 0)); then
       echo "  $suite $name ($objective) run $r: FAILED (exit $rc), see $log" >&2
