@@ -286,6 +286,41 @@ void SetRotation(Pose2& pose, const Eigen::Matrix2d& R) {
 
 // Solves H X = B for the unknown vertices' blocks (N rows each, in unknown order) with H given in
 // `pattern`'s order; throws InputError naming `what` if H is not positive definite.
+// Step 2 of both paths, the translations given the rotations: the weighted Laplacian L, through
+// add_diagonal(v, w) (L_vv += w) and add_offdiagonal(e, w) (L_ij += w for edge e's ends i != j),
+// and the right-hand side b, one column per coordinate (anchored ends move to b).
+template <class PoseT, class AddDiagonal, class AddOffDiagonal>
+void AssembleTranslations(const BasicPoseGraph<PoseT>& graph, const std::vector<EdgeEnds>& edges,
+                          const std::vector<Eigen::Matrix<double, PoseT::kDimension, PoseT::kDimension>>& rotation,
+                          const std::vector<PoseT*>& pose_of_slot, AddDiagonal add_diagonal,
+                          AddOffDiagonal add_offdiagonal, Eigen::MatrixXd& b) {
+  for (std::size_t e = 0; e < edges.size(); ++e) {
+    const auto& c = graph.constraints[e];
+    const double w = Tau(c);
+    const int i = edges[e].i, j = edges[e].j;
+    // t_j - t_i = R_i t~ =: d
+    const Eigen::Matrix<double, PoseT::kDimension, 1> d = rotation[edges[e].slot_i] * c.T_from_to.translation;
+    if (i >= 0) {
+      add_diagonal(i, w);
+      b.row(i) -= w * d.transpose();
+    }
+    if (j >= 0) {
+      add_diagonal(j, w);
+      b.row(j) += w * d.transpose();
+    }
+    if (i >= 0 && j >= 0) {
+      if (i == j)
+        add_diagonal(i, -2.0 * w);
+      else
+        add_offdiagonal(e, -w);
+    } else if (i >= 0) {
+      b.row(i) += w * pose_of_slot[edges[e].slot_j]->translation.transpose();
+    } else if (j >= 0) {
+      b.row(j) += w * pose_of_slot[edges[e].slot_i]->translation.transpose();
+    }
+  }
+}
+
 template <int N>
 Eigen::MatrixXd SolveInOrder(const internal::OrderedGraphPattern& pattern,
                              internal::BlockCholesky<N>& cholesky,
@@ -367,30 +402,9 @@ void InitializeChordal2d(PoseGraph2& graph, const VertexIndex<Pose2>& index,
   // ---- 2. translations: the weighted Laplacian, one column per coordinate.
   std::vector<double> laplacian_diagonal(m, 0.0), laplacian_upper(entries, 0.0);
   Eigen::MatrixXd b = Eigen::MatrixXd::Zero(m, 2);
-  for (std::size_t e = 0; e < edges.size(); ++e) {
-    const auto& c = graph.constraints[e];
-    const double w = Tau(c);
-    const int i = edges[e].i, j = edges[e].j;
-    const Eigen::Vector2d d = rotation[edges[e].slot_i] * c.T_from_to.translation;
-    if (i >= 0) {
-      laplacian_diagonal[pattern.rank[i]] += w;
-      b.row(i) -= w * d.transpose();
-    }
-    if (j >= 0) {
-      laplacian_diagonal[pattern.rank[j]] += w;
-      b.row(j) += w * d.transpose();
-    }
-    if (i >= 0 && j >= 0) {
-      if (i == j)
-        laplacian_diagonal[pattern.rank[i]] -= 2.0 * w;
-      else
-        laplacian_upper[pattern.edge_entry[e]] -= w;
-    } else if (i >= 0) {
-      b.row(i) += w * pose_of_slot[edges[e].slot_j]->translation.transpose();
-    } else if (j >= 0) {
-      b.row(j) += w * pose_of_slot[edges[e].slot_i]->translation.transpose();
-    }
-  }
+  AssembleTranslations(
+      graph, edges, rotation, pose_of_slot, [&](int v, double w) { laplacian_diagonal[pattern.rank[v]] += w; },
+      [&](std::size_t e, double w) { laplacian_upper[pattern.edge_entry[e]] += w; }, b);
   internal::BlockCholesky<1> translation_cholesky(m, pattern.colptr, pattern.rows);
   const Eigen::MatrixXd T = SolveInOrder(pattern, translation_cholesky, laplacian_diagonal,
                                          laplacian_upper, b, "translation");
@@ -400,28 +414,12 @@ void InitializeChordal2d(PoseGraph2& graph, const VertexIndex<Pose2>& index,
   }
 }
 
-template <class PoseT>
-void InitializeChordalImpl(BasicPoseGraph<PoseT>& graph, const std::set<VertexId>& anchors) {
-  constexpr int D = PoseT::kDimension;
-  using MatrixD = Eigen::Matrix<double, D, D>;
-  using VectorD = Eigen::Matrix<double, D, 1>;
-  const VertexIndex<PoseT> index(graph, anchors);
-  const std::vector<EdgeEnds> edges = ResolveEdges(graph, index);
+// The 3D path: both systems through CHOLMOD (the pose graph's ordering, then its D x D blocks).
+void InitializeChordal3d(PoseGraph3& graph, const VertexIndex<Pose3>& index, const std::vector<EdgeEnds>& edges,
+                         std::vector<Pose3*>& pose_of_slot, std::vector<Eigen::Matrix3d>& rotation) {
+  constexpr int D = 3;
+  using MatrixD = Eigen::Matrix3d;
   const int m = index.NumUnknowns();
-  if (m == 0) return;
-  CheckAnchored(graph, index, edges);
-
-  std::vector<PoseT*> pose_of_slot;
-  pose_of_slot.reserve(index.NumSlots());
-  for (auto& entry : graph.vertices) pose_of_slot.push_back(&entry.second);
-  // Per vertex rotation (D x D); anchors keep theirs.
-  std::vector<MatrixD> rotation(index.NumSlots());
-  for (std::size_t s = 0; s < index.NumSlots(); ++s)
-    rotation[s] = pose_of_slot[s]->rotationMatrix();
-  if constexpr (D == 2) {
-    InitializeChordal2d(graph, index, edges, pose_of_slot, rotation);
-    return;
-  }
 
   VertexPattern pattern = BuildPattern(m, edges);
   Cholmod cholmod;
@@ -486,37 +484,38 @@ void InitializeChordalImpl(BasicPoseGraph<PoseT>& graph, const std::set<VertexId
   // ---- 2. translations: weighted Laplacian in t, one column per coordinate.
   std::vector<double> L_values(pattern.rows.size(), 0.0);
   Eigen::MatrixXd b = Eigen::MatrixXd::Zero(m, D);
-  for (std::size_t e = 0; e < edges.size(); ++e) {
-    const auto& c = graph.constraints[e];
-    const double w = Tau(c);
-    const int i = edges[e].i, j = edges[e].j;
-    // t_j - t_i = R_i t~ =: d
-    const VectorD d = rotation[edges[e].slot_i] * c.T_from_to.translation;
-    if (i >= 0) {
-      L_values[pattern.colptr[i]] += w;
-      b.row(i) -= w * d.transpose();
-    }
-    if (j >= 0) {
-      L_values[pattern.colptr[j]] += w;
-      b.row(j) += w * d.transpose();
-    }
-    if (i >= 0 && j >= 0) {
-      if (i == j)
-        L_values[pattern.colptr[i]] -= 2.0 * w;
-      else
-        L_values[pattern.offdiag[e]] -= w;
-    } else if (i >= 0) {
-      b.row(i) += w * pose_of_slot[edges[e].slot_j]->translation.transpose();
-    } else if (j >= 0) {
-      b.row(j) += w * pose_of_slot[edges[e].slot_i]->translation.transpose();
-    }
-  }
+  AssembleTranslations(
+      graph, edges, rotation, pose_of_slot, [&](int v, double w) { L_values[pattern.colptr[v]] += w; },
+      [&](std::size_t e, double w) { L_values[pattern.offdiag[e]] += w; }, b);
   cholmod_sparse L = Cholmod::View(m, pattern.colptr, pattern.rows, L_values.data());
   const Eigen::MatrixXd T = cholmod.Solve(&L, L_factor, b, "translation");
   for (std::size_t s = 0; s < index.NumSlots(); ++s) {
     const int v = index.Unknown(static_cast<int>(s));
     if (v >= 0) pose_of_slot[s]->translation = T.row(v).transpose();
   }
+}
+
+template <class PoseT>
+void InitializeChordalImpl(BasicPoseGraph<PoseT>& graph, const std::set<VertexId>& anchors) {
+  constexpr int D = PoseT::kDimension;
+  using MatrixD = Eigen::Matrix<double, D, D>;
+  const VertexIndex<PoseT> index(graph, anchors);
+  const std::vector<EdgeEnds> edges = ResolveEdges(graph, index);
+  const int m = index.NumUnknowns();
+  if (m == 0) return;
+  CheckAnchored(graph, index, edges);
+
+  std::vector<PoseT*> pose_of_slot;
+  pose_of_slot.reserve(index.NumSlots());
+  for (auto& entry : graph.vertices) pose_of_slot.push_back(&entry.second);
+  // Per vertex rotation (D x D); anchors keep theirs.
+  std::vector<MatrixD> rotation(index.NumSlots());
+  for (std::size_t s = 0; s < index.NumSlots(); ++s)
+    rotation[s] = pose_of_slot[s]->rotationMatrix();
+  if constexpr (D == 2)
+    InitializeChordal2d(graph, index, edges, pose_of_slot, rotation);
+  else
+    InitializeChordal3d(graph, index, edges, pose_of_slot, rotation);
 }
 
 }  // namespace
