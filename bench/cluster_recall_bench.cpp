@@ -55,6 +55,9 @@ namespace {
 struct Breakdown {
   int in_overlap = 0, matched_right = 0, matched_wrong = 0, no_cluster_in_b = 0, few_true_pairs = 0,
       ratio_test = 0, votes_split_or_not_mutual = 0;
+  // no_cluster_in_b by what became of the object's keypoints in b: most in a cluster of another
+  // object (merged), most in no cluster (unclustered), or fewer than 6 keypoints on it (few).
+  int no_cluster_merged = 0, no_cluster_unclustered = 0, no_cluster_few_keypoints = 0;
   double keypoints_sum = 0;        // keypoints of the overlap clusters
   double true_pairs_sum = 0;       // of those, with a counterpart in a keyframe cluster on the object
   double ratio_pairs_sum = 0;      // right ratio-test matches among them
@@ -76,6 +79,9 @@ struct Breakdown {
             {"matched_right", matched_right},
             {"matched_wrong", matched_wrong},
             {"no_cluster_in_b", no_cluster_in_b},
+            {"no_cluster_merged", no_cluster_merged},
+            {"no_cluster_unclustered", no_cluster_unclustered},
+            {"no_cluster_few_keypoints", no_cluster_few_keypoints},
             {"few_true_pairs", few_true_pairs},
             {"ratio_test", ratio_test},
             {"votes_split_or_not_mutual", votes_split_or_not_mutual},
@@ -182,6 +188,15 @@ void Classify(const cairn::Frame& fa, const cairn::FeatureSet& a, const std::vec
     }
     else if (!object_in_b) {
       ++out->no_cluster_in_b, ++bin[2];
+      int on_object = 0, in_other = 0;
+      for (std::size_t kb = 0; kb < b.size(); ++kb) {
+        if (cairn::ObjectAt(fb, b.keypoints[kb].pixel) != object) continue;
+        ++on_object;
+        in_other += cluster_of_b[kb] >= 0 ? 1 : 0;
+      }
+      if (on_object < 6) ++out->no_cluster_few_keypoints;
+      else if (2 * in_other > on_object) ++out->no_cluster_merged;
+      else ++out->no_cluster_unclustered;
       if (g_explain)
         std::cerr << "no_cluster_in_b frame t=" << fa.timestamp << " keyframe t=" << fb.timestamp << " object " << object
                   << " keypoints " << ca[c].keypoints.size() << "\n";
@@ -203,11 +218,16 @@ void Classify(const cairn::Frame& fa, const cairn::FeatureSet& a, const std::vec
 // --dump-frame K --dump-prefix P: P_objects.png (object ids in false colour) and P_clusters.png (the
 // intensity image with each cluster's keypoints and boundary in its colour) of frame K.
 void Dump(const cairn::Frame& frame, const cairn::OdometryFrameDetail& d, const std::string& prefix) {
-  cv::Mat ids8;
-  frame.object_ids.convertTo(ids8, CV_8U, 37.0);
-  cv::Mat objects;
-  cv::applyColorMap(ids8, objects, cv::COLORMAP_HSV);
-  objects.setTo(cv::Scalar(0, 0, 0), frame.object_ids == 0);
+  // Object ids in false colour: the hue from the id (neighbouring ids far apart), 0 black.
+  cv::Mat objects(frame.object_ids.size(), CV_8UC3, cv::Scalar(0, 0, 0));
+  for (int r = 0; r < objects.rows; ++r)
+    for (int c = 0; c < objects.cols; ++c) {
+      const int id = frame.object_ids.at<int>(r, c);
+      if (id != 0)
+        objects.at<cv::Vec3b>(r, c) = cv::Vec3b(static_cast<unsigned char>((id * 47) % 180),
+                                                static_cast<unsigned char>(150 + (id * 29) % 106), 255);
+    }
+  cv::cvtColor(objects, objects, cv::COLOR_HSV2BGR);
   cv::Mat grey = cairn::IntensityImage(frame), canvas;
   cv::cvtColor(grey, canvas, cv::COLOR_GRAY2BGR);
   for (std::size_t c = 0; c < d.clusters.size(); ++c) {
@@ -346,6 +366,8 @@ int main(int argc, char** argv) {
     // Experiments with the clustering and matching settings.
     else if (arg == "--ratio") options.matching.ratio = std::stof(next());
     else if (arg == "--max-features") options.features.max_features = std::stoi(next());
+    else if (arg == "--priority-features") options.features.priority_features = std::stoi(next());
+    else if (arg == "--priority-candidates") options.features.priority_candidates = std::stoi(next());
     else if (arg == "--spread-cell") options.features.spread_cell_px = std::stoi(next());
     else if (arg == "--sift-contrast") options.features.sift_contrast_threshold = std::stod(next());
     else if (arg == "--depth-sift-contrast") options.depth_sift_contrast_threshold = std::stod(next());

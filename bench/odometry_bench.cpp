@@ -65,7 +65,11 @@ int g_keyframe_min_matches = -1, g_flann_checks = -1, g_depth_weighting = -1, g_
 double g_icp_tolerance = -1;  // > 0: both ICP convergence tolerances (metres and radians)
 std::string g_synthetic_mode;  // non-empty: the odometry mode of the synthetic runs (default sift)
 int g_min_cluster_keypoints = -1, g_regions_need_members = -1;  // >= 0: DepthClusterOptions overrides
+int g_priority_features = -1, g_max_features = -1, g_priority_candidates = -1;  // >= 0: FeatureOptions
 void ApplyOverrides(cairn::OdometryOptions* options) {
+  if (g_priority_candidates >= 0) options->features.priority_candidates = g_priority_candidates;
+  if (g_priority_features >= 0) options->features.priority_features = g_priority_features;
+  if (g_max_features >= 0) options->features.max_features = g_max_features;
   if (g_min_cluster_keypoints > 0) options->clusters.min_cluster_keypoints = g_min_cluster_keypoints;
   if (g_regions_need_members >= 0) options->clusters.region_requires_depth_members = g_regions_need_members != 0;
   if (g_depth_weighting >= 0) options->icp.depth_noise_weighting = g_depth_weighting != 0;
@@ -380,6 +384,12 @@ int main(int argc, char** argv) {
       g_icp_max_iterations = std::atoi(argv[++i]);
     else if (a == "--min-cluster-keypoints" && i + 1 < argc)
       g_min_cluster_keypoints = std::atoi(argv[++i]);
+    else if (a == "--priority-features" && i + 1 < argc)
+      g_priority_features = std::atoi(argv[++i]);
+    else if (a == "--priority-candidates" && i + 1 < argc)
+      g_priority_candidates = std::atoi(argv[++i]);
+    else if (a == "--max-features" && i + 1 < argc)
+      g_max_features = std::atoi(argv[++i]);
     else if (a == "--regions-need-members" && i + 1 < argc)
       g_regions_need_members = std::atoi(argv[++i]);
     else if (a == "--icp-depth-weighting" && i + 1 < argc)

@@ -123,6 +123,89 @@ TEST(FeatureDetector, SpreadBudgetReachesTheWeaklyTexturedHalf) {
   EXPECT_THROW(FeatureDetector{bad}, InputError);
 }
 
+TEST(FeatureDetector, PriorityKeypointsComeFromTheMask) {
+  // The same two halves: with the right (weak) half as the priority mask
+  // (FeatureOptions::priority_features), the 300 strongest are kept as without it, and after them
+  // the strongest of the right half, marked; with an empty mask, or with no more candidates than
+  // the budget (priority_candidates), there are none. At full size and with detection_scale 0.5.
+  cv::Mat noise(480, 640, CV_8UC1);
+  cv::RNG rng(3);
+  rng.fill(noise, cv::RNG::UNIFORM, 0, 256);
+  cv::GaussianBlur(noise, noise, cv::Size(), 2.0);
+  cv::Mat image = noise.clone();
+  cv::Mat right = image.colRange(320, 640);
+  right.convertTo(right, CV_8U, 0.35, 83);
+  cv::Mat mask(480, 640, CV_8UC1, cv::Scalar(0));
+  mask.colRange(320, 640).setTo(255);
+  const PinholeCamera cam;
+  auto right_half = [](const FeatureSet& f) {
+    int n = 0;
+    for (const Keypoint& k : f.keypoints) n += k.pixel.x() >= 320.0F ? 1 : 0;
+    return n;
+  };
+  auto marked = [](const FeatureSet& f) {
+    int n = 0;
+    for (const Keypoint& k : f.keypoints) n += k.priority ? 1 : 0;
+    return n;
+  };
+  for (double scale : {1.0, 0.5}) {
+    FeatureOptions all;
+    all.max_features = 0;
+    all.detection_scale = scale;
+    const int weak = right_half(FeatureDetector(all).Detect(image, cv::Mat(), cv::Mat(), cv::Mat(), cam));
+    ASSERT_GE(weak, 20) << "the weak half needs keypoints";
+    FeatureOptions strongest = all;
+    strongest.max_features = 300;
+    FeatureOptions prioritised = strongest;
+    prioritised.priority_features = weak / 2;
+    const FeatureSet a = FeatureDetector(strongest).Detect(image, cv::Mat(), cv::Mat(), cv::Mat(), cam);
+    const FeatureSet b = FeatureDetector(prioritised).Detect(image, cv::Mat(), cv::Mat(), cv::Mat(), cam, mask);
+    std::printf("scale %.1f: right half %d keypoints; strongest 300: %d, with %d priority ones: %d\n", scale,
+                weak, right_half(a), weak / 2, right_half(b));
+    ASSERT_EQ(a.size(), 300U);
+    ASSERT_EQ(b.size(), 300U + weak / 2);
+    EXPECT_EQ(b.descriptors.rows, static_cast<int>(b.size()));
+    EXPECT_EQ(marked(b), weak / 2);
+    // The budget is kept as without priority (the same keypoints; OpenCV's cap orders them its own way).
+    auto pixels = [](const FeatureSet& f, std::size_t n) {
+      std::set<std::pair<float, float>> set;
+      for (std::size_t i = 0; i < n; ++i) set.insert({f.keypoints[i].pixel.x(), f.keypoints[i].pixel.y()});
+      return set;
+    };
+    EXPECT_EQ(pixels(b, 300), pixels(a, 300));
+    for (std::size_t i = 0; i < b.size(); ++i) {
+      EXPECT_EQ(b.keypoints[i].priority, i >= 300) << i;
+      // (a keypoint within half a pixel of the mask's edge may fall on either side of it)
+      if (i >= 300) EXPECT_GE(b.keypoints[i].pixel.x(), 319.0F) << "priority keypoints lie in the mask";
+    }
+    EXPECT_LT(right_half(a), weak / 4) << "the strongest are on the strong half";
+    const FeatureSet c = FeatureDetector(prioritised).Detect(image, cv::Mat(), cv::Mat(), cv::Mat(), cam);
+    EXPECT_EQ(c.size(), 300U) << "no mask, no priority";
+    EXPECT_EQ(marked(c), 0);
+    // Among candidates (FeatureOptions::priority_candidates, described in one pass): as many as
+    // there are detections give the same selection; only the strongest 300 leave none.
+    FeatureOptions every_candidate = prioritised;
+    every_candidate.priority_candidates = 100000;
+    FeatureOptions few_candidates = prioritised;
+    few_candidates.priority_candidates = 300;
+    const FeatureSet d = FeatureDetector(every_candidate).Detect(image, cv::Mat(), cv::Mat(), cv::Mat(), cam, mask);
+    const FeatureSet e = FeatureDetector(few_candidates).Detect(image, cv::Mat(), cv::Mat(), cv::Mat(), cam, mask);
+    ASSERT_EQ(d.size(), b.size());
+    EXPECT_EQ(d.descriptors.rows, static_cast<int>(d.size()));
+    EXPECT_EQ(pixels(d, d.size()), pixels(b, b.size()));
+    EXPECT_EQ(e.size(), 300U);
+    EXPECT_EQ(marked(e), 0);
+  }
+  FeatureOptions bad;
+  bad.priority_features = -1;
+  EXPECT_THROW(FeatureDetector{bad}, InputError);
+  bad.priority_features = 10;
+  bad.priority_candidates = -1;
+  EXPECT_THROW(FeatureDetector{bad}, InputError);
+  const FeatureDetector detector;
+  EXPECT_THROW(detector.Detect(image, cv::Mat(), cv::Mat(), cv::Mat(), cam, cv::Mat(10, 10, CV_8UC1)), InputError);
+}
+
 TEST(FeatureDetector, BadImagesAreClearErrors) {
   const FeatureDetector detector;
   const PinholeCamera cam;

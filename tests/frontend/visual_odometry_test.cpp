@@ -4,9 +4,12 @@
 #include <cmath>
 
 #include <cstdlib>
+#include <set>
+#include <utility>
 
 #include <gtest/gtest.h>
 
+#include "cairn/frontend/depth_clusters.h"
 #include "cairn/frontend/synthetic/sensor_models.h"
 #include "cairn/frontend/synthetic/trajectories.h"
 #include "cairn/frontend/visual_odometry.h"
@@ -223,6 +226,52 @@ TEST(VisualOdometry, ClustersOnKeyframesAndInTheDetailOfAnyFrame) {
       ASSERT_LT(k, static_cast<int>(matches.size()));
     }
   }
+}
+
+// The priority keypoints (FeatureOptions::priority_features) are for the clusters: the
+// registration matches the same keypoints with or without them (in another order, so FLANN's
+// approximate search differs a little; the ICP, which runs on the clusters' points, is off here),
+// and the clusters hold more keypoints with them, all on the depth foreground.
+TEST(VisualOdometry, PriorityKeypointsFeedTheClustersNotTheRegistration) {
+  synthetic::TrajectoryOptions to;
+  to.frames = 3;
+  to.speed = 0.05;
+  const Trajectory truth = synthetic::TraverseTrajectory(6, to);
+  OdometryOptions with;
+  with.refine_with_icp = false;
+  with.clusters_every_frame = true;
+  ASSERT_GT(with.features.priority_features, 0) << "the default has priority keypoints";
+  OdometryOptions without = with;
+  without.features.priority_features = 0;
+  VisualOdometry a(with), b(without);
+  int more_kept = 0;
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    const Frame frame = SyntheticFrame(truth[i], synthetic::SensorModel::kKinect, 7 + i);
+    const OdometryFrameResult ra = a.Process(frame);
+    const OdometryFrameResult rb = b.Process(frame);
+    EXPECT_NEAR(ra.keypoint_matches, rb.keypoint_matches, 0.02 * rb.keypoint_matches) << "frame " << i;
+    EXPECT_NEAR(ra.inliers, rb.inliers, 0.02 * rb.inliers) << "frame " << i;
+    EXPECT_LT((ra.T_world_camera.translation - rb.T_world_camera.translation).norm(), 2e-4) << "frame " << i;
+    more_kept += ra.clustering.keypoints_kept > rb.clustering.keypoints_kept ? 1 : 0;
+    const OdometryFrameDetail& detail = a.LastFrameDetail();
+    std::set<std::pair<float, float>> registered_with, registered_without;
+    for (const Keypoint& k : detail.features.keypoints)
+      if (!k.priority) registered_with.insert({k.pixel.x(), k.pixel.y()});
+    for (const Keypoint& k : b.LastFrameDetail().features.keypoints)
+      registered_without.insert({k.pixel.x(), k.pixel.y()});
+    EXPECT_EQ(registered_with, registered_without) << "frame " << i;
+    const cv::Mat foreground = DepthForegroundMask(frame, with.clusters);
+    int priority = 0;
+    for (const Keypoint& k : detail.features.keypoints) {
+      if (!k.priority) continue;
+      ++priority;
+      const int u = static_cast<int>(std::lround(k.pixel.x())), v = static_cast<int>(std::lround(k.pixel.y()));
+      EXPECT_NE(foreground.at<unsigned char>(v, u), 0) << "a priority keypoint off the foreground";
+    }
+    EXPECT_GT(priority, 100) << "frame " << i;
+    EXPECT_LE(priority, with.features.priority_features);
+  }
+  EXPECT_EQ(more_kept, static_cast<int>(truth.size())) << "the clusters keep more keypoints on every frame";
 }
 
 TEST(VisualOdometry, BadFramesAreClearErrors) {

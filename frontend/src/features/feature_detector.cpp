@@ -36,8 +36,13 @@ namespace {
 
 cv::Ptr<cv::Feature2D> MakeFeature2D(const FeatureOptions& o) {
   switch (o.detector) {
-    case DetectorKind::kSift:  // spreading the budget selects among all detections itself
-      return cv::SIFT::create(o.spread_cell_px > 0 ? 0 : o.max_features, 3, o.sift_contrast_threshold);
+    case DetectorKind::kSift: {  // a spread or prioritised budget is selected among the detections
+      int n = o.max_features;
+      if (o.max_features > 0 && o.spread_cell_px > 0) n = 0;
+      else if (o.max_features > 0 && o.priority_features > 0)
+        n = o.priority_candidates > 0 ? std::max(o.priority_candidates, o.max_features) : 0;
+      return cv::SIFT::create(n, 3, o.sift_contrast_threshold);
+    }
     case DetectorKind::kOrb: {
       const int n = o.max_features > 0 ? o.max_features : 5000;
       return cv::ORB::create(n, 1.2F, 8, 19, 0, 2, cv::ORB::HARRIS_SCORE, 31,
@@ -116,8 +121,29 @@ std::vector<int> SelectKeypoints(const std::vector<cv::KeyPoint>& keypoints, int
   return selected;
 }
 
+// Appends to `selected` the strongest keypoints inside `priority` (CV_8UC1, at the keypoints'
+// scale) not selected yet, at most `extra` (FeatureOptions::priority_features).
+void AddPriorityKeypoints(const std::vector<cv::KeyPoint>& keypoints, const cv::Mat& priority, int extra,
+                          std::vector<int>* selected) {
+  if (priority.empty() || extra <= 0) return;
+  std::vector<bool> kept(keypoints.size(), false);
+  for (int i : *selected) kept[static_cast<std::size_t>(i)] = true;
+  std::vector<int> candidates;
+  for (std::size_t i = 0; i < keypoints.size(); ++i) {
+    if (kept[i]) continue;
+    const cv::Point2f& p = keypoints[i].pt;
+    const int u = std::clamp(static_cast<int>(std::lround(p.x)), 0, priority.cols - 1);
+    const int v = std::clamp(static_cast<int>(std::lround(p.y)), 0, priority.rows - 1);
+    if (priority.at<unsigned char>(v, u) != 0) candidates.push_back(static_cast<int>(i));
+  }
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [&](int a, int b) { return keypoints[a].response > keypoints[b].response; });
+  if (static_cast<int>(candidates.size()) > extra) candidates.resize(static_cast<std::size_t>(extra));
+  selected->insert(selected->end(), candidates.begin(), candidates.end());
+}
+
 void CheckImages(const cv::Mat& grey, const cv::Mat& mask, const cv::Mat& depth,
-                 const cv::Mat& valid) {
+                 const cv::Mat& valid, const cv::Mat& priority) {
   if (grey.empty()) throw InputError("feature detection: the image is empty");
   if (grey.type() != CV_8UC1)
     throw InputError("feature detection: the image must be 8-bit grey (CV_8UC1)");
@@ -128,10 +154,13 @@ void CheckImages(const cv::Mat& grey, const cv::Mat& mask, const cv::Mat& depth,
                        std::to_string(grey.cols) + "x" + std::to_string(grey.rows));
   };
   same_size(mask, "the mask");
+  same_size(priority, "the priority mask");
   same_size(depth, "the depth image");
   same_size(valid, "the validity mask");
   if (!mask.empty() && mask.type() != CV_8UC1)
     throw InputError("feature detection: the mask must be CV_8UC1");
+  if (!priority.empty() && priority.type() != CV_8UC1)
+    throw InputError("feature detection: the priority mask must be CV_8UC1");
   if (!depth.empty() && depth.type() != CV_32FC1)
     throw InputError("feature detection: depth must be CV_32FC1 metres");
   if (!valid.empty() && valid.type() != CV_8UC1)
@@ -144,6 +173,8 @@ FeatureDetector::FeatureDetector(const FeatureOptions& options)
     : options_(options), impl_(std::make_unique<Impl>()) {
   if (options.max_features < 0) throw InputError("feature options: max_features must be >= 0");
   if (options.spread_cell_px < 0) throw InputError("feature options: spread_cell_px must be >= 0");
+  if (options.priority_features < 0) throw InputError("feature options: priority_features must be >= 0");
+  if (options.priority_candidates < 0) throw InputError("feature options: priority_candidates must be >= 0");
   if (!(options.detection_scale > 0.05 && options.detection_scale <= 1.0))
     throw InputError("feature options: detection_scale must be in (0.05, 1]");
   impl_->feature2d = MakeFeature2D(options);
@@ -153,31 +184,44 @@ FeatureDetector::FeatureDetector(FeatureDetector&&) noexcept = default;
 FeatureDetector& FeatureDetector::operator=(FeatureDetector&&) noexcept = default;
 
 FeatureSet FeatureDetector::Detect(const cv::Mat& grey, const cv::Mat& mask, const cv::Mat& depth,
-                                   const cv::Mat& valid, const PinholeCamera& camera) const {
-  CheckImages(grey, mask, depth, valid);
+                                   const cv::Mat& valid, const PinholeCamera& camera,
+                                   const cv::Mat& priority) const {
+  CheckImages(grey, mask, depth, valid, priority);
   std::vector<cv::KeyPoint> cv_keypoints;
   cv::Mat descriptors;
   const double scale = options_.detection_scale;
-  const bool spread = options_.spread_cell_px > 0 && options_.max_features > 0 &&
-                      options_.detector != DetectorKind::kOrb;
-  // SIFT with a spread budget: every detection, the selection, then descriptors for those only
-  // (AKAZE describes everything and is selected below).
-  auto detect_and_compute = [&](const cv::Mat& image, const cv::Mat& image_mask) {
-    if (!spread || options_.detector != DetectorKind::kSift) {
+  const bool capped = options_.max_features > 0 && options_.detector != DetectorKind::kOrb;
+  const bool spread = capped && options_.spread_cell_px > 0;
+  const bool prioritised = capped && options_.priority_features > 0 && !priority.empty();
+  const bool sift = options_.detector == DetectorKind::kSift;
+  // SIFT with a spread budget, or priority_features among all detections (MakeFeature2D made it
+  // uncapped): every detection, the selection, then descriptors for those only (a second image
+  // pyramid). With priority_candidates, the strongest candidates are described in one pass and
+  // selected below (as AKAZE, which describes everything).
+  const bool two_pass =
+      sift && capped && (spread || (options_.priority_features > 0 && options_.priority_candidates == 0));
+  const bool select_after = capped && (options_.detector == DetectorKind::kAkaze ||
+                                       (sift && !two_pass && options_.priority_features > 0));
+  std::size_t primary = 0;  // the keypoints before the priority ones (Keypoint::priority)
+  auto detect_and_compute = [&](const cv::Mat& image, const cv::Mat& image_mask, const cv::Mat& image_priority) {
+    if (!two_pass) {
       impl_->feature2d->detectAndCompute(image, image_mask, cv_keypoints, descriptors);
       return;
     }
     std::vector<cv::KeyPoint> all;
     impl_->feature2d->detect(image, all, image_mask);
-    for (int i : SelectKeypoints(all, options_.max_features, image.size(), options_.spread_cell_px * scale))
-      cv_keypoints.push_back(all[static_cast<std::size_t>(i)]);
+    std::vector<int> order = SelectKeypoints(all, options_.max_features, image.size(), options_.spread_cell_px * scale);
+    primary = order.size();
+    AddPriorityKeypoints(all, image_priority, options_.priority_features, &order);
+    for (int i : order) cv_keypoints.push_back(all[static_cast<std::size_t>(i)]);
     impl_->feature2d->compute(image, cv_keypoints, descriptors);
   };
   if (scale != 1.0) {
-    cv::Mat small_grey, small_mask;
+    cv::Mat small_grey, small_mask, small_priority;
     cv::resize(grey, small_grey, cv::Size(), scale, scale, cv::INTER_AREA);
     if (!mask.empty()) cv::resize(mask, small_mask, small_grey.size(), 0, 0, cv::INTER_NEAREST);
-    detect_and_compute(small_grey, small_mask);
+    if (prioritised) cv::resize(priority, small_priority, small_grey.size(), 0, 0, cv::INTER_NEAREST);
+    detect_and_compute(small_grey, small_mask, small_priority);
     // Pixel centres: u_full = (u_small + 0.5) / scale - 0.5.
     for (cv::KeyPoint& k : cv_keypoints) {
       k.pt.x = static_cast<float>((k.pt.x + 0.5) / scale - 0.5);
@@ -185,14 +229,17 @@ FeatureSet FeatureDetector::Detect(const cv::Mat& grey, const cv::Mat& mask, con
       k.size = static_cast<float>(k.size / scale);
     }
   } else {
-    detect_and_compute(grey, mask);
+    detect_and_compute(grey, mask, prioritised ? priority : cv::Mat());
   }
-  if (options_.detector == DetectorKind::kAkaze && options_.max_features > 0 &&
-      static_cast<int>(cv_keypoints.size()) > options_.max_features) {
-    // AKAZE has no cap of its own: keep the strongest responses (spread over the image when asked;
-    // the keypoints are at full resolution here).
-    const std::vector<int> order =
+  if (!two_pass) primary = cv_keypoints.size();
+  if (select_after && static_cast<int>(cv_keypoints.size()) > options_.max_features) {
+    // AKAZE has no cap of its own, SIFT's candidates are more than the budget: keep the strongest
+    // responses (the priority mask's first, spread over the image when asked; the keypoints are at
+    // full resolution here).
+    std::vector<int> order =
         SelectKeypoints(cv_keypoints, options_.max_features, grey.size(), spread ? options_.spread_cell_px : 0.0);
+    primary = order.size();
+    if (prioritised) AddPriorityKeypoints(cv_keypoints, priority, options_.priority_features, &order);
     std::vector<cv::KeyPoint> kept;
     cv::Mat kept_desc(static_cast<int>(order.size()), descriptors.cols, descriptors.type());
     for (std::size_t i = 0; i < order.size(); ++i) {
@@ -209,6 +256,7 @@ FeatureSet FeatureDetector::Detect(const cv::Mat& grey, const cv::Mat& mask, con
   set.keypoints.reserve(cv_keypoints.size());
   for (const cv::KeyPoint& k : cv_keypoints) {
     Keypoint kp;
+    kp.priority = set.keypoints.size() >= primary;
     kp.pixel = {k.pt.x, k.pt.y};
     kp.size = k.size;
     kp.angle = k.angle;

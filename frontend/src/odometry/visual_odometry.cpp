@@ -268,7 +268,12 @@ struct VisualOdometry::Impl {
     data.has_truth = options.evaluate_recall && options.mode != OdometryMode::kDsig && HasRecallTruth(frame);
     if (options.mode == OdometryMode::kDsig) return data;
     const auto start = Clock::now();
-    data.features = detector.Detect(IntensityImage(frame), cv::Mat(), frame.depth, data.valid, frame.camera);
+    // The extra keypoint budget goes to the depth foreground, where the landmark clusters form.
+    const bool prioritised = options.use_clusters && options.features.priority_features > 0 &&
+                             options.features.max_features > 0 && detector.options().detector != DetectorKind::kOrb;
+    const cv::Mat priority = prioritised ? DepthForegroundMask(frame, options.clusters) : cv::Mat();
+    data.features = detector.Detect(IntensityImage(frame), cv::Mat(), frame.depth, data.valid, frame.camera,
+                                    priority);
     times->detect_intensity = MillisecondsSince(start);
     if (!options.use_clusters) {
       for (const Keypoint& k : data.features.keypoints)
@@ -277,6 +282,17 @@ struct VisualOdometry::Impl {
       Cluster(data, times);
     }
     return data;
+  }
+
+  // The keypoints matched one by one for the registration: with depth, and not one of the
+  // foreground's extra keypoints (Keypoint::priority), which are there for the clusters: the
+  // registration sees the strongest keypoints wherever they are (the floor's too).
+  static bool RegistrationKeypoint(const Keypoint& k) { return k.has_depth && !k.priority; }
+  static std::vector<int> RegistrationKeypoints(const FeatureSet& f) {
+    std::vector<int> subset;
+    for (std::size_t i = 0; i < f.size(); ++i)
+      if (!f.keypoints[i].priority) subset.push_back(static_cast<int>(i));
+    return subset;
   }
 
   // Keypoint matches (index into current, index into reference) with depth on both sides. The
@@ -299,11 +315,12 @@ struct VisualOdometry::Impl {
       result->single_keypoints = with_clusters;
       std::vector<int> with_depth_current;
       for (std::size_t i = 0; i < features_current.size(); ++i)
-        if (features_current.keypoints[i].has_depth) with_depth_current.push_back(static_cast<int>(i));
+        if (RegistrationKeypoint(features_current.keypoints[i])) with_depth_current.push_back(static_cast<int>(i));
       if (!reference.keypoint_index) {  // once per reference: every frame registered to it reuses it
         std::vector<int> with_depth_reference;
         for (std::size_t i = 0; i < features_reference.size(); ++i)
-          if (features_reference.keypoints[i].has_depth) with_depth_reference.push_back(static_cast<int>(i));
+          if (RegistrationKeypoint(features_reference.keypoints[i]))
+            with_depth_reference.push_back(static_cast<int>(i));
         reference.keypoint_index.emplace(features_reference, std::move(with_depth_reference),
                                          options.registration_flann_checks);
       }
@@ -562,7 +579,8 @@ struct VisualOdometry::Impl {
                                                     features_reference, *registration.single_matches);
     } else {
       const std::vector<KeypointMatch> single =
-          MatchKeypoints(features_current, {}, features_reference, {}, options.matching.ratio,
+          MatchKeypoints(features_current, RegistrationKeypoints(features_current), features_reference,
+                         RegistrationKeypoints(features_reference), options.matching.ratio,
                          options.matching.flann_checks);
       out->keypoint_recall =
           EvaluateKeypointRecall(current.frame, features_current, reference.frame, features_reference, single);

@@ -141,18 +141,14 @@ struct DepthClusterOptions {
   // kRegions: a region is a cluster only when it holds a link component of depth keypoints (the
   // seed's depth cluster); false = every region with min_cluster_keypoints keypoints is one (a face
   // bounded by creases often has no depth keypoint of its own: they sit on its silhouette).
-  // false with min_cluster_keypoints 6 (below), measured together, first 100 frames
-  // (bench/cluster_recall_bench.cpp --regions-without-members --min-keypoints 6), recall /
-  // precision / clusters matched right: traverse Kinect 80.2 % / 0.997 / 736 -> 88.7 % / 1.000 /
-  // 840, structured light 76.1 % / 0.980 / 592 -> 83.5 % / 0.987 / 546, loop Kinect 59.7 % /
-  // 0.899 / 383 -> 67.8 % / 0.919 / 386, structured light 50.5 % / 0.884 / 220 -> 63.0 % / 0.903 /
-  // 223; over 300 frames (cairn_odometry_bench) 87.6 / 79.9 / 68.2 / 65.0 %. Not the default:
-  // the ICP runs on the clusters' points (icp_on_landmarks_only), and with either change the
-  // 300-frame loop (Kinect) drifts 1.5-1.6 % instead of 0.1 %: one keyframe step (frame 167 to
-  // keyframe 153, 55 RANSAC inliers; RANSAC does not see the clusters) is registered 70 mm off.
-  // Alone (min_cluster_keypoints 3) the loop Kinect matches 478 clusters instead of 383, most
-  // of the new ones small and unmatched: recall 58.6 %.
-  bool region_requires_depth_members = true;
+  // false (with min_cluster_keypoints 6), first 100 frames (bench/cluster_recall_bench.cpp),
+  // recall / precision / clusters matched right: traverse Kinect 80.2 % / 0.997 / 736 -> 88.7 % /
+  // 1.000 / 840, structured light 76.1 % / 0.980 / 592 -> 83.5 % / 0.987 / 546, loop Kinect
+  // 59.7 % / 0.899 / 383 -> 67.8 % / 0.919 / 386, structured light 50.5 % / 0.884 / 220 ->
+  // 63.0 % / 0.903 / 223. It was measured and left off before the FLANN index builds were seeded
+  // (ScopedFlannSeed): the 300-frame loop (Kinect) then drifted 1.5 % instead of 0.1 % (one
+  // keyframe step 70 mm off in the landmark ICP); seeded, it drifts 0.2 %.
+  bool region_requires_depth_members = false;
 
   // Depth keypoints within merge_radius_px of each other (and within segment.depth_threshold_m in depth)
   // are one node: SIFT finds a corner at several scales, and a clump is one point of the surface.
@@ -186,14 +182,16 @@ struct DepthClusterOptions {
   // changes with the viewpoint).
   int keypoint_clearance_px = 2;
   int assignment_neighbours = 3;
-  // Intensity keypoints needed for a landmark. Clusters of 3-5 keypoints were a quarter of the
-  // clusters in the overlap on the loop and matched 16-19 % of the time (Kinect, 100 frames): with
-  // typical repeatability few of them show the 3 matches the seed's rule needs, they are seldom
-  // clustered in the keyframe too, and they are far from the seed's object-scale landmarks (6 a
-  // pose from 964 keypoints). 6 (with region_requires_depth_members false, above) keeps as many
-  // clusters matched on the loops and more on the Kinect traverse, 46 fewer on the
-  // structured-light traverse, but the loop drifts (see above); 3 = the seed's minimum.
-  int min_cluster_keypoints = 3;
+  // Intensity keypoints needed for a landmark (3 = the seed's minimum). Small clusters seldom
+  // match: with typical repeatability few of them show the 3 matches the seed's rule needs, and the
+  // same object is seldom a cluster in the keyframe too; the seed's landmarks are object-scale (6 a
+  // pose from 964 keypoints). Loop, Kinect, first 100 frames (bench/cluster_recall_bench.cpp
+  // --min-keypoints), with 6: clusters of 6-9 keypoints matched right 31 % of the time (41 of
+  // 132; 49 had no cluster of their object in the keyframe), of 10-19 73 %, of 20 or more 89 %;
+  // recall 71.8 %, precision 0.932, 427 clusters matched right. With 10: 80.1 %, 0.942, 371. The
+  // recall rises mostly because the small clusters are no longer landmarks (13 % fewer matched);
+  // those left are the ones worth keeping in a map. Clusters of 3-5 matched 16-19 % of the time.
+  int min_cluster_keypoints = 10;
 };
 
 /// Step 1 on pixels: CV_8UC1, 255 on the foreground (valid depth inside the working range, off the

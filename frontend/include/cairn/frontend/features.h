@@ -27,6 +27,9 @@ struct Keypoint {
   int octave = 0;
   bool has_depth = false;
   Eigen::Vector3d point_camera = Eigen::Vector3d::Zero();
+  // Kept by the priority budget beyond the max_features (FeatureOptions::priority_features); they
+  // follow the others in the set.
+  bool priority = false;
 };
 
 /// The keypoints of one image with their descriptors, row k of `descriptors` for keypoint k:
@@ -56,6 +59,15 @@ struct FeatureOptions {
   // with 2-20 % of their keypoints) the loop's recall rose from 56.9 to 66.3 % (measured before
   // the support-plane test), but SIFT costs ~60 % more.
   int spread_cell_px = 0;
+  // SIFT and AKAZE with max_features > 0: up to this many keypoints more, the strongest of those
+  // inside the priority mask passed to Detect that the max_features left out (the odometry passes
+  // the depth foreground, where the landmark clusters form). They come after the others and are
+  // marked (Keypoint::priority). 0 = none.
+  int priority_features = 0;
+  // SIFT with priority_features: they are chosen among the strongest priority_candidates
+  // detections (at least max_features), described in the same pass; 0 = among all detections,
+  // described after the selection, at the cost of a second image pyramid.
+  int priority_candidates = 0;
   // SIFT's contrast threshold (OpenCV's default 0.04 finds few keypoints on dim RGB-D images).
   double sift_contrast_threshold = 0.02;
   float orb_fast_threshold = 12.0F;
@@ -75,8 +87,10 @@ class FeatureDetector {
 
   const FeatureOptions& options() const { return options_; }
   /// Throws InputError when the images are empty, of the wrong type or of different sizes.
+  /// `priority` (CV_8UC1, empty = none): where FeatureOptions::priority_features are kept.
   FeatureSet Detect(const cv::Mat& grey, const cv::Mat& mask, const cv::Mat& depth,
-                    const cv::Mat& valid, const PinholeCamera& camera) const;
+                    const cv::Mat& valid, const PinholeCamera& camera,
+                    const cv::Mat& priority = cv::Mat()) const;
 
  private:
   FeatureOptions options_;

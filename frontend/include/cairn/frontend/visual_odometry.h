@@ -41,7 +41,24 @@ struct OdometryOptions {
   // mode's time, but on the 300-frame synthetic loop (5 cm per frame) the drift grows from 1.2 % to
   // 2.1 % of the path (cairn_odometry_bench), so full size stays the default. The depth keypoints are
   // always detected at full size (thin silhouettes).
-  FeatureOptions features;
+  // features.priority_features: up to 1500 keypoints more on the depth foreground, for the
+  // clusters, the strongest there among the 3000 strongest detections (priority_candidates),
+  // beyond the 1500 strongest the registration matches (the floor and the checkerboards take most
+  // of those and left some objects 3 of their 48 keypoints). The registration keeps its keypoints:
+  // with the budget given to the foreground first instead, the floor lost its keypoints and the
+  // demo's 120-frame loop fell back three times, ATE 7 mm -> 0.38 m. Measured with
+  // cairn_odometry_bench --synthetic 300 (--priority-features 0 for without): loop recall 73.4 ->
+  // 77.3 % (Kinect), 73.6 -> 77.6 % (structured light), drift 0.20 / 0.26 %; loop Kinect, first
+  // 100 frames (bench/cluster_recall_bench.cpp): 457 clusters matched right instead of 371. fr1/xyz
+  // ATE 5.00 mm either way, SIFT 76 -> 88 ms a frame (the foreground mask 2.4 ms, the candidates'
+  // descriptors the rest). Among all detections (priority_candidates 0) a second SIFT pyramid
+  // costs 21 ms a frame more. The fast (orb) mode has no priority keypoints.
+  FeatureOptions features = [] {
+    FeatureOptions f;
+    f.priority_features = 1500;
+    f.priority_candidates = 3000;
+    return f;
+  }();
   bool depth_keypoints = true;     // SIFT on the depth grey image for the clusters (seed 000)
   double depth_sift_contrast_threshold = 0.005;  // depth grey images have little texture
   bool use_clusters = true;        // extract landmark clusters (keyframes carry them)
