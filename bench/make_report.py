@@ -637,15 +637,23 @@ Reading the tables:
   guided second pass once the frame is registered (MatchClustersWithMotion: the first pass's
   associations stand when the motion confirms them, the other clusters are matched again near
   where the motion puts their keypoints, descriptor distance at most twice the first pass's
-  median) adds about 3 points on the loop and raises its precision (Kinect, 80 frames: 85.5 ->
-  90 %); on the traverse it changes recall by under a point. The seed's 85 % is not reached. `cairn_cluster_recall_bench` breaks the misses down: most are small clusters. On the
-  loop (Kinect, 80 frames, crease threshold 3e-4) clusters of 3-5 keypoints are matched right
-  16 % of the time (20 of 129; 74 have no cluster on their object in the keyframe), 6-9
-  keypoints 41 %, 10-19 70 %, 20 or more 85 % (211 of 247). Requiring 6 keypoints per landmark
-  gave 88-95 % on the traverse but 52-53 % on the loop, mostly by dropping clusters from the
-  count, so it is not the default. Without a descriptor limit the guided pass reaches 86 % on
-  the traverse (Kinect, 60 frames; 82 % with the limit): the extra pairs are keypoints at the
-  same place with unrelated descriptors, which is position, not matching, so the limit stays.
+  median) adds about 3 points on the loop and raises its precision. Then three changes:
+  - Every depth region with enough keypoints is a cluster, not only those holding depth
+    keypoints (a face bounded by creases often has none: they sit on its silhouette).
+  - A landmark needs 10 keypoints. On the loop (Kinect, 100 frames, `cairn_cluster_recall_bench`)
+    clusters of 6-9 keypoints matched right 31 % of the time, 10-19 73 %, 20 or more 89 %. The
+    recall rises mostly because the small clusters no longer count: 427 clusters matched right
+    with 6 keypoints, 371 with 10.
+  - Up to 1,500 extra SIFT keypoints on the depth foreground, for the clusters only (the strongest
+    1,500 of the image went mostly to the floor and the checkerboards and left some objects 3 of
+    their 48 keypoints): 457 matched right, loop recall +4 points over 300 frames, SIFT about
+    12 ms a frame more on fr1/xyz. The registration keeps the 1,500 strongest: giving the budget
+    to the foreground instead took the floor's keypoints away and the demo's loop failed (ATE
+    0.38 m instead of 7 mm).
+  The seed's 85 % is reached on the traverses, not on the loops, where the misses are objects with
+  a cluster in the frame and none in the keyframe (about 10 %: too few keypoints or split by
+  creases there), clusters of several objects merged into one (about 5 % wrong matches), and pairs
+  with too few keypoint matches.
 - The machine is shared with other builds and tests; the min-max spread of each row shows how
   noisy a given measurement was. Compare orders of magnitude, as the issue says.
 """
