@@ -35,6 +35,25 @@ Frame RubbleFrame(std::size_t index) {
                                   trajectory[index].timestamp, sensor, 1);
 }
 
+// Strong random texture on the left half of a 640x480 image, the same texture at a third of the
+// contrast on the right.
+cv::Mat StrongLeftWeakRightImage() {
+  cv::Mat image(480, 640, CV_8UC1);
+  cv::RNG rng(3);
+  rng.fill(image, cv::RNG::UNIFORM, 0, 256);
+  cv::GaussianBlur(image, image, cv::Size(), 2.0);
+  cv::Mat right = image.colRange(320, 640);
+  right.convertTo(right, CV_8U, 0.35, 83);
+  return image;
+}
+
+// Keypoints on the right half of StrongLeftWeakRightImage.
+int RightHalf(const FeatureSet& f) {
+  int n = 0;
+  for (const Keypoint& k : f.keypoints) n += k.pixel.x() >= 320.0F ? 1 : 0;
+  return n;
+}
+
 TEST(DepthToGrey, MapsTheRangeLinearlyAndInvalidToZero) {
   cv::Mat depth(1, 4, CV_32FC1);
   depth.at<float>(0, 0) = 1.0F;
@@ -90,19 +109,8 @@ TEST(FeatureDetector, SpreadBudgetReachesTheWeaklyTexturedHalf) {
   // right: the strongest 300 keypoints are nearly all on the left; spread over 80 px cells
   // (FeatureOptions::spread_cell_px), the right half keeps most of its keypoints (fewer than its
   // cells' share), and the budget is kept.
-  cv::Mat noise(480, 640, CV_8UC1);
-  cv::RNG rng(3);
-  rng.fill(noise, cv::RNG::UNIFORM, 0, 256);
-  cv::GaussianBlur(noise, noise, cv::Size(), 2.0);
-  cv::Mat image = noise.clone();
-  cv::Mat right = image.colRange(320, 640);
-  right.convertTo(right, CV_8U, 0.35, 83);
+  const cv::Mat image = StrongLeftWeakRightImage();
   const PinholeCamera cam;
-  auto right_half = [](const FeatureSet& f) {
-    int n = 0;
-    for (const Keypoint& k : f.keypoints) n += k.pixel.x() >= 320.0F ? 1 : 0;
-    return n;
-  };
   FeatureOptions strongest;
   strongest.max_features = 300;
   FeatureOptions spread = strongest;
@@ -113,11 +121,11 @@ TEST(FeatureDetector, SpreadBudgetReachesTheWeaklyTexturedHalf) {
   EXPECT_EQ(b.descriptors.rows, 300);
   FeatureOptions all = strongest;
   all.max_features = 0;
-  const int weak = right_half(FeatureDetector(all).Detect(image, cv::Mat(), cv::Mat(), cv::Mat(), cam));
-  std::printf("right half: %d keypoints; strongest 300: %d, spread: %d\n", weak, right_half(a), right_half(b));
+  const int weak = RightHalf(FeatureDetector(all).Detect(image, cv::Mat(), cv::Mat(), cv::Mat(), cam));
+  std::printf("right half: %d keypoints; strongest 300: %d, spread: %d\n", weak, RightHalf(a), RightHalf(b));
   ASSERT_GE(weak, 20) << "the weak half needs keypoints";
-  EXPECT_LT(right_half(a), weak / 4) << "the strongest are on the strong half";
-  EXPECT_GE(right_half(b), weak * 3 / 4) << "spread, the weak half gets most of its keypoints";
+  EXPECT_LT(RightHalf(a), weak / 4) << "the strongest are on the strong half";
+  EXPECT_GE(RightHalf(b), weak * 3 / 4) << "spread, the weak half gets most of its keypoints";
   FeatureOptions bad;
   bad.spread_cell_px = -1;
   EXPECT_THROW(FeatureDetector{bad}, InputError);
@@ -128,21 +136,10 @@ TEST(FeatureDetector, PriorityKeypointsComeFromTheMask) {
   // (FeatureOptions::priority_features), the 300 strongest are kept as without it, and after them
   // the strongest of the right half, marked; with an empty mask, or with no more candidates than
   // the budget (priority_candidates), there are none. At full size and with detection_scale 0.5.
-  cv::Mat noise(480, 640, CV_8UC1);
-  cv::RNG rng(3);
-  rng.fill(noise, cv::RNG::UNIFORM, 0, 256);
-  cv::GaussianBlur(noise, noise, cv::Size(), 2.0);
-  cv::Mat image = noise.clone();
-  cv::Mat right = image.colRange(320, 640);
-  right.convertTo(right, CV_8U, 0.35, 83);
+  const cv::Mat image = StrongLeftWeakRightImage();
   cv::Mat mask(480, 640, CV_8UC1, cv::Scalar(0));
   mask.colRange(320, 640).setTo(255);
   const PinholeCamera cam;
-  auto right_half = [](const FeatureSet& f) {
-    int n = 0;
-    for (const Keypoint& k : f.keypoints) n += k.pixel.x() >= 320.0F ? 1 : 0;
-    return n;
-  };
   auto marked = [](const FeatureSet& f) {
     int n = 0;
     for (const Keypoint& k : f.keypoints) n += k.priority ? 1 : 0;
@@ -152,7 +149,7 @@ TEST(FeatureDetector, PriorityKeypointsComeFromTheMask) {
     FeatureOptions all;
     all.max_features = 0;
     all.detection_scale = scale;
-    const int weak = right_half(FeatureDetector(all).Detect(image, cv::Mat(), cv::Mat(), cv::Mat(), cam));
+    const int weak = RightHalf(FeatureDetector(all).Detect(image, cv::Mat(), cv::Mat(), cv::Mat(), cam));
     ASSERT_GE(weak, 20) << "the weak half needs keypoints";
     FeatureOptions strongest = all;
     strongest.max_features = 300;
@@ -161,7 +158,7 @@ TEST(FeatureDetector, PriorityKeypointsComeFromTheMask) {
     const FeatureSet a = FeatureDetector(strongest).Detect(image, cv::Mat(), cv::Mat(), cv::Mat(), cam);
     const FeatureSet b = FeatureDetector(prioritised).Detect(image, cv::Mat(), cv::Mat(), cv::Mat(), cam, mask);
     std::printf("scale %.1f: right half %d keypoints; strongest 300: %d, with %d priority ones: %d\n", scale,
-                weak, right_half(a), weak / 2, right_half(b));
+                weak, RightHalf(a), weak / 2, RightHalf(b));
     ASSERT_EQ(a.size(), 300U);
     ASSERT_EQ(b.size(), 300U + weak / 2);
     EXPECT_EQ(b.descriptors.rows, static_cast<int>(b.size()));
@@ -178,7 +175,7 @@ TEST(FeatureDetector, PriorityKeypointsComeFromTheMask) {
       // (a keypoint within half a pixel of the mask's edge may fall on either side of it)
       if (i >= 300) EXPECT_GE(b.keypoints[i].pixel.x(), 319.0F) << "priority keypoints lie in the mask";
     }
-    EXPECT_LT(right_half(a), weak / 4) << "the strongest are on the strong half";
+    EXPECT_LT(RightHalf(a), weak / 4) << "the strongest are on the strong half";
     const FeatureSet c = FeatureDetector(prioritised).Detect(image, cv::Mat(), cv::Mat(), cv::Mat(), cam);
     EXPECT_EQ(c.size(), 300U) << "no mask, no priority";
     EXPECT_EQ(marked(c), 0);

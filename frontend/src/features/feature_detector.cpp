@@ -234,8 +234,8 @@ FeatureSet FeatureDetector::Detect(const cv::Mat& grey, const cv::Mat& mask, con
   if (!two_pass) primary = cv_keypoints.size();
   if (select_after && static_cast<int>(cv_keypoints.size()) > options_.max_features) {
     // AKAZE has no cap of its own, SIFT's candidates are more than the budget: keep the strongest
-    // responses (the priority mask's first, spread over the image when asked; the keypoints are at
-    // full resolution here).
+    // responses (spread over the image when asked; the keypoints are at full resolution here), then
+    // the strongest of the rest inside the priority mask.
     std::vector<int> order =
         SelectKeypoints(cv_keypoints, options_.max_features, grey.size(), spread ? options_.spread_cell_px : 0.0);
     primary = order.size();
