@@ -416,6 +416,17 @@ TEST(DepthClusters, NeverSpanTwoObjectsSeparatedByADepthStep) {
       << "both boxes give a landmark";
   // The wall fills most of the view: it is the support plane, i.e. background.
   EXPECT_EQ(objects_with_landmarks.count(1), 0U);
+
+  // With the foreground mask computed by the caller (once for several steps): the same clusters.
+  const cv::Mat foreground = DepthForegroundMask(frame, options);
+  const std::vector<LandmarkCluster> again = ClusterLandmarks(frame, d.depth, d.intensity, options, nullptr, foreground);
+  ASSERT_EQ(again.size(), clusters.size());
+  for (std::size_t c = 0; c < clusters.size(); ++c) EXPECT_EQ(again[c].keypoints, clusters[c].keypoints);
+  EXPECT_EQ(cv::norm(ForegroundDepthGrey(frame, foreground), ForegroundDepthGrey(frame, options), cv::NORM_INF), 0.0);
+  const cv::Mat wrong_size(10, 10, CV_8UC1, cv::Scalar(255));
+  EXPECT_THROW(ClusterLandmarks(frame, d.depth, d.intensity, options, nullptr, wrong_size), InputError);
+  EXPECT_THROW(ForegroundDepthGrey(frame, wrong_size), InputError);
+  EXPECT_THROW(ForegroundDepthGrey(frame, cv::Mat(foreground.size(), CV_32FC1)), InputError);
 }
 
 TEST(DepthClusters, LandmarkGeometryMatchesItsKeypoints) {

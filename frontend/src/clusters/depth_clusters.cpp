@@ -103,6 +103,13 @@ void CheckInputs(const Frame& frame, const FeatureSet& depth_features, const Fea
   CheckFeatures(intensity_features, "intensity", frame.image);
 }
 
+// A foreground mask passed in by the caller (DepthForegroundMask of the frame).
+void CheckForeground(const Frame& frame, const cv::Mat& foreground) {
+  if (foreground.type() != CV_8UC1) Fail("the foreground mask must be CV_8UC1");
+  if (foreground.size() != frame.image.size())
+    Fail("the foreground mask is " + SizeText(foreground) + " but the image is " + SizeText(frame.image));
+}
+
 clusters::DepthRegionOptions RegionOptionsFrom(const DepthClusterOptions& o) {
   clusters::DepthRegionOptions r;
   r.step_m = o.region_step_m;
@@ -418,7 +425,12 @@ cv::Mat DepthForegroundMask(const Frame& frame, const DepthClusterOptions& optio
 }
 
 cv::Mat ForegroundDepthGrey(const Frame& frame, const DepthClusterOptions& options) {
-  const cv::Mat foreground = DepthForegroundMask(frame, options);
+  return ForegroundDepthGrey(frame, DepthForegroundMask(frame, options));
+}
+
+cv::Mat ForegroundDepthGrey(const Frame& frame, const cv::Mat& foreground) {
+  CheckInputs(frame, FeatureSet{}, FeatureSet{});
+  CheckForeground(frame, foreground);
   if (frame.depth.empty()) return cv::Mat(frame.image.size(), CV_8UC1, cv::Scalar(255));
   cv::Mat grey = DepthToGrey(frame.depth, foreground);
   grey.setTo(255, foreground == 0);
@@ -427,9 +439,11 @@ cv::Mat ForegroundDepthGrey(const Frame& frame, const DepthClusterOptions& optio
 
 std::vector<LandmarkCluster> ClusterLandmarks(const Frame& frame, const FeatureSet& depth_features,
                                               const FeatureSet& intensity_features,
-                                              const DepthClusterOptions& options, ClusteringReport* report) {
+                                              const DepthClusterOptions& options, ClusteringReport* report,
+                                              const cv::Mat& foreground) {
   CheckOptions(options);
   CheckInputs(frame, depth_features, intensity_features);
+  if (!foreground.empty()) CheckForeground(frame, foreground);
   ClusteringReport local;
   ClusteringReport& out = report != nullptr ? *report : local;
   out = ClusteringReport{};
@@ -442,7 +456,7 @@ std::vector<LandmarkCluster> ClusterLandmarks(const Frame& frame, const FeatureS
 
   DepthView view;
   view.depth = frame.depth;
-  view.valid = Foreground(frame, options);
+  view.valid = foreground.empty() ? Foreground(frame, options) : foreground;
   // Step 1.
   std::vector<DepthNode> nodes = clusters::MergeCloseNodes(
       ForegroundDepthKeypoints(depth_features, view, &out.background_removed), options.merge_radius_px,

@@ -88,6 +88,7 @@ struct FrameData {
   // keyframes[record] (read them through Impl::Features and friends, never directly).
   int record = -1;
   FeatureSet features;
+  cv::Mat foreground;      // DepthForegroundMask, once it is needed (Impl::Foreground)
   bool clustered = false;  // depth_features, clusters and clustering are computed
   FeatureSet depth_features;
   std::vector<LandmarkCluster> clusters;
@@ -201,17 +202,25 @@ struct VisualOdometry::Impl {
     return options.use_clusters && (options.clusters_every_frame || options.register_with_clusters);
   }
 
+  // The frame's depth foreground (background subtraction, seed 000 Sect. 3.2.1 step 1), computed
+  // once for the priority keypoints, the depth keypoints and the clusters.
+  const cv::Mat& Foreground(FrameData& d) const {
+    if (d.foreground.empty()) d.foreground = DepthForegroundMask(d.frame, options.clusters);
+    return d.foreground;
+  }
+
   // Depth keypoints and landmark clusters (seed 000 Sect. 3.2), once per frame when first needed:
   // keyframes, cluster registration, recall evaluation, the frame detail.
   void Cluster(FrameData& d, OdometryStageTimes* times) const {
     if (d.clustered || !options.use_clusters || options.mode == OdometryMode::kDsig) return;
     auto start = Clock::now();
     // The seed's depth keypoints: on the foreground's depth grey image (background subtracted).
-    const cv::Mat depth_grey = ForegroundDepthGrey(d.frame, options.clusters);
+    const cv::Mat depth_grey = ForegroundDepthGrey(d.frame, Foreground(d));
     d.depth_features = depth_detector.Detect(depth_grey, cv::Mat(), d.frame.depth, d.valid, d.frame.camera);
     times->detect_depth += MillisecondsSince(start);
     start = Clock::now();
-    d.clusters = ClusterLandmarks(d.frame, d.depth_features, d.features, options.clusters, &d.clustering);
+    d.clusters = ClusterLandmarks(d.frame, d.depth_features, d.features, options.clusters, &d.clustering,
+                                  Foreground(d));
     times->cluster += MillisecondsSince(start);
     d.clustered = true;
   }
@@ -271,7 +280,7 @@ struct VisualOdometry::Impl {
     // The extra keypoint budget goes to the depth foreground, where the landmark clusters form.
     const bool prioritised = options.use_clusters && options.features.priority_features > 0 &&
                              options.features.max_features > 0 && detector.options().detector != DetectorKind::kOrb;
-    const cv::Mat priority = prioritised ? DepthForegroundMask(frame, options.clusters) : cv::Mat();
+    const cv::Mat priority = prioritised ? Foreground(data) : cv::Mat();
     data.features = detector.Detect(IntensityImage(frame), cv::Mat(), frame.depth, data.valid, frame.camera,
                                     priority);
     times->detect_intensity = MillisecondsSince(start);

@@ -204,6 +204,9 @@ cv::Mat DepthForegroundMask(const Frame& frame, const DepthClusterOptions& optio
 /// is the colour of the nearest surfaces). CV_8UC1. Depth grey images have little texture: SIFT
 /// needs a low contrast threshold on them (0.005 rather than 0.02) and no cap on the count.
 cv::Mat ForegroundDepthGrey(const Frame& frame, const DepthClusterOptions& options = {});
+/// As above from the frame's DepthForegroundMask, computed once by a caller that needs it for
+/// several steps. Throws InputError when it is not CV_8UC1 of the frame's size.
+cv::Mat ForegroundDepthGrey(const Frame& frame, const cv::Mat& foreground);
 
 /// Clusters `depth_features` (detected on ForegroundDepthGrey of the frame) and assigns the
 /// intensity keypoints inside each cluster boundary. Keypoints outside every cluster are dropped
@@ -212,9 +215,12 @@ cv::Mat ForegroundDepthGrey(const Frame& frame, const DepthClusterOptions& optio
 /// clusters.
 /// Throws InputError for an empty frame, depth that is not CV_32FC1, mismatched image sizes,
 /// keypoints outside the image, descriptor rows that do not match the keypoints, or invalid options.
+/// `foreground`: the frame's DepthForegroundMask with these options when the caller has it (empty:
+/// computed here); InputError when it is not CV_8UC1 of the frame's size.
 std::vector<LandmarkCluster> ClusterLandmarks(const Frame& frame, const FeatureSet& depth_features,
                                               const FeatureSet& intensity_features,
                                               const DepthClusterOptions& options = {},
-                                              ClusteringReport* report = nullptr);
+                                              ClusteringReport* report = nullptr,
+                                              const cv::Mat& foreground = cv::Mat());
 
 }  // namespace cairn
