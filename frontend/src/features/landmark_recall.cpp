@@ -86,6 +86,7 @@ RecallCounts EvaluateKeypointRecall(const Frame& frame_a, const FeatureSet& feat
   std::map<int, int> partner;
   for (const KeypointMatch& m : matches) partner[m.a] = m.b;
   for (std::size_t i = 0; i < features_a.size(); ++i) {
+    if (features_a.keypoints[i].priority) continue;  // not part of the single-keypoint baseline
     const std::optional<Eigen::Vector2f> uv = TrueProjection(frame_a, features_a.keypoints[i], frame_b);
     const auto it = partner.find(static_cast<int>(i));
     const bool right = it != partner.end() && uv &&
