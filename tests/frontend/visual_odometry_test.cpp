@@ -74,7 +74,8 @@ TEST(VisualOdometry, SidewaysBaselineIsRegisteredWithoutBias) {
   // FLANN's randomised kd-trees draw from std::rand (and OpenCV's RNG): without a fixed state the
   // outcome depended on the tests run before. Over 12 std::srand states this pair was registered
   // within 0.40-0.50 mm in 10 and 2.8 mm in 2 with region_requires_depth_members and
-  // min_cluster_keypoints 3; with false / 6, in 11 and 4.6 mm in 1.
+  // min_cluster_keypoints 3; with false / 6, in 11 and 4.6 mm in 1 (measured before the defaults
+  // became false / 10 with the foreground's extra keypoints; the bound below holds with them).
   std::srand(1);
   cv::theRNG().state = 1;
   synthetic::TrajectoryOptions to;
