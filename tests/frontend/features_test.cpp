@@ -13,6 +13,7 @@
 
 #include "cairn/frontend/cluster_matching.h"
 #include "cairn/frontend/features.h"
+#include "cairn/frontend/landmark_recall.h"
 #include "cairn/frontend/synthetic/sensor_models.h"
 #include "cairn/frontend/synthetic/trajectories.h"
 #include "cairn/graph/error.h"
@@ -201,6 +202,25 @@ TEST(FeatureDetector, PriorityKeypointsComeFromTheMask) {
   EXPECT_THROW(FeatureDetector{bad}, InputError);
   const FeatureDetector detector;
   EXPECT_THROW(detector.Detect(image, cv::Mat(), cv::Mat(), cv::Mat(), cam, cv::Mat(10, 10, CV_8UC1)), InputError);
+}
+
+TEST(KeypointRecall, CountsOnlyTheGivenSubset) {
+  // Two frames of the rubble traverse: the recall of single-keypoint matching over all keypoints,
+  // and over the first half only (the keypoints that were matched), whose overlap is smaller.
+  const Frame a = RubbleFrame(0), b = RubbleFrame(1);
+  const FeatureDetector detector;
+  const FeatureSet fa = detector.Detect(IntensityImage(a), cv::Mat(), a.depth, cv::Mat(), a.camera);
+  const FeatureSet fb = detector.Detect(IntensityImage(b), cv::Mat(), b.depth, cv::Mat(), b.camera);
+  std::vector<int> half(fa.size() / 2);
+  std::iota(half.begin(), half.end(), 0);
+  const std::vector<KeypointMatch> matches = MatchKeypoints(fa, half, fb, {});
+  const RecallCounts all = EvaluateKeypointRecall(a, fa, b, fb, matches);
+  const RecallCounts subset = EvaluateKeypointRecall(a, fa, b, fb, matches, half);
+  EXPECT_GT(subset.in_overlap, 0);
+  EXPECT_LT(subset.in_overlap, all.in_overlap);
+  EXPECT_EQ(subset.matched_correctly, all.matched_correctly) << "the matches are all in the subset";
+  EXPECT_GT(subset.Recall(), all.Recall());
+  EXPECT_THROW(EvaluateKeypointRecall(a, fa, b, fb, matches, {static_cast<int>(fa.size())}), InputError);
 }
 
 TEST(FeatureDetector, BadImagesAreClearErrors) {

@@ -3,6 +3,10 @@
 #include <cmath>
 #include <map>
 #include <optional>
+#include <string>
+#include <vector>
+
+#include "cairn/graph/error.h"
 
 namespace cairn {
 
@@ -80,13 +84,20 @@ RecallCounts EvaluateClusterRecall(const Frame& frame_a, const FeatureSet& featu
 
 RecallCounts EvaluateKeypointRecall(const Frame& frame_a, const FeatureSet& features_a, const Frame& frame_b,
                                     const FeatureSet& features_b, const std::vector<KeypointMatch>& matches,
-                                    double pixel_tolerance) {
+                                    const std::vector<int>& subset_a, double pixel_tolerance) {
+  std::vector<bool> counted(features_a.size(), subset_a.empty());
+  for (int i : subset_a) {
+    if (i < 0 || static_cast<std::size_t>(i) >= features_a.size())
+      throw InputError("keypoint recall: subset index " + std::to_string(i) + " outside the " +
+                       std::to_string(features_a.size()) + " keypoints");
+    counted[static_cast<std::size_t>(i)] = true;
+  }
   RecallCounts counts;
   if (!HasRecallTruth(frame_a) || !HasRecallTruth(frame_b)) return counts;
   std::map<int, int> partner;
   for (const KeypointMatch& m : matches) partner[m.a] = m.b;
   for (std::size_t i = 0; i < features_a.size(); ++i) {
-    if (features_a.keypoints[i].priority) continue;  // not part of the single-keypoint baseline
+    if (!counted[i]) continue;
     const std::optional<Eigen::Vector2f> uv = TrueProjection(frame_a, features_a.keypoints[i], frame_b);
     const auto it = partner.find(static_cast<int>(i));
     const bool right = it != partner.end() && uv &&

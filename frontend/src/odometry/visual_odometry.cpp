@@ -296,11 +296,12 @@ struct VisualOdometry::Impl {
   // The keypoints matched one by one for the registration: with depth, and not one of the
   // foreground's extra keypoints (Keypoint::priority), which are there for the clusters: the
   // registration sees the strongest keypoints wherever they are (the floor's too).
-  static bool RegistrationKeypoint(const Keypoint& k) { return k.has_depth && !k.priority; }
-  static std::vector<int> RegistrationKeypoints(const FeatureSet& f) {
+  // with_depth: only those with depth (the registration's); false: with or without (the
+  // single-keypoint baseline of the recall evaluation).
+  static std::vector<int> RegistrationKeypoints(const FeatureSet& f, bool with_depth) {
     std::vector<int> subset;
     for (std::size_t i = 0; i < f.size(); ++i)
-      if (!f.keypoints[i].priority) subset.push_back(static_cast<int>(i));
+      if (!f.keypoints[i].priority && (f.keypoints[i].has_depth || !with_depth)) subset.push_back(static_cast<int>(i));
     return subset;
   }
 
@@ -322,17 +323,10 @@ struct VisualOdometry::Impl {
     if (!with_clusters ||
         (options.single_keypoint_fallback && static_cast<int>(matches.size()) < options.min_inliers)) {
       result->single_keypoints = with_clusters;
-      std::vector<int> with_depth_current;
-      for (std::size_t i = 0; i < features_current.size(); ++i)
-        if (RegistrationKeypoint(features_current.keypoints[i])) with_depth_current.push_back(static_cast<int>(i));
-      if (!reference.keypoint_index) {  // once per reference: every frame registered to it reuses it
-        std::vector<int> with_depth_reference;
-        for (std::size_t i = 0; i < features_reference.size(); ++i)
-          if (RegistrationKeypoint(features_reference.keypoints[i]))
-            with_depth_reference.push_back(static_cast<int>(i));
-        reference.keypoint_index.emplace(features_reference, std::move(with_depth_reference),
+      const std::vector<int> with_depth_current = RegistrationKeypoints(features_current, true);
+      if (!reference.keypoint_index)  // once per reference: every frame registered to it reuses it
+        reference.keypoint_index.emplace(features_reference, RegistrationKeypoints(features_reference, true),
                                          options.registration_flann_checks);
-      }
       matches = reference.keypoint_index->Match(features_current, with_depth_current, options.matching.ratio);
       result->single_matches = matches;
     }
@@ -583,17 +577,17 @@ struct VisualOdometry::Impl {
       out->appearance_cluster_recall = EvaluateClusterRecall(
           current.frame, features_current, Clusters(current), reference.frame, features_reference,
           Clusters(reference), *registration.appearance_cluster_matches);
-    if (registration.single_matches) {
-      out->keypoint_recall = EvaluateKeypointRecall(current.frame, features_current, reference.frame,
-                                                    features_reference, *registration.single_matches);
-    } else {
-      const std::vector<KeypointMatch> single =
-          MatchKeypoints(features_current, RegistrationKeypoints(features_current), features_reference,
-                         RegistrationKeypoints(features_reference), options.matching.ratio,
-                         options.matching.flann_checks);
-      out->keypoint_recall =
-          EvaluateKeypointRecall(current.frame, features_current, reference.frame, features_reference, single);
-    }
+    // The single-keypoint baseline: the detector's budget, as the registration matches it (the
+    // foreground's extra keypoints are for the clusters).
+    const std::vector<int> baseline_current = RegistrationKeypoints(features_current, false);
+    std::vector<KeypointMatch> single;
+    if (!registration.single_matches)
+      single = MatchKeypoints(features_current, baseline_current, features_reference,
+                              RegistrationKeypoints(features_reference, false), options.matching.ratio,
+                              options.matching.flann_checks);
+    out->keypoint_recall = EvaluateKeypointRecall(
+        current.frame, features_current, reference.frame, features_reference,
+        registration.single_matches ? *registration.single_matches : single, baseline_current);
     out->times.evaluation += MillisecondsSince(start);
   }
 

@@ -48,12 +48,11 @@ RecallCounts EvaluateClusterRecall(const Frame& frame_a, const FeatureSet& featu
                                    const std::vector<LandmarkCluster>& clusters_b,
                                    const ClusterMatchResult& matches);
 
-/// A keypoint of view a (with depth) is in the overlap when it is visible in view b; a match is
-/// right when the matched keypoint lies within `pixel_tolerance` of its true projection. The
-/// foreground's extra keypoints (Keypoint::priority) are not counted: the single-keypoint baseline
-/// matches the detector's budget, as the registration does.
+/// A keypoint of view a (with depth; of `subset_a`, indices, when it is not empty: the keypoints
+/// that were matched) is in the overlap when it is visible in view b; a match is right when the
+/// matched keypoint lies within `pixel_tolerance` of its true projection.
 RecallCounts EvaluateKeypointRecall(const Frame& frame_a, const FeatureSet& features_a, const Frame& frame_b,
                                     const FeatureSet& features_b, const std::vector<KeypointMatch>& matches,
-                                    double pixel_tolerance = 4.0);
+                                    const std::vector<int>& subset_a = {}, double pixel_tolerance = 4.0);
 
 }  // namespace cairn
