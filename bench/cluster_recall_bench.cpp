@@ -386,6 +386,7 @@ int main(int argc, char** argv) {
     else if (arg == "--min-area") options.clusters.region_min_area_px = std::stoi(next());
     else if (arg == "--clearance") options.clusters.keypoint_clearance_px = std::stoi(next());
     else if (arg == "--concave-creases") options.clusters.region_crease_concave_only = true;
+    else if (arg == "--neck") options.clusters.region_neck_px = std::stoi(next());
     else if (arg == "--regions-without-members") options.clusters.region_requires_depth_members = false;
     else if (arg == "--regions-need-members") options.clusters.region_requires_depth_members = true;
     else if (arg == "--no-guided") options.guided_cluster_matching = false;
@@ -394,6 +395,7 @@ int main(int argc, char** argv) {
     else if (arg == "--guided-depth") options.guided_matching.depth_tolerance_m = std::stod(next());
     else if (arg == "--guided-distance-factor") options.guided_matching.max_distance_factor = std::stof(next());
     else if (arg == "--guided-no-mutual") options.guided_matching.mutual_clusters = false;
+    else if (arg == "--guided-one-to-one") options.guided_matching.share_clusters_of_b = false;
     else if (arg == "--keyframe-min-matches") options.keyframe_min_matches = std::stoi(next());
     else if (arg == "--no-rigid") options.matching.rigid_check_threshold_m = 0;
     else if (arg == "--global-ratio") options.matching.ratio_within_cluster_pairs = false;

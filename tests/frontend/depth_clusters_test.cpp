@@ -380,6 +380,44 @@ TEST(DepthClusterRegions, OnlyConcaveCreasesBoundRegions) {
   }
 }
 
+// Labelled pixels, and whether every pixel of `valid` is labelled.
+int LabelledPixels(const clusters::DepthRegions& r) { return cv::countNonZero(r.labels > 0); }
+
+TEST(DepthClusterRegions, NecksSplitRegionsHolesAndThinObjectsDoNot) {
+  // A frontal plane at 1 m seen through a mask: two 50 px squares joined by a bridge 4 px wide,
+  // a square perforated by single pixels without depth (a structured-light sensor's dark
+  // texture), and a bar 6 px wide (too thin for any core).
+  const cv::Mat depth(120, 260, CV_32FC1, cv::Scalar(1.0F));
+  cv::Mat valid(depth.size(), CV_8UC1, cv::Scalar(0));
+  valid(cv::Rect(10, 10, 50, 50)).setTo(255);
+  valid(cv::Rect(80, 10, 50, 50)).setTo(255);
+  valid(cv::Rect(60, 30, 20, 4)).setTo(255);  // the bridge
+  valid(cv::Rect(150, 10, 60, 60)).setTo(255);
+  for (int v = 12; v < 68; v += 5)
+    for (int u = 152; u < 208; u += 5) valid.at<unsigned char>(v, u) = 0;
+  valid(cv::Rect(230, 10, 6, 100)).setTo(255);  // the bar
+  clusters::DepthRegionOptions options;
+  const clusters::DepthRegions whole = clusters::SegmentDepthRegions(depth, valid, cv::Mat(), options);
+  EXPECT_EQ(whole.labels.at<int>(35, 35), whole.labels.at<int>(35, 105)) << "without the split the bridge joins them";
+  options.neck_px = 4;
+  const clusters::DepthRegions split = clusters::SegmentDepthRegions(depth, valid, cv::Mat(), options);
+  EXPECT_GT(split.labels.at<int>(35, 35), 0);
+  EXPECT_GT(split.labels.at<int>(35, 105), 0);
+  EXPECT_NE(split.labels.at<int>(35, 35), split.labels.at<int>(35, 105)) << "the bridge is a neck";
+  EXPECT_EQ(RegionCount(split, cv::Rect(150, 10, 60, 60)), 1) << "single-pixel holes do not cut a surface";
+  EXPECT_EQ(RegionCount(split, cv::Rect(230, 10, 6, 100)), 1) << "a thin object stays one region";
+  EXPECT_EQ(split.count, 4);
+  // No pixel is lost: the bridge's pixels join the nearer square.
+  EXPECT_EQ(LabelledPixels(split), LabelledPixels(whole));
+  EXPECT_EQ(LabelledPixels(split), cv::countNonZero(valid));
+  EXPECT_EQ(split.labels.at<int>(31, 62), split.labels.at<int>(35, 35));
+  EXPECT_EQ(split.labels.at<int>(31, 78), split.labels.at<int>(35, 105));
+  // A bridge as wide as the neck test (9 px) is no neck.
+  valid(cv::Rect(60, 26, 20, 12)).setTo(255);
+  const clusters::DepthRegions wide = clusters::SegmentDepthRegions(depth, valid, cv::Mat(), options);
+  EXPECT_EQ(wide.labels.at<int>(35, 35), wide.labels.at<int>(35, 105));
+}
+
 TEST(DepthClusterRegions, SilhouetteKeypointTakesTheNearerRegion) {
   const cv::Mat depth = RoofWithBlock(0.0F, 1);
   const cv::Mat valid(depth.size(), CV_8UC1, cv::Scalar(255));
@@ -406,8 +444,10 @@ TEST(DepthClusters, NeverSpanTwoObjectsSeparatedByADepthStep) {
   for (const LandmarkCluster& c : clusters) {
     const std::set<int> members = MemberObjects(frame, c, d.depth);
     const std::set<int> keypoints = KeypointObjects(frame, c, d.intensity);
-    // Zero tolerance: the objects are bounded by depth steps of 0.5 m and more.
-    EXPECT_EQ(members.size(), 1U) << "cluster " << c.id << " has members on " << members.size() << " objects";
+    // Zero tolerance: the objects are bounded by depth steps of 0.5 m and more. A cluster may have
+    // no depth keypoint of its own (a face, or a part of one split off at a neck, whose depth
+    // keypoints sit on the silhouette: region_requires_depth_members is off).
+    EXPECT_LE(members.size(), 1U) << "cluster " << c.id << " has members on " << members.size() << " objects";
     EXPECT_EQ(keypoints.size(), 1U) << "cluster " << c.id << " has keypoints on " << keypoints.size() << " objects";
     if (keypoints.size() == 1) objects_with_landmarks.insert(*keypoints.begin());
     EXPECT_GE(static_cast<int>(c.keypoints.size()), options.min_cluster_keypoints);

@@ -2,6 +2,7 @@
 // motion it associates clusters by keypoints that appear where the motion puts them, and drops
 // associations that disagree with it.
 
+#include <set>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -158,6 +159,44 @@ TEST(GuidedClusterMatching, AnAssociationThatDisagreesWithTheMotionIsDropped) {
   const Pose3 off = Pose3(Eigen::Quaterniond::Identity(), Eigen::Vector3d(1.5, 0, 0)) * v.T_b_a;
   const ClusterMatchResult lost = MatchClustersWithMotion(v.fa, ca, v.fb, cb, off, v.b.camera, MatchClusters(v.fa, ca, v.fb, cb));
   EXPECT_TRUE(lost.clusters.empty());
+}
+
+TEST(GuidedClusterMatching, TwoClustersOfOneObjectMayShareItsClusterInTheOtherView) {
+  // The centre cell of a cut in two clusters (one object whose faces a crease or a neck cut
+  // apart), whole in b: with share_clusters_of_b both halves are associated with it.
+  const TwoViews v = LoopViews(40, 41);
+  const std::vector<int> identity = {0, 1, 2, 3, 4, 5, 6, 7, 8};
+  std::vector<LandmarkCluster> ca = GridClusters(v.fa, v.a.camera, identity);
+  const std::vector<LandmarkCluster> cb = GridClusters(v.fb, v.b.camera, identity);
+  LandmarkCluster right_half;
+  right_half.id = 9;
+  std::vector<int> left_half;
+  for (int k : ca[4].keypoints)
+    (v.fa.keypoints[static_cast<std::size_t>(k)].pixel.x() < 0.5F * v.a.camera.width ? left_half : right_half.keypoints)
+        .push_back(k);
+  ca[4].keypoints = left_half;
+  ca.push_back(right_half);
+  ASSERT_GE(left_half.size(), 20u);
+  ASSERT_GE(right_half.keypoints.size(), 20u);
+  const ClusterMatchResult appearance = MatchClusters(v.fa, ca, v.fb, cb);
+  auto partners_of_centre = [](const ClusterMatchResult& r) {
+    std::set<int> a;
+    for (const ClusterMatch& m : r.clusters)
+      if (m.cluster_b == 4) a.insert(m.cluster_a);
+    return a;
+  };
+  EXPECT_EQ(partners_of_centre(appearance).size(), 1u) << "the appearance pass is one to one";
+  const ClusterMatchResult shared = MatchClustersWithMotion(v.fa, ca, v.fb, cb, v.T_b_a, v.b.camera, appearance);
+  EXPECT_EQ(partners_of_centre(shared), (std::set<int>{4, 9}));
+  // A keypoint of b supports one association only.
+  std::set<int> used_b;
+  for (const ClusterMatch& m : shared.clusters)
+    for (const KeypointMatch& k : m.matches) EXPECT_TRUE(used_b.insert(k.b).second) << "keypoint " << k.b;
+  GuidedClusterMatchOptions one_to_one;
+  one_to_one.share_clusters_of_b = false;
+  const ClusterMatchResult single =
+      MatchClustersWithMotion(v.fa, ca, v.fb, cb, v.T_b_a, v.b.camera, appearance, one_to_one);
+  EXPECT_EQ(partners_of_centre(single).size(), 1u);
 }
 
 TEST(GuidedClusterMatching, BadClustersAreClearErrors) {

@@ -68,6 +68,7 @@ void CheckOptions(const DepthClusterOptions& o) {
   if (o.region_step_m < 0.0F || o.region_step_per_m2 < 0.0F || o.region_search_px < 0)
     Fail("options: region_step_m, region_step_per_m2 and region_search_px must be >= 0");
   if (o.region_min_area_px < 1) Fail("options: region_min_area_px must be >= 1");
+  if (o.region_neck_px < 0) Fail("options: region_neck_px must be >= 0");
   if (o.region_crease_threshold < 0.0F || !(o.region_crease_sigma_px > 0.0))
     Fail("options: need region_crease_threshold >= 0 and region_crease_sigma_px > 0");
 }
@@ -118,6 +119,7 @@ clusters::DepthRegionOptions RegionOptionsFrom(const DepthClusterOptions& o) {
   r.crease_threshold = o.region_crease_threshold;
   r.crease_sigma_px = o.region_crease_sigma_px;
   r.crease_concave_only = o.region_crease_concave_only;
+  r.neck_px = o.region_neck_px;
   return r;
 }
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <vector>
 
 #include <opencv2/imgproc.hpp>
 
@@ -10,6 +12,77 @@ namespace cairn::clusters {
 namespace {
 
 float StepLimit(const DepthRegionOptions& o, float z) { return o.step_m + o.step_per_m2 * z * z; }
+
+// Small holes: components of `mask` (connectivity 4 or 8) of at most max_area pixels, set to 255 in
+// `filled`.
+void FillSmall(const cv::Mat& mask, int connectivity, double max_area, cv::Mat& filled) {
+  if (max_area <= 0.0) return;
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, connectivity, CV_32S);
+  std::vector<unsigned char> small(static_cast<std::size_t>(n), 0);
+  for (int l = 1; l < n; ++l) small[static_cast<std::size_t>(l)] = stats.at<int>(l, cv::CC_STAT_AREA) <= max_area;
+  for (int v = 0; v < labels.rows; ++v) {
+    const int* label = labels.ptr<int>(v);
+    unsigned char* out = filled.ptr<unsigned char>(v);
+    for (int u = 0; u < labels.cols; ++u)
+      if (small[static_cast<std::size_t>(label[u])] != 0) out[u] = 255;
+  }
+}
+
+// The components of `open` (4-connected), split where they narrow to less than 2 neck_px + 1
+// pixels: the cores that survive an erosion by a disc of radius neck_px (through small holes:
+// depth noise closes single pixels, a structured-light sensor leaves dark texture without depth)
+// seed the parts, and every open pixel joins the nearest core of its component; a component
+// without a core (a thin object) stays whole. Returns the label count (0 = not open).
+int SplitAtNecks(const cv::Mat& open, const cv::Mat& valid, int neck_px, cv::Mat* labels) {
+  const int side = 2 * neck_px + 1;
+  cv::Mat whole;
+  const int components = cv::connectedComponents(open, whole, 4, CV_32S);
+  cv::Mat core = open.clone();
+  FillSmall((valid != 0) & (open == 0), 8, 3.0 * side, core);    // closed specks in a surface
+  FillSmall(valid == 0, 4, 8.0 * side * side, core);           // holes without depth
+  cv::erode(core, core, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(side, side)), cv::Point(-1, -1), 1,
+            cv::BORDER_CONSTANT, cv::Scalar(0));
+  core &= open;
+  cv::Mat core_labels;
+  const int cores = cv::connectedComponents(core, core_labels, 4, CV_32S);
+  // Each pixel's nearest core pixel (Euclidean, OpenCV labels the zero pixels' components).
+  cv::Mat distance, nearest;
+  cv::distanceTransform(core == 0, distance, nearest, cv::DIST_L2, cv::DIST_MASK_5, cv::DIST_LABEL_CCOMP);
+  std::map<int, int> core_of_nearest;           // distanceTransform's label -> core label
+  std::vector<int> component_of_core(static_cast<std::size_t>(cores), 0);
+  std::vector<int> cores_in(static_cast<std::size_t>(components), 0);
+  for (int v = 0; v < core.rows; ++v)
+    for (int u = 0; u < core.cols; ++u) {
+      const int c = core_labels.at<int>(v, u);
+      if (c == 0) continue;
+      core_of_nearest.emplace(nearest.at<int>(v, u), c);
+      if (component_of_core[static_cast<std::size_t>(c)] == 0) {
+        component_of_core[static_cast<std::size_t>(c)] = whole.at<int>(v, u);
+        ++cores_in[static_cast<std::size_t>(whole.at<int>(v, u))];
+      }
+    }
+  // Components without a core keep a label of their own, after the cores'.
+  std::vector<int> own_label(static_cast<std::size_t>(components), 0);
+  int count = cores;
+  for (int w = 1; w < components; ++w)
+    if (cores_in[static_cast<std::size_t>(w)] == 0) own_label[static_cast<std::size_t>(w)] = count++;
+  *labels = cv::Mat(open.size(), CV_32SC1, cv::Scalar(0));
+  for (int v = 0; v < open.rows; ++v)
+    for (int u = 0; u < open.cols; ++u) {
+      const int w = whole.at<int>(v, u);
+      if (w == 0) continue;
+      if (cores_in[static_cast<std::size_t>(w)] == 0) {
+        labels->at<int>(v, u) = own_label[static_cast<std::size_t>(w)];
+        continue;
+      }
+      const auto c = core_of_nearest.find(nearest.at<int>(v, u));
+      // The nearest core across a boundary belongs to another component: no region here.
+      if (c != core_of_nearest.end() && component_of_core[static_cast<std::size_t>(c->second)] == w)
+        labels->at<int>(v, u) = c->second;
+    }
+  return count;
+}
 
 }  // namespace
 
@@ -84,12 +157,17 @@ DepthRegions SegmentDepthRegions(const cv::Mat& depth, const cv::Mat& valid, con
     open.setTo(0, CreaseStrength(depth, valid, options.crease_sigma_px, options.crease_concave_only) >
                       options.crease_threshold);
   DepthRegions regions;
-  cv::Mat stats, centroids;
-  const int n = cv::connectedComponentsWithStats(open, regions.labels, stats, centroids, 4, CV_32S);
+  const int n = options.neck_px > 0 ? SplitAtNecks(open, valid, options.neck_px, &regions.labels)
+                                    : cv::connectedComponents(open, regions.labels, 4, CV_32S);
+  std::vector<int> area(static_cast<std::size_t>(n), 0);
+  for (int v = 0; v < regions.labels.rows; ++v) {
+    const int* label = regions.labels.ptr<int>(v);
+    for (int u = 0; u < regions.labels.cols; ++u) ++area[static_cast<std::size_t>(label[u])];
+  }
   // Relabel: drop the specks, number the rest 1..count.
   std::vector<int> relabel(static_cast<std::size_t>(n), 0);
   for (int l = 1; l < n; ++l)
-    if (stats.at<int>(l, cv::CC_STAT_AREA) >= options.min_area_px) relabel[static_cast<std::size_t>(l)] = ++regions.count;
+    if (area[static_cast<std::size_t>(l)] >= options.min_area_px) relabel[static_cast<std::size_t>(l)] = ++regions.count;
   for (int v = 0; v < regions.labels.rows; ++v) {
     int* label = regions.labels.ptr<int>(v);
     for (int u = 0; u < regions.labels.cols; ++u) label[u] = relabel[static_cast<std::size_t>(label[u])];

@@ -33,6 +33,13 @@ struct DepthRegionOptions {
   // against it) the surface folds away from the camera, a valley: 1/z curves up across it.
   // false = every crease (the norm of the Hessian) bounds regions.
   bool crease_concave_only = false;
+  // A region is split where it narrows to less than 2 neck_px + 1 pixels (two objects touching at
+  // a corner or along a short contact): the parts of it that survive an erosion by a disc of
+  // radius neck_px (bridging small holes: closed specks up to 3 (2 neck_px + 1) pixels, holes
+  // without depth up to 8 (2 neck_px + 1)^2, as depth noise and a structured-light sensor's dark
+  // texture leave them) seed the new regions, and every pixel joins the nearest seed of its region
+  // (a region without one, a thin object, stays whole). 0 = off.
+  int neck_px = 0;
 };
 
 struct DepthRegions {

@@ -27,7 +27,8 @@ void CheckCompatible(const FeatureSet& a, const FeatureSet& b) {
                      DetectorName(b.kind) + ")");
 }
 
-void AssociateByVotes(const ClusterVotes& votes, int min_votes, bool mutual, ClusterMatchResult* result) {
+void AssociateByVotes(const ClusterVotes& votes, int min_votes, bool mutual, ClusterMatchResult* result,
+                      const std::set<int>* shared_b) {
   std::map<int, std::pair<int, int>> best_for_a, best_for_b;  // cluster -> (partner, votes)
   for (const auto& [key, list] : votes) {
     const int n = static_cast<int>(list.size());
@@ -41,7 +42,8 @@ void AssociateByVotes(const ClusterVotes& votes, int min_votes, bool mutual, Clu
   for (const auto& [ca, best] : best_for_a) {
     const auto& [cb, n] = best;
     if (n < min_votes) continue;
-    if (mutual && best_for_b.at(cb).first != ca) continue;
+    const bool shared = shared_b != nullptr && shared_b->count(cb) != 0;
+    if (mutual && !shared && best_for_b.at(cb).first != ca) continue;
     result->clusters.push_back({ca, cb, votes.at({ca, cb})});
     supporting += n;
   }

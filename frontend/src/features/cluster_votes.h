@@ -2,6 +2,7 @@
 // Internal to the cluster matching (cluster_matching.cpp, guided_cluster_matching.cpp): which
 // cluster a keypoint belongs to, and the seed's association rule on keypoint-match votes.
 #include <map>
+#include <set>
 #include <utility>
 #include <vector>
 
@@ -28,7 +29,10 @@ using ClusterVotes = std::map<std::pair<int, int>, std::vector<KeypointMatch>>;
 /// Seed 000 Sect. 3.3: a cluster of a is associated with the cluster of b that most of its votes
 /// name, when they are at least min_votes and (mutual) that cluster's best partner is a as well.
 /// Sets result->clusters (in order of the clusters of a) and result->dropped_disagreeing (the
-/// votes that support no association, out of result->candidate_matches).
-void AssociateByVotes(const ClusterVotes& votes, int min_votes, bool mutual, ClusterMatchResult* result);
+/// votes that support no association, out of result->candidate_matches). `shared_b`: clusters of b
+/// that another association already holds; a cluster of a may be associated with one of them
+/// without being its best partner.
+void AssociateByVotes(const ClusterVotes& votes, int min_votes, bool mutual, ClusterMatchResult* result,
+                      const std::set<int>* shared_b = nullptr);
 
 }  // namespace cairn::internal

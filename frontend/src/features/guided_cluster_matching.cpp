@@ -147,7 +147,7 @@ ClusterMatchResult MatchClustersWithMotion(const FeatureSet& features_a,
     }
     return false;
   };
-  std::set<int> associated_a, associated_b;
+  std::set<int> associated_a, associated_b, supporting_b;
   for (const ClusterMatch& association : appearance.clusters) {
     ClusterMatch confirmed{association.cluster_a, association.cluster_b, {}};
     for (const KeypointMatch& m : association.matches)
@@ -158,8 +158,15 @@ ClusterMatchResult MatchClustersWithMotion(const FeatureSet& features_a,
     }
     associated_a.insert(confirmed.cluster_a);
     associated_b.insert(confirmed.cluster_b);
+    for (const KeypointMatch& m : confirmed.matches) supporting_b.insert(m.b);
     result.clusters.push_back(std::move(confirmed));
   }
+  // Keypoints of b the left-over clusters of a may match: those of the free clusters of b, or
+  // (share_clusters_of_b) every one that supports no association yet.
+  auto open_b = [&](int b) {
+    return options.share_clusters_of_b ? supporting_b.count(b) == 0
+                                       : associated_b.count(membership_b.cluster_of.at(b)) == 0;
+  };
 
   // The other clusters: each keypoint of a sought among the keypoints of b's other clusters near
   // where it must appear; the best candidate by descriptor, when it passes the ratio test among
@@ -171,7 +178,7 @@ ClusterMatchResult MatchClustersWithMotion(const FeatureSet& features_a,
     float best = std::numeric_limits<float>::infinity(), second = best;
     int best_b = -1;
     for (int b : candidates(a)) {
-      if (associated_b.count(membership_b.cluster_of.at(b)) != 0) continue;
+      if (!open_b(b)) continue;
       const float d = descriptor_distance(a, b);
       if (d < best) {
         second = best, best = d, best_b = b;
@@ -194,7 +201,7 @@ ClusterMatchResult MatchClustersWithMotion(const FeatureSet& features_a,
     const auto ca = membership_a.cluster_of.find(m.a);
     const auto cb = membership_b.cluster_of.find(m.b);
     if (ca == membership_a.cluster_of.end() || cb == membership_b.cluster_of.end()) continue;
-    if (associated_a.count(ca->second) != 0 || associated_b.count(cb->second) != 0 || !agrees(m)) continue;
+    if (associated_a.count(ca->second) != 0 || !open_b(m.b) || !agrees(m)) continue;
     by_b.emplace(m.b, m);
     matched_a.insert(m.a);
   }
@@ -204,7 +211,8 @@ ClusterMatchResult MatchClustersWithMotion(const FeatureSet& features_a,
     votes[{membership_a.cluster_of.at(m.a), membership_b.cluster_of.at(m.b)}].push_back(m);
   ClusterMatchResult guided;
   guided.candidate_matches = static_cast<int>(by_b.size());
-  internal::AssociateByVotes(votes, options.min_keypoint_matches, options.mutual_clusters, &guided);
+  internal::AssociateByVotes(votes, options.min_keypoint_matches, options.mutual_clusters, &guided,
+                             options.share_clusters_of_b ? &associated_b : nullptr);
   // Both lists in order of the clusters of a.
   result.clusters.insert(result.clusters.end(), guided.clusters.begin(), guided.clusters.end());
   std::sort(result.clusters.begin(), result.clusters.end(),

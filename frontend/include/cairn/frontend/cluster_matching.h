@@ -71,8 +71,9 @@ ClusterMatchResult MatchClusters(const FeatureSet& features_a,
 /// near where it must appear. The associations of the appearance-only pass (MatchClusters) stand
 /// when at least min_keypoint_matches of their matches land where the motion puts them (their
 /// other matches are dropped) or the motion moves the one cluster onto the other, and are dropped
-/// otherwise (a similar texture on another landmark); the clusters left over are matched again
-/// among themselves this way, within a window small enough that keypoints a repeated texture made
+/// otherwise (a similar texture on another landmark); the clusters of a left over are matched
+/// again this way (against the clusters of b left over, or every cluster of b with
+/// share_clusters_of_b), within a window small enough that keypoints a repeated texture made
 /// ambiguous match again, and associated by the seed's rule (at least min_keypoint_matches
 /// keypoint matches, mutual best partners).
 struct GuidedClusterMatchOptions {
@@ -98,6 +99,17 @@ struct GuidedClusterMatchOptions {
   float max_distance_factor = 2.0F;
   int min_keypoint_matches = 3;  // the seed's rule for a cluster association
   bool mutual_clusters = true;
+  // One object may be several clusters in view a (faces cut apart by creases, a shadow across it)
+  // and one in view b: the clusters of a left over are matched against the keypoints of every
+  // cluster of b, also those already associated (a keypoint of b still supports one association
+  // only), and an association with a cluster of b that another association holds needs only the
+  // votes (mutual_clusters applies among the clusters of b still free). false = one to one. The
+  // seed's clusters are "a portion of a true landmark". Over 300 frames with region_neck_px 4
+  // (bench/cluster_recall_bench.cpp --guided-one-to-one), one to one -> shared: loop Kinect
+  // 81.0 % / 0.993 / 1440 matched right -> 81.9 % / 0.988 / 1455. Without the neck split sharing
+  // traded precision for recall (77.3 % / 0.93 -> 79.6 % / 0.90): a cluster of b that merged two
+  // objects took the clusters of both.
+  bool share_clusters_of_b = true;
 };
 
 /// Guided cluster matching (see GuidedClusterMatchOptions): `T_b_a` maps points of view a's camera
