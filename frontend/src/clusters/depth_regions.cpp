@@ -33,7 +33,7 @@ void FillSmall(const cv::Mat& mask, int connectivity, double max_area, cv::Mat& 
 // pixels: the cores that survive an erosion by a disc of radius neck_px (through small holes:
 // depth noise closes single pixels, a structured-light sensor leaves dark texture without depth)
 // seed the parts, and every open pixel joins the nearest core of its component; a component
-// without a core (a thin object) stays whole. Returns the label count (0 = not open).
+// without a core (a thin object) stays whole. Returns the label count (label 0 = not open).
 int SplitAtNecks(const cv::Mat& open, const cv::Mat& valid, int neck_px, cv::Mat* labels) {
   const int side = 2 * neck_px + 1;
   cv::Mat whole;
@@ -77,10 +77,24 @@ int SplitAtNecks(const cv::Mat& open, const cv::Mat& valid, int neck_px, cv::Mat
         continue;
       }
       const auto c = core_of_nearest.find(nearest.at<int>(v, u));
-      // The nearest core across a boundary belongs to another component: no region here.
+      // (The nearest core may lie across a boundary, in another component: see below.)
       if (c != core_of_nearest.end() && component_of_core[static_cast<std::size_t>(c->second)] == w)
         labels->at<int>(v, u) = c->second;
     }
+  // Pixels whose nearest core lies across a boundary (a rim beside a larger region) take the label
+  // of a labelled 4-neighbour, which is in their component, until none is left or 2 (2 neck_px + 1)
+  // steps have passed.
+  const cv::Mat cross = cv::getStructuringElement(cv::MORPH_CROSS, cv::Size(3, 3));
+  cv::Mat as_float;  // dilate takes no CV_32S; floats hold the labels exactly
+  for (int step = 0; step < 2 * side; ++step) {
+    const cv::Mat missing = (*labels == 0) & open;
+    if (cv::countNonZero(missing) == 0) break;
+    labels->convertTo(as_float, CV_32F);
+    cv::dilate(as_float, as_float, cross);
+    cv::Mat grown;
+    as_float.convertTo(grown, CV_32S);
+    grown.copyTo(*labels, missing);
+  }
   return count;
 }
 
