@@ -637,7 +637,7 @@ Reading the tables:
   guided second pass once the frame is registered (MatchClustersWithMotion: the first pass's
   associations stand when the motion confirms them, the other clusters are matched again near
   where the motion puts their keypoints, descriptor distance at most twice the first pass's
-  median) adds about 3 points on the loop and raises its precision. Then three changes:
+  median) adds about 3 points on the loop and raises its precision. Then four changes:
   - Every depth region with enough keypoints is a cluster, not only those holding depth
     keypoints (a face bounded by creases often has none: they sit on its silhouette).
   - A landmark needs 10 keypoints. On the loop (Kinect, 100 frames, `cairn_cluster_recall_bench`)
@@ -650,10 +650,17 @@ Reading the tables:
     12 ms a frame more on fr1/xyz. The registration keeps the 1,500 strongest: giving the budget
     to the foreground instead took the floor's keypoints away and the demo's loop failed (ATE
     0.38 m instead of 7 mm).
-  The seed's 85 % is reached on the traverses, not on the loops, where the misses are objects with
-  a cluster in the frame and none in the keyframe (about 10 %: too few keypoints or split by
-  creases there), clusters of several objects merged into one (about 5 % wrong matches), and pairs
-  with too few keypoint matches.
+  - Depth regions are split where they narrow below 9 px (objects touching at a corner or along a
+    short contact with neither a depth step nor a crease between them: on the loop a slab joined
+    the debris under its rim), and the guided pass lets two clusters of the frame share one of the
+    keyframe (one object cut in two in the frame, whole in the keyframe). Over 300 frames: loop
+    recall 77 -> 81 % (Kinect) and 78 -> 78 % (structured light), precision 0.93 -> 0.99 and
+    0.95 -> 0.98; on the Kinect loop 1197 -> 1456 clusters matched right.
+  The seed's 85 % is reached on the traverses, not on the loops (about 81 and 78 %), where the
+  misses are objects with a cluster in the frame and fewer than 10 keypoints in one region of the
+  keyframe (about 7 %), clusters with fewer than three detected keypoint pairs in the keyframe's
+  cluster of the object (about 5 %: the object is cut differently in the two views), and the ratio
+  test (about 5 %). Wrong matches are about 1 %.
 - The machine is shared with other builds and tests; the min-max spread of each row shows how
   noisy a given measurement was. Compare orders of magnitude, as the issue says.
 """

@@ -142,12 +142,13 @@ struct DepthClusterOptions {
   // objects that touch at a corner or along a short contact, with neither a depth step nor a
   // crease between them: on the synthetic loop a slab joined the debris under its rim); no pixel
   // is lost, each joins the part nearest to it (depth_regions.h). 0 = off. Over 300 frames
-  // (bench/cluster_recall_bench.cpp --neck), recall / precision / clusters matched right, 0 -> 4:
-  // loop Kinect 77.3 % / 0.93 / 1197 -> 81.9 % / 0.99 / 1455, structured light 77.6 % / 0.95 /
-  // 687 -> 78.7 % / 0.98 / 799, traverse Kinect 92.5 % / 1.00 / 2170 -> 92.7 % / 1.00 / 2462,
-  // structured light 88.0 % / 1.00 / 1140 -> 86.0 % / 1.00 / 1333 (more clusters in the overlap,
-  // of which more match). Larger necks raise the loop's recall a little more (82.1 % at 5, 82.4 %
-  // at 6) with fewer clusters matched (thin objects break up).
+  // (cairn_odometry_bench --synthetic 300), recall / precision, 0 -> 4 (with
+  // GuidedClusterMatchOptions::share_clusters_of_b): loop Kinect 77.3 % / 0.93 -> 81.4 % / 0.99
+  // (clusters matched right 1197 -> 1456, bench/cluster_recall_bench.cpp), structured light
+  // 77.6 % / 0.95 -> 78.3 % / 0.98, traverse Kinect 92.5 % -> 92.7 %, structured light 88.0 % ->
+  // 85.9 % (precision 1.00; more clusters in the overlap, more of them matched: 1140 -> 1333 in
+  // a first version). Larger necks raise the loop's recall a little more (82.1 % at 5, 82.4 % at
+  // 6, first version) with fewer clusters matched (thin objects break up).
   int region_neck_px = 4;
   // kRegions: a region is a cluster only when it holds a link component of depth keypoints (the
   // seed's depth cluster); false = every region with min_cluster_keypoints keypoints is one (a face
