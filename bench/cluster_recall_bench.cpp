@@ -151,6 +151,7 @@ void Classify(const cairn::Frame& fa, const cairn::FeatureSet& a, const std::vec
   std::map<int, int> partner;
   for (const auto& m : matches.clusters) partner[m.cluster_a] = m.cluster_b;
   for (std::size_t c = 0; c < ca.size(); ++c) {
+    if (ca[c].weak) continue;  // no landmark: the recall counts landmarks only
     const int object = cairn::MajorityObject(fa, a, ca[c]);
     int visible = 0, true_pairs = 0, ratio_right = 0;
     for (int k : ca[c].keypoints) {
@@ -386,6 +387,7 @@ int main(int argc, char** argv) {
     else if (arg == "--min-area") options.clusters.region_min_area_px = std::stoi(next());
     else if (arg == "--clearance") options.clusters.keypoint_clearance_px = std::stoi(next());
     else if (arg == "--concave-creases") options.clusters.region_crease_concave_only = true;
+    else if (arg == "--min-weak-keypoints") options.clusters.min_weak_cluster_keypoints = std::stoi(next());
     else if (arg == "--neck") options.clusters.region_neck_px = std::stoi(next());
     else if (arg == "--regions-without-members") options.clusters.region_requires_depth_members = false;
     else if (arg == "--regions-need-members") options.clusters.region_requires_depth_members = true;

@@ -469,6 +469,45 @@ TEST(DepthClusters, NeverSpanTwoObjectsSeparatedByADepthStep) {
   EXPECT_THROW(ForegroundDepthGrey(frame, cv::Mat(foreground.size(), CV_32FC1)), InputError);
 }
 
+TEST(DepthClusters, RegionsWithFewKeypointsAreWeakClustersNotLandmarks) {
+  synthetic::TrajectoryOptions to;
+  to.frames = 300;
+  const Frame frame = RenderFrame(RubbleScene(), synthetic::LoopTrajectory(6.0, to)[40].T_world_body,
+                                  synthetic::SensorModel::kKinect);
+  const DepthClusterOptions options;
+  const Detected d = DetectFeatures(frame, options);
+  ClusteringReport report;
+  const std::vector<LandmarkCluster> clusters = ClusterLandmarks(frame, d.depth, d.intensity, options, &report);
+  ExpectReportAddsUp(report, clusters, d);
+  int weak = 0;
+  for (const LandmarkCluster& c : clusters) {
+    const int n = static_cast<int>(c.keypoints.size());
+    if (c.weak) {
+      ++weak;
+      EXPECT_GE(n, options.min_weak_cluster_keypoints);
+      EXPECT_LT(n, options.min_cluster_keypoints);
+    } else {
+      EXPECT_GE(n, options.min_cluster_keypoints);
+    }
+  }
+  EXPECT_GT(weak, 0) << "the rubble has small regions";
+  EXPECT_EQ(report.weak_clusters, weak);
+  EXPECT_EQ(LandmarkCount(clusters), static_cast<int>(clusters.size()) - weak);
+  // Without weak clusters: the same landmarks, in the same order.
+  DepthClusterOptions landmarks_only = options;
+  landmarks_only.min_weak_cluster_keypoints = 0;
+  const std::vector<LandmarkCluster> landmarks = ClusterLandmarks(frame, d.depth, d.intensity, landmarks_only);
+  ASSERT_EQ(static_cast<int>(landmarks.size()), LandmarkCount(clusters));
+  std::size_t next = 0;
+  for (const LandmarkCluster& c : clusters) {
+    if (c.weak) continue;
+    EXPECT_FALSE(landmarks[next].weak);
+    EXPECT_EQ(landmarks[next++].keypoints, c.keypoints);
+  }
+  landmarks_only.min_weak_cluster_keypoints = -1;
+  EXPECT_THROW(ClusterLandmarks(frame, d.depth, d.intensity, landmarks_only), InputError);
+}
+
 TEST(DepthClusters, LandmarkGeometryMatchesItsKeypoints) {
   const Frame frame = TwoBoxFrame();
   const Detected d = DetectFeatures(frame);

@@ -9,6 +9,7 @@
 
 #include "cairn/frontend/cluster_matching.h"
 #include "cairn/frontend/features.h"
+#include "cairn/frontend/landmark_recall.h"
 #include "cairn/frontend/synthetic/sensor_models.h"
 #include "cairn/frontend/synthetic/trajectories.h"
 #include "cairn/graph/error.h"
@@ -197,6 +198,33 @@ TEST(GuidedClusterMatching, TwoClustersOfOneObjectMayShareItsClusterInTheOtherVi
   const ClusterMatchResult single =
       MatchClustersWithMotion(v.fa, ca, v.fb, cb, v.T_b_a, v.b.camera, appearance, one_to_one);
   EXPECT_EQ(partners_of_centre(single).size(), 1u);
+}
+
+TEST(GuidedClusterMatching, WeakClustersArePartnersOfLandmarksNeverOfEachOther) {
+  const TwoViews v = LoopViews(40, 41);
+  const std::vector<int> identity = {0, 1, 2, 3, 4, 5, 6, 7, 8};
+  std::vector<LandmarkCluster> ca = GridClusters(v.fa, v.a.camera, identity);
+  std::vector<LandmarkCluster> cb = GridClusters(v.fb, v.b.camera, identity);
+  const ClusterMatchResult landmarks = MatchClusters(v.fa, ca, v.fb, cb);
+  ASSERT_GE(landmarks.clusters.size(), 5u);
+  // The keyframe's clusters weak: the same associations (a landmark may have a weak partner).
+  for (LandmarkCluster& c : cb) c.weak = true;
+  const ClusterMatchResult with_weak_b = MatchClusters(v.fa, ca, v.fb, cb);
+  EXPECT_EQ(with_weak_b.clusters.size(), landmarks.clusters.size());
+  EXPECT_FALSE(
+      MatchClustersWithMotion(v.fa, ca, v.fb, cb, v.T_b_a, v.b.camera, with_weak_b).clusters.empty());
+  // Weak on both sides: no landmark, no association, in either pass.
+  for (LandmarkCluster& c : ca) c.weak = true;
+  const ClusterMatchResult none = MatchClusters(v.fa, ca, v.fb, cb);
+  EXPECT_TRUE(none.clusters.empty());
+  EXPECT_TRUE(MatchClustersWithMotion(v.fa, ca, v.fb, cb, v.T_b_a, v.b.camera, none).clusters.empty());
+  // The recall counts the landmarks of a only.
+  const RecallCounts recall = EvaluateClusterRecall(v.a, v.fa, ca, v.b, v.fb, cb, landmarks);
+  EXPECT_EQ(recall.in_overlap, 0);
+  EXPECT_EQ(recall.matched_correctly + recall.matched_wrongly, 0);
+  ca[4].weak = false;
+  EXPECT_EQ(EvaluateClusterRecall(v.a, v.fa, ca, v.b, v.fb, cb, landmarks).in_overlap, 1);
+  EXPECT_EQ(LandmarkCount(ca), 1);
 }
 
 TEST(GuidedClusterMatching, BadClustersAreClearErrors) {

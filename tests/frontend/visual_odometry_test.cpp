@@ -213,7 +213,8 @@ TEST(VisualOdometry, ClustersOnKeyframesAndInTheDetailOfAnyFrame) {
     EXPECT_LT((a.T_world_camera.translation - b.T_world_camera.translation).norm(), 1e-3);
     // The detail has the frame's clusters either way, and its matches to the keyframe.
     const OdometryFrameDetail& detail = lazy.LastFrameDetail();
-    EXPECT_EQ(detail.clusters.size(), static_cast<std::size_t>(b.clusters)) << "frame " << i;
+    EXPECT_EQ(LandmarkCount(detail.clusters), b.clusters) << "frame " << i;
+    EXPECT_EQ(static_cast<int>(detail.clusters.size()), b.clusters + b.clustering.weak_clusters) << "frame " << i;
     EXPECT_EQ(detail.clustering.keypoints_kept, b.clustering.keypoints_kept);
     if (i == 0) {
       EXPECT_EQ(detail.reference_keyframe, -1);

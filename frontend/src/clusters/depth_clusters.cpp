@@ -65,6 +65,7 @@ void CheckOptions(const DepthClusterOptions& o) {
   if (o.keypoint_clearance_px < 0) Fail("options: keypoint_clearance_px must be >= 0");
   if (o.assignment_neighbours < 1) Fail("options: assignment_neighbours must be >= 1");
   if (o.min_cluster_keypoints < 1) Fail("options: min_cluster_keypoints must be >= 1");
+  if (o.min_weak_cluster_keypoints < 0) Fail("options: min_weak_cluster_keypoints must be >= 0");
   if (o.region_step_m < 0.0F || o.region_step_per_m2 < 0.0F || o.region_search_px < 0)
     Fail("options: region_step_m, region_step_per_m2 and region_search_px must be >= 0");
   if (o.region_min_area_px < 1) Fail("options: region_min_area_px must be >= 1");
@@ -385,7 +386,8 @@ std::vector<cv::Point2f> HullOf(const std::vector<int>& members, const std::vect
 }
 
 // kRegions, Sect. 3.2.2: one landmark per region that holds a link component, with the region's
-// keypoints; regions with fewer than min_cluster_keypoints keypoints are no landmarks.
+// keypoints; regions with fewer than min_cluster_keypoints keypoints are no landmarks (weak
+// clusters when they have min_weak_cluster_keypoints).
 std::vector<LandmarkCluster> RegionLandmarks(const clusters::LinkGraph& graph, const std::vector<DepthNode>& nodes,
                                              const clusters::DepthRegions& regions, const DepthView& view,
                                              const Frame& frame, const FeatureSet& depth_features,
@@ -402,13 +404,20 @@ std::vector<LandmarkCluster> RegionLandmarks(const clusters::LinkGraph& graph, c
   std::vector<std::vector<int>> keypoints_of(assignment.members.size());
   for (std::size_t k = 0; k < assignment.owner.size(); ++k)
     if (assignment.owner[k] >= 0) keypoints_of[static_cast<std::size_t>(assignment.owner[k])].push_back(static_cast<int>(k));
+  // Regions below min_cluster_keypoints are weak clusters when they reach min_weak_cluster_keypoints.
+  const int min_keypoints = options.min_weak_cluster_keypoints > 0
+                                ? std::min(options.min_weak_cluster_keypoints, options.min_cluster_keypoints)
+                                : options.min_cluster_keypoints;
   for (std::size_t c = 0; c < assignment.members.size(); ++c) {
-    if (static_cast<int>(keypoints_of[c].size()) < options.min_cluster_keypoints) continue;
+    const int keypoints = static_cast<int>(keypoints_of[c].size());
+    if (keypoints < min_keypoints) continue;
     ClusterShape shape;
     shape.members = assignment.members[c];
     shape.boundary = HullOf(shape.members, nodes, depth_features, keypoints_of[c], intensity);
     landmarks.push_back(MakeLandmark(static_cast<int>(landmarks.size()), shape, nodes, std::move(keypoints_of[c]),
                                      intensity, depths, frame.camera));
+    landmarks.back().weak = keypoints < options.min_cluster_keypoints;
+    out.weak_clusters += landmarks.back().weak ? 1 : 0;
     out.linked += static_cast<int>(landmarks.back().depth_members.size());
     out.keypoints_kept += static_cast<int>(landmarks.back().keypoints.size());
   }
@@ -418,6 +427,11 @@ std::vector<LandmarkCluster> RegionLandmarks(const clusters::LinkGraph& graph, c
 }
 
 }  // namespace
+
+int LandmarkCount(const std::vector<LandmarkCluster>& clusters) {
+  return static_cast<int>(std::count_if(clusters.begin(), clusters.end(),
+                                        [](const LandmarkCluster& c) { return !c.weak; }));
+}
 
 cv::Mat DepthForegroundMask(const Frame& frame, const DepthClusterOptions& options) {
   CheckOptions(options);

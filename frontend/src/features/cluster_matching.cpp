@@ -187,6 +187,7 @@ ClusterMatchResult MatchClusters(const FeatureSet& features_a,
       ++proposals[{cluster_of_a.at(m.a), cluster_of_b.at(m.b)}];
     for (const auto& [pair, n] : proposals) {
       if (n < options.candidate_min_votes) continue;
+      if (clusters_a[pair.first].weak && clusters_b[pair.second].weak) continue;  // no landmark on either side
       std::vector<KeypointMatch> within = MatchWithinPair(features_a, clusters_a[pair.first].keypoints, features_b,
                                                           clusters_b[pair.second].keypoints, options.ratio);
       result.candidate_matches += static_cast<int>(within.size());
@@ -199,6 +200,7 @@ ClusterMatchResult MatchClusters(const FeatureSet& features_a,
     result.candidate_matches = static_cast<int>(candidates.size());
     for (const KeypointMatch& m : candidates) votes[{cluster_of_a.at(m.a), cluster_of_b.at(m.b)}].push_back(m);
   }
+  internal::DropWeakPairs(clusters_a, clusters_b, &votes);
   internal::AssociateByVotes(votes, options.min_keypoint_matches, options.mutual_clusters, &result);
   return result;
 }

@@ -27,6 +27,16 @@ void CheckCompatible(const FeatureSet& a, const FeatureSet& b) {
                      DetectorName(b.kind) + ")");
 }
 
+void DropWeakPairs(const std::vector<LandmarkCluster>& clusters_a, const std::vector<LandmarkCluster>& clusters_b,
+                   ClusterVotes* votes) {
+  for (auto it = votes->begin(); it != votes->end();)
+    if (clusters_a[static_cast<std::size_t>(it->first.first)].weak &&
+        clusters_b[static_cast<std::size_t>(it->first.second)].weak)
+      it = votes->erase(it);
+    else
+      ++it;
+}
+
 void AssociateByVotes(const ClusterVotes& votes, int min_votes, bool mutual, ClusterMatchResult* result,
                       const std::set<int>* shared_b) {
   std::map<int, std::pair<int, int>> best_for_a, best_for_b;  // cluster -> (partner, votes)

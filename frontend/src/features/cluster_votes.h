@@ -26,6 +26,10 @@ void CheckCompatible(const FeatureSet& a, const FeatureSet& b);
 /// Keypoint matches grouped by the pair (cluster of a, cluster of b) they link.
 using ClusterVotes = std::map<std::pair<int, int>, std::vector<KeypointMatch>>;
 
+/// Removes the votes between two weak clusters (LandmarkCluster::weak): no landmark on either side.
+void DropWeakPairs(const std::vector<LandmarkCluster>& clusters_a, const std::vector<LandmarkCluster>& clusters_b,
+                   ClusterVotes* votes);
+
 /// Seed 000 Sect. 3.3: a cluster of a is associated with the cluster of b that most of its votes
 /// name, when they are at least min_votes and (mutual) that cluster's best partner is a as well.
 /// Sets result->clusters (in order of the clusters of a) and result->dropped_disagreeing (the

@@ -209,6 +209,7 @@ ClusterMatchResult MatchClustersWithMotion(const FeatureSet& features_a,
   internal::ClusterVotes votes;
   for (const auto& [b, m] : by_b)
     votes[{membership_a.cluster_of.at(m.a), membership_b.cluster_of.at(m.b)}].push_back(m);
+  internal::DropWeakPairs(clusters_a, clusters_b, &votes);
   ClusterMatchResult guided;
   guided.candidate_matches = static_cast<int>(by_b.size());
   internal::AssociateByVotes(votes, options.min_keypoint_matches, options.mutual_clusters, &guided,

@@ -66,6 +66,7 @@ RecallCounts EvaluateClusterRecall(const Frame& frame_a, const FeatureSet& featu
   for (const ClusterMatch& m : matches.clusters) partner[m.cluster_a] = m.cluster_b;
   for (std::size_t c = 0; c < clusters_a.size(); ++c) {
     const LandmarkCluster& cluster = clusters_a[c];
+    if (cluster.weak) continue;  // no landmark (its associations are with landmarks of b)
     const int object = MajorityObject(frame_a, features_a, cluster);
     int visible = 0;
     for (int k : cluster.keypoints) visible += TrueProjection(frame_a, features_a.keypoints[k], frame_b) ? 1 : 0;

@@ -13,7 +13,7 @@ std::vector<Eigen::Vector3d> SampleCloud(const Frame& frame, const cv::Mat& vali
   if (clusters_only != nullptr) {
     region = cv::Mat(frame.depth.size(), CV_8UC1, cv::Scalar(0));
     for (const LandmarkCluster& c : *clusters_only) {
-      if (c.boundary.size() < 3) continue;
+      if (c.weak || c.boundary.size() < 3) continue;  // landmarks only
       std::vector<cv::Point> polygon;
       for (const cv::Point2f& p : c.boundary)
         polygon.emplace_back(static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y)));

@@ -624,7 +624,7 @@ struct VisualOdometry::Impl {
     if (previous) T_previous_current_velocity = previous->T_world_camera.inverse() * current->T_world_camera;
     out->T_world_camera = current->T_world_camera;
     out->clustering = current->clustering;
-    out->clusters = static_cast<int>(Clusters(*current).size());
+    out->clusters = LandmarkCount(Clusters(*current));
     previous = current;
     ++frames_since_keyframe;
     ++frames;

@@ -83,7 +83,8 @@ struct FrontendNode::Impl {
     record.stamp = kf.timestamp;
     record.T_world_keyframe = kf.T_world_camera;
     record.clusters.reserve(kf.clusters.size());
-    for (const LandmarkCluster& c : kf.clusters) record.clusters.push_back(Summarise(c));
+    for (const LandmarkCluster& c : kf.clusters)
+      if (!c.weak) record.clusters.push_back(Summarise(c));  // the landmarks
     keyframe_writer.Write(dds::ToIdl(record).msg);
 
     if (!kf.constraint_from_previous) return;

@@ -204,6 +204,11 @@ struct DepthClusterOptions {
   // recall rises mostly because the small clusters are no longer landmarks (13 % fewer matched);
   // those left are the ones worth keeping in a map. Clusters of 3-5 matched 16-19 % of the time.
   int min_cluster_keypoints = 10;
+  // kRegions: regions with at least this many keypoints, but fewer than min_cluster_keypoints, are
+  // weak clusters (LandmarkCluster::weak): matchable, no landmarks. Most clusters of an object
+  // that found no partner in the keyframe had a region there, with too few keypoints (an object
+  // near the border, farther away, or cut differently). 0 or >= min_cluster_keypoints = none.
+  int min_weak_cluster_keypoints = 3;
 };
 
 /// Step 1 on pixels: CV_8UC1, 255 on the foreground (valid depth inside the working range, off the

@@ -20,15 +20,25 @@ struct LandmarkCluster {
   std::vector<cv::Point2f> boundary;
   Eigen::Vector3d centroid_camera = Eigen::Vector3d::Zero();  // mean of the keypoints' 3D points, m
   Eigen::Vector3d extent = Eigen::Vector3d::Zero();           // axis-aligned size in the camera frame, m
+  // A region with fewer keypoints than a landmark needs (DepthClusterOptions::min_cluster_keypoints,
+  // at least min_weak_cluster_keypoints): no landmark of its own, kept so that a landmark of the
+  // other view can be found on it (an object seen small, far, or cut off by the image border).
+  // The matching never associates two weak clusters; the recall counts landmarks only; the
+  // odometry's statistics, its landmark ICP cloud and the published keyframes leave them out.
+  bool weak = false;
 };
+
+/// The landmark clusters (not weak) of a list.
+int LandmarkCount(const std::vector<LandmarkCluster>& clusters);
 
 /// What clustering did with a frame's keypoints, for the stats and the seed's comparisons.
 struct ClusteringReport {
   int depth_keypoints = 0;     // keypoints on the depth image
   int background_removed = 0;  // depth keypoints outside the working range (step 1)
   int linked = 0;              // depth keypoints that ended in a cluster
-  int clusters = 0;
-  int keypoints_kept = 0;      // intensity keypoints inside some cluster
+  int clusters = 0;            // every cluster returned, weak ones included
+  int weak_clusters = 0;       // of those, weak (LandmarkCluster::weak)
+  int keypoints_kept = 0;      // intensity keypoints inside some cluster (weak ones included)
   int keypoints_dropped = 0;   // intensity keypoints outside every cluster (background, shadows, no depth)
 };
 

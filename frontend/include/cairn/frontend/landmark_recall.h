@@ -39,9 +39,9 @@ std::optional<Eigen::Vector2f> TrueProjection(const Frame& frame_a, const Keypoi
 /// The object most of a cluster's keypoints lie on (ties: the smaller id).
 int MajorityObject(const Frame& frame, const FeatureSet& features, const LandmarkCluster& cluster);
 
-/// A cluster of view a is in the overlap when most of its keypoints are visible in view b (project
-/// inside the image onto the same object, unoccluded); a match is right when both clusters' majority
-/// object ids agree.
+/// A landmark cluster of view a (weak clusters are not counted) is in the overlap when most of its
+/// keypoints are visible in view b (project inside the image onto the same object, unoccluded); a
+/// match is right when both clusters' majority object ids agree (the partner may be weak).
 RecallCounts EvaluateClusterRecall(const Frame& frame_a, const FeatureSet& features_a,
                                    const std::vector<LandmarkCluster>& clusters_a, const Frame& frame_b,
                                    const FeatureSet& features_b,

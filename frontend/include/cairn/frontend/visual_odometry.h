@@ -161,8 +161,8 @@ struct OdometryFrameResult {
   std::string fallback_reason;  // why the registration fell back ("" when it did not)
   // The frame's clustering (zero when it needed no clusters: see clusters_every_frame).
   ClusteringReport clustering;
-  int clusters = 0;
-  int matched_clusters = 0;  // against the keyframe, when both have clusters
+  int clusters = 0;  // landmark clusters (weak ones not counted; clustering.weak_clusters has them)
+  int matched_clusters = 0;  // against the keyframe, when both have clusters (the frame's weak ones included)
   int appearance_matched_clusters = 0;  // of those, before the guided pass (= matched_clusters without it)
   int keypoint_matches = 0;
   int inliers = 0;
