@@ -637,7 +637,7 @@ Reading the tables:
   guided second pass once the frame is registered (MatchClustersWithMotion: the first pass's
   associations stand when the motion confirms them, the other clusters are matched again near
   where the motion puts their keypoints, descriptor distance at most twice the first pass's
-  median) adds about 3 points on the loop and raises its precision. Then four changes:
+  median) adds about 3 points on the loop and raises its precision. Then five changes:
   - Every depth region with enough keypoints is a cluster, not only those holding depth
     keypoints (a face bounded by creases often has none: they sit on its silhouette).
   - A landmark needs 10 keypoints. On the loop (Kinect, 100 frames, `cairn_cluster_recall_bench`)
@@ -656,11 +656,15 @@ Reading the tables:
     keyframe (one object cut in two in the frame, whole in the keyframe). Over 300 frames: loop
     recall 77 -> 81 % (Kinect) and 78 -> 78 % (structured light), precision 0.93 -> 0.99 and
     0.95 -> 0.98; on the Kinect loop 1197 -> 1456 clusters matched right.
-  The seed's 85 % is reached on the traverses, not on the loops (about 81 and 78 %), where the
-  misses are objects with a cluster in the frame and fewer than 10 keypoints in one region of the
-  keyframe (about 7 %), clusters with fewer than three detected keypoint pairs in the keyframe's
-  cluster of the object (about 5 %: the object is cut differently in the two views), and the ratio
-  test (about 5 %). Wrong matches are about 1 %.
+  - Regions with 3-9 keypoints are weak clusters: partners of landmarks, never landmarks nor
+    partners of each other (most landmarks left without a partner had a region in the keyframe
+    with fewer than 10 keypoints). The recall counts the frame's landmarks only. Over 300 frames:
+    loop 81 -> 85 % (Kinect) and 78 -> 86 % (structured light), traverses 93 -> 99 % and 86 -> 93 %,
+    precision 0.97-1.00.
+  The seed's 85 % is now reached on all four sequences. On the Kinect loop the misses left are
+  the ratio test (about 7 % of the landmarks in the overlap) and fewer than three detected
+  keypoint pairs in the partner (about 6 %: the object is cut differently in the two views);
+  wrong matches are about 1.6 %.
 - The machine is shared with other builds and tests; the min-max spread of each row shows how
   noisy a given measurement was. Compare orders of magnitude, as the issue says.
 """

@@ -208,6 +208,10 @@ struct DepthClusterOptions {
   // weak clusters (LandmarkCluster::weak): matchable, no landmarks. Most clusters of an object
   // that found no partner in the keyframe had a region there, with too few keypoints (an object
   // near the border, farther away, or cut differently). 0 or >= min_cluster_keypoints = none.
+  // 0 -> 3 over 300 frames (cairn_odometry_bench --synthetic 300), recall / precision: loop
+  // Kinect 81.4 % / 0.988 -> 85.0 % / 0.984, structured light 78.3 % / 0.982 -> 85.7 % / 0.967,
+  // traverse Kinect 92.7 % -> 98.6 %, structured light 85.9 % -> 93.2 % (precision 1.00); the
+  // landmarks' "no cluster of the object in the keyframe" on the Kinect loop 121 -> 17 of 1788.
   int min_weak_cluster_keypoints = 3;
 };
 
