@@ -55,7 +55,8 @@ void DrawClusters(cv::Mat& canvas, const cv::Point2f& offset, const FeatureSet& 
     std::vector<cv::Point> polygon;
     for (const cv::Point2f& p : c.boundary)
       polygon.emplace_back(static_cast<int>(p.x + offset.x), static_cast<int>(p.y + offset.y));
-    if (polygon.size() >= 2) cv::polylines(canvas, polygon, true, ClusterColour(c.id), 2, cv::LINE_AA);
+    // Weak clusters (partners of landmarks, no landmarks of their own) with a thin outline.
+    if (polygon.size() >= 2) cv::polylines(canvas, polygon, true, ClusterColour(c.id), c.weak ? 1 : 2, cv::LINE_AA);
   }
 }
 
@@ -83,8 +84,10 @@ void RunLandmarks(const LandmarksArgs& args) {
   left.copyTo(canvas(cv::Rect(0, 0, left.cols, left.rows)));
   DrawClusters(canvas, {0, 0}, detail.features, detail.clusters);
   const cv::Point2f right_offset(static_cast<float>(left.cols), 0);
-  std::string caption = "frame " + std::to_string(args.frame) + ": " + std::to_string(detail.clusters.size()) +
-                        " clusters, " + std::to_string(detail.clustering.keypoints_kept) + " keypoints kept, " +
+  const int landmarks = LandmarkCount(detail.clusters);
+  std::string caption = "frame " + std::to_string(args.frame) + ": " + std::to_string(landmarks) + " landmarks (+" +
+                        std::to_string(static_cast<int>(detail.clusters.size()) - landmarks) + " weak clusters), " +
+                        std::to_string(detail.clustering.keypoints_kept) + " keypoints kept, " +
                         std::to_string(detail.clustering.keypoints_dropped) + " dropped";
   if (detail.reference_keyframe >= 0 && keyframe_frame.count(detail.reference_keyframe) != 0) {
     const Frame reference = source.Load(keyframe_frame.at(detail.reference_keyframe));

@@ -71,7 +71,7 @@ TEST_F(OdometryCli, LandmarksDrawsAPicture) {
                                                " --frame 5 --out " + test::Quote((d / "lm.png").string()),
                                            d);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_THAT(r.output, HasSubstr("clusters"));
+  EXPECT_THAT(r.output, HasSubstr("landmarks (+"));  // landmarks and weak clusters counted apart
   ASSERT_TRUE(fs::exists(d / "lm.png"));
   EXPECT_GT(fs::file_size(d / "lm.png"), 10000u);
   const test::RunResult bad = test::RunCairn(
