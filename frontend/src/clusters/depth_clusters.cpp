@@ -428,11 +428,6 @@ std::vector<LandmarkCluster> RegionLandmarks(const clusters::LinkGraph& graph, c
 
 }  // namespace
 
-int LandmarkCount(const std::vector<LandmarkCluster>& clusters) {
-  return static_cast<int>(std::count_if(clusters.begin(), clusters.end(),
-                                        [](const LandmarkCluster& c) { return !c.weak; }));
-}
-
 cv::Mat DepthForegroundMask(const Frame& frame, const DepthClusterOptions& options) {
   CheckOptions(options);
   CheckInputs(frame, FeatureSet{}, FeatureSet{});

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <map>
 #include <vector>
 
 #include <opencv2/imgproc.hpp>
@@ -49,14 +48,17 @@ int SplitAtNecks(const cv::Mat& open, const cv::Mat& valid, int neck_px, cv::Mat
   // Each pixel's nearest core pixel (Euclidean, OpenCV labels the zero pixels' components).
   cv::Mat distance, nearest;
   cv::distanceTransform(core == 0, distance, nearest, cv::DIST_L2, cv::DIST_MASK_5, cv::DIST_LABEL_CCOMP);
-  std::map<int, int> core_of_nearest;           // distanceTransform's label -> core label
+  double most = 0.0;
+  cv::minMaxLoc(nearest, nullptr, &most);
+  std::vector<int> core_of_nearest(static_cast<std::size_t>(most) + 1, 0);  // distanceTransform's label -> core
   std::vector<int> component_of_core(static_cast<std::size_t>(cores), 0);
   std::vector<int> cores_in(static_cast<std::size_t>(components), 0);
   for (int v = 0; v < core.rows; ++v)
     for (int u = 0; u < core.cols; ++u) {
       const int c = core_labels.at<int>(v, u);
       if (c == 0) continue;
-      core_of_nearest.emplace(nearest.at<int>(v, u), c);
+      int& core_label = core_of_nearest[static_cast<std::size_t>(nearest.at<int>(v, u))];
+      if (core_label == 0) core_label = c;  // the first core met (OpenCV may join diagonal cores)
       if (component_of_core[static_cast<std::size_t>(c)] == 0) {
         component_of_core[static_cast<std::size_t>(c)] = whole.at<int>(v, u);
         ++cores_in[static_cast<std::size_t>(whole.at<int>(v, u))];
@@ -76,10 +78,9 @@ int SplitAtNecks(const cv::Mat& open, const cv::Mat& valid, int neck_px, cv::Mat
         labels->at<int>(v, u) = own_label[static_cast<std::size_t>(w)];
         continue;
       }
-      const auto c = core_of_nearest.find(nearest.at<int>(v, u));
+      const int c = core_of_nearest[static_cast<std::size_t>(nearest.at<int>(v, u))];
       // (The nearest core may lie across a boundary, in another component: see below.)
-      if (c != core_of_nearest.end() && component_of_core[static_cast<std::size_t>(c->second)] == w)
-        labels->at<int>(v, u) = c->second;
+      if (c > 0 && component_of_core[static_cast<std::size_t>(c)] == w) labels->at<int>(v, u) = c;
     }
   // Pixels whose nearest core lies across a boundary (a rim beside a larger region) take the label
   // of a labelled 4-neighbour, which is in their component, until none is left or 2 (2 neck_px + 1)

@@ -1,6 +1,7 @@
 #pragma once
 // Landmark clusters (seed 000 Sect. 3.2): depth keypoints linked into clusters along depth-continuous
 // segments; the intensity keypoints inside a cluster's boundary form the landmark.
+#include <algorithm>
 #include <vector>
 
 #include <Eigen/Core>
@@ -29,7 +30,10 @@ struct LandmarkCluster {
 };
 
 /// The landmark clusters (not weak) of a list.
-int LandmarkCount(const std::vector<LandmarkCluster>& clusters);
+inline int LandmarkCount(const std::vector<LandmarkCluster>& clusters) {
+  return static_cast<int>(
+      std::count_if(clusters.begin(), clusters.end(), [](const LandmarkCluster& c) { return !c.weak; }));
+}
 
 /// What clustering did with a frame's keypoints, for the stats and the seed's comparisons.
 struct ClusteringReport {
