@@ -565,109 +565,61 @@ def discussion(results, groups):
               f"{fsec(s.get('Jacobian & residual evaluation'))} | {s.get('iterations', '-')} | "
               f"{share:.0%} |")
         w("")
-    w(DISCUSSION_TEXT)
+    md += measured_findings(results, groups)
+    w("Older analysis, dated and attributed, whose figures are not regenerated: "
+      "[docs/benchmark_notes.md](benchmark_notes.md).\n")
     return md
 
 
-# The part of the discussion that does not follow from the numbers alone.
-DISCUSSION_TEXT = """\
-Reading the tables:
-
-- Cairn's defaults converge in a handful of Levenberg-Marquardt iterations from the chordal
-  initialisation (the trust region starts at 1e10, so the first steps are Gauss-Newton steps), and
-  the objectives agree with the reference minima, so the iteration count is not where time goes.
-  In 3D (Ceres) the sparse Cholesky factorisation of each iteration (SPARSE_NORMAL_CHOLESKY,
-  SuiteSparse/CHOLMOD, one thread) takes most of the solve; Jacobian evaluation is a small share. The chordal
-  initialisation is itself two sparse factorisations and is visible in the init column.
-- Two costs outside the arithmetic used to double the 3D solves on these virtual machines, where
-  a system call or a first-touch page fault costs several microseconds (found with strace and
-  perf on sphere2500): CHOLMOD's supernodal factorisation opens an OpenMP region per supernode,
-  nearly all of them one-thread, and libgomp ended each with a futex system call (49,000 per
-  run); and the solver frees and reallocates the same large buffers every iteration, which glibc
-  returned to the kernel (11,000 page faults, 45 MB). The backend now runs one-thread OpenMP
-  regions directly (linear_algebra_threads.cpp) and `cairn` keeps its freed memory in a heap
-  backed by transparent huge pages (services/cli/heap_pages.cpp): about half the CPU time of
-  every 3D solve. On bare metal with THP "always" the second gain is smaller.
-- Fill-reducing orderings were compared on the benchmark graphs' block pattern (CHOLMOD AMD,
-  METIS, NESDIS): fill and flops differ by under 15 %, so the ordering is not a lever. Two BLAS
-  threads lose on this 2-core shared machine (threads spin while the other core is busy).
-- 2D graphs (`default`/`g2o` objective, no robust loss) are solved by Cairn's own sparse
-  Levenberg-Marquardt (`--solver auto` = `sparse-lm`; backend/src/sparse_lm_2d.cpp), with
-  Ceres' trust-region rules and tolerances, so both engines stop at the same optimum (tests:
-  objective within 1e-9 relative, poses within 1e-6 on the six shared 2D files). Ceres spent
-  most of a 2D solve outside the arithmetic: building its program, J^T J by a general sparse
-  product, and CHOLMOD's scalar simplicial factorisation, which copies, permutes and transposes
-  H on each call. sparse-lm assembles H once per iteration into a fixed 3x3-block pattern in
-  CHOLMOD's AMD order and factorises it by blocks (backend/src/block_cholesky.cpp, symbolic part
-  once, no allocation per iteration); the 2D chordal initialisation uses the same factorisation.
-  Measured with perf stat, old and new alternated: intel solve 18 -> 3.5 ms, init 3.3 -> 1.9 ms,
-  whole process 39-42 -> 24-29 ms; M3500 solve 32 -> 9 ms, init 13 -> 9 ms, whole process
-  68-74 -> 44-50 ms. `--solver ceres` keeps the Ceres path for comparison; 3D, `se-sync`,
-  robust losses and the incremental service stay on Ceres. `cairn` links the solver stack
-  statically (cmake/CairnStaticSolverStack.cmake; `cairn --version` 16-17 -> 8 ms) and stops
-  OpenBLAS' idle worker at start. What is left on the 2D files is process start (~8 ms), the
-  text read (7-12 ms) and write (3-5 ms).
-- The whole-process times include process start and the g2o text parse (`read` column); on the small
-  2D files they are a visible part of the total.
-- cubicle: GTSAM's figure is with the translation-rotation cross blocks dropped; Cairn repairs the
-  5021 indefinite information matrices to the nearest PSD matrix instead (a different, but also
-  well-posed, problem), so its objective is not comparable to either reference.
-- intel: GTSAM's figure starts from the file's values (its 2D chordal initialisation failed);
-  Cairn's default starts from its own chordal initialisation.
-- Incremental latencies: the odometry p50 is a fraction of a millisecond; the p99 and max values
-  cluster at multiples of about 4.2 ms (4.2, 8.4, 12.5, 16.6 ms), which is the kernel's scheduler
-  time slice: on this 2-CPU machine shared with other builds (load average up to ~13), those tails
-  are mostly time the process spent preempted, not solver work. The same load is why the
-  micro-benchmarks' real time is 2-3x their CPU time. Full updates grow with the graph (about
-  1.5-2 s at 5,000 poses), so the service must run them off the odometry thread.
-- Visual odometry: the drift of the synthetic sequences came from ICP (per-frame errors against
-  the truth, `cairn_odometry_bench --per-frame`): source points outside the reference's view were
-  pulled to its image-border and shadow-rim points, a one-sided force growing with the baseline.
-  Reference points whose neighbourhood is one-sided now get no normal, ICP is Huber-weighted and
-  weighted by depth noise (z^2). The source-point count matters more than it looks: on the demo's
-  240-frame loop 4,500 points gave 39 mm ATE, 6,000 7.9 mm, 9,000 4.6 mm (fr1/xyz 5.0 mm with all).
-- Fast (ORB) mode (OdometryOptions::ForMode): keypoints detected at half size, ICP stopped at
-  0.3 mm / 0.3 mrad steps, and ORB's LSH index without multi-probing (matching 9 -> 2-3 ms a
-  frame, the same trajectory); fr1/xyz ATE 5.00 mm either way, at about 18-22 instead of 24 ms a
-  frame on a quiet machine. On the synthetic 300-frame loop in orb mode the final error is 0.43 %
-  (Kinect) and 0.19 % (structured light) of the path instead of 0.34 % and 0.25 %. Its ratio to
-  RgbdOdometry's time still moves with the load of this shared machine (the table is one run).
-- Cluster recall: region growing on depth bounded by the Canny-Deriche edges and creases, with
-  the ratio test within candidate cluster pairs, raised it from 25-41 % to about 50-76 %; a
-  guided second pass once the frame is registered (MatchClustersWithMotion: the first pass's
-  associations stand when the motion confirms them, the other clusters are matched again near
-  where the motion puts their keypoints, descriptor distance at most twice the first pass's
-  median) adds about 3 points on the loop and raises its precision. Then five changes:
-  - Every depth region with enough keypoints is a cluster, not only those holding depth
-    keypoints (a face bounded by creases often has none: they sit on its silhouette).
-  - A landmark needs 10 keypoints. On the loop (Kinect, 100 frames, `cairn_cluster_recall_bench`)
-    clusters of 6-9 keypoints matched right 31 % of the time, 10-19 73 %, 20 or more 89 %. The
-    recall rises mostly because the small clusters no longer count: 427 clusters matched right
-    with 6 keypoints, 371 with 10.
-  - Up to 1,500 extra SIFT keypoints on the depth foreground, for the clusters only (the strongest
-    1,500 of the image went mostly to the floor and the checkerboards and left some objects 3 of
-    their 48 keypoints): 457 matched right, loop recall +4 points over 300 frames, SIFT about
-    12 ms a frame more on fr1/xyz. The registration keeps the 1,500 strongest: giving the budget
-    to the foreground instead took the floor's keypoints away and the demo's loop failed (ATE
-    0.38 m instead of 7 mm).
-  - Depth regions are split where they narrow below 9 px (objects touching at a corner or along a
-    short contact with neither a depth step nor a crease between them: on the loop a slab joined
-    the debris under its rim), and the guided pass lets two clusters of the frame share one of the
-    keyframe (one object cut in two in the frame, whole in the keyframe). Over 300 frames: loop
-    recall 77 -> 81 % (Kinect) and 78 -> 78 % (structured light), precision 0.93 -> 0.99 and
-    0.95 -> 0.98; on the Kinect loop 1197 -> 1456 clusters matched right.
-  - Regions with 3-9 keypoints are weak clusters: partners of landmarks, never landmarks nor
-    partners of each other (most landmarks left without a partner had a region in the keyframe
-    with fewer than 10 keypoints). The recall counts the frame's landmarks only. Over 300 frames:
-    loop 81 -> 85 % (Kinect) and 78 -> 86 % (structured light), traverses 93 -> 99 % and 86 -> 93 %,
-    precision 0.97-1.00.
-  The seed's 85 % is now reached on all four sequences. On the Kinect loop the misses left are
-  the ratio test (about 7 % of the landmarks in the overlap) and fewer than three detected
-  keypoint pairs in the partner (about 6 %: the object is cut differently in the two views);
-  wrong matches are about 1.6 %.
-- The machine is shared with other builds and tests; the min-max spread of each row shows how
-  noisy a given measurement was. Compare orders of magnitude, as the issue says.
-"""
+def measured_findings(results, groups):
+    """Statements that follow from this run's numbers alone (nothing here is fixed prose)."""
+    md = []
+    w = md.append
+    w("**What this run shows** (each line computed from the tables above):\n")
+    usable = [g for g in groups if g["suite"] == "files" and g["iterations"] is not None]
+    if usable:
+        its = sorted(int(g["iterations"]) for g in usable)
+        w(f"- Levenberg-Marquardt iterations on the shared files from the chordal start: "
+          f"{its[0]}-{its[-1]} (median {its[len(its) // 2]}).")
+    two_d = [g for g in groups if g["suite"] == "files" and g["objective_kind"] == "default"
+             and g["dimension"] == 2 and g["median"] and g["read"] is not None]
+    if two_d:
+        shares = sorted(g["read"] / g["median"] for g in two_d)
+        w(f"- 2D files: reading the g2o text takes {shares[0]:.0%}-{shares[-1]:.0%} of the whole "
+          f"process ({len(two_d)} files), so process start and parsing are a visible part of the total.")
+    reports = sorted(f for f in os.listdir(results) if f.startswith("ceres_report_"))
+    shares = []
+    for f in reports:
+        s = ceres_stages(os.path.join(results, f))
+        if s.get("Total"):
+            shares.append((s.get("Linear solver", 0) / s["Total"], display(f[len("ceres_report_"):-4])))
+    if shares:
+        shares.sort()
+        w(f"- 3D solves (Ceres): the sparse linear solver takes {shares[0][0]:.0%} ({shares[0][1]}) "
+          f"to {shares[-1][0]:.0%} ({shares[-1][1]}) of Ceres' time.")
+    odometry = os.path.join(results, "raw", "odometry.jsonl")
+    if os.path.exists(odometry):
+        rows = [json.loads(line) for line in open(odometry) if line.strip().startswith("{")]
+        real = {r["method"]: r for r in rows if "method" in r}
+        opencv = {k: v for k, v in real.items() if not k.startswith("cairn")}
+        for name, r in real.items():
+            if not name.startswith("cairn") or not opencv:
+                continue
+            better_ate = [k for k, o in opencv.items() if r["ate_rmse_m"] < o["ate_rmse_m"]]
+            faster = [k for k, o in opencv.items() if r["ms_per_frame_median"] < o["ms_per_frame_median"]]
+            w(f"- Real frames, {name}: ATE {1000 * r['ate_rmse_m']:.2f} mm, lower than "
+              f"{', '.join(better_ate) or 'none'} of OpenCV's methods; faster than "
+              f"{', '.join(faster) or 'none'}.")
+        synthetic = [r for r in rows if "synthetic" in r]
+        if synthetic:
+            met = [f"{r['synthetic']}/{r['sensor']}" for r in synthetic if r["cluster_recall"] >= 0.85]
+            drift = max(r["final_error_percent"] for r in synthetic)
+            w(f"- Synthetic sequences: cluster recall at least the seed's 85 % on {len(met)} of "
+              f"{len(synthetic)} ({', '.join(met) or 'none'}); the largest final drift is "
+              f"{drift:.2f} % of the path (target 1 %).")
+    w("- The machine is shared: the min-max spread of each row says how noisy it was; compare "
+      "ratios measured in one run, not absolute times across runs.\n")
+    return md
 
 
 def main():
@@ -737,7 +689,7 @@ def main():
             "whole process, `cairn optimize FILE -q --stats-json STATS.json` (default settings; "
             f"median of {read('repeats.txt', '5')} runs, min and max in brackets), timed from "
             "outside (fork to exit, bash's EPOCHREALTIME read without a fork), peak RSS from GNU time "
-            "`%M` in one extra run (the wrapper's fork and exec added ~4 ms to a run). The objective, iterations and the "
+            "`%M` in one extra run. The objective, iterations and the "
             "init/solve split come from the JSON. The six files of the issue's table run again with "
             "`--objective g2o` (g2o's chi2, to compare with g2o) and seven files with "
             "`--objective se-sync` (to compare with SE-Sync's certified f*).",
