@@ -2,7 +2,9 @@
 # One entry point for a fresh Debian 12 machine: installs what is missing, builds, then
 #   demo      runs Cairn's main job on its built-in data
 #   test      runs every test (Release build)
-#   sanitize  runs the tests again under AddressSanitizer + UBSan (skips the slow benchmark-file tests)
+#   sanitize  runs the core libraries' test suites under AddressSanitizer + UBSan (graph, backend,
+#             store, frontend, datasets, evaluation, loop_closure; skips the slow benchmark-file tests)
+#   lint      clang-format check of every C++ file and clang-tidy (.clang-tidy) over the libraries
 #   bench     builds and runs the benchmarks, writing docs/benchmarks.md tables to build/bench-results
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -29,16 +31,28 @@ case "$what" in
     ctest --test-dir "$here/build" --output-on-failure -j "$jobs" "$@"
     ;;
   sanitize)
-    build "$here/build-sanitize" -DCAIRN_SANITIZE=ON -DCAIRN_BUILD_BENCHMARKS=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo
+    dir="$here/build-sanitize"
+    cmake -S "$here" -B "$dir" -G Ninja -DCAIRN_SANITIZE=ON -DCAIRN_BUILD_BENCHMARKS=OFF \
+      -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+    core="graph backend store frontend datasets evaluation loop_closure"
+    targets=()
+    for suite in $core; do
+      ninja -C "$dir" -t targets all | grep -q "^cairn_${suite}_tests:" && targets+=("cairn_${suite}_tests")
+    done
+    cmake --build "$dir" -j "$jobs" --target "${targets[@]}"
     ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-      ctest --test-dir "$here/build-sanitize" --output-on-failure -j "$jobs" -E 'BenchmarkOptimum' "$@"
+      ctest --test-dir "$dir" --output-on-failure -j "$jobs" -L "^(${core// /|})\$" \
+      -E 'BenchmarkOptimum' "$@"
+    ;;
+  lint)
+    "$here/scripts/lint.sh" "$@"
     ;;
   bench)
     build "$here/build"
     "$here/bench/run_benchmarks.sh" "$here/build" "$@"
     ;;
   *)
-    echo "usage: scripts/cairn.sh demo|test|sanitize|bench [args]" >&2
+    echo "usage: scripts/cairn.sh demo|test|sanitize|lint|bench [args]" >&2
     exit 2
     ;;
 esac

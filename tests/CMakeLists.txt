@@ -16,7 +16,8 @@ function(cairn_add_test_suite name)
     CAIRN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CAIRN_BINARY="$<TARGET_FILE:cairn>")
   cairn_target_options(cairn_${name}_tests)
-  gtest_discover_tests(cairn_${name}_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # Each test carries its suite's name as a CTest label (`ctest -L frontend`).
+  gtest_discover_tests(cairn_${name}_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${name})
 endfunction()
 
 cairn_add_test_suite(graph LIBS cairn::graph)
