@@ -9,6 +9,7 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include "common/cli_runner.h"
 #include "common/test_data.h"
@@ -43,8 +44,12 @@ TEST(ReadmeDemo, QuotedFiguresMatchAFreshRun) {
   ASSERT_TRUE(quoted) << "README.md quotes no `demo: N frames, ...` line";
 
   const fs::path dir = test::TempDir("readme_demo");
-  const test::RunResult r =
-      test::RunCairn("demo --domain 231 --out " + test::Quote((dir / "demo").string()), dir);
+  // A domain of this process in 201..232, apart from the 1..200 of the other node tests, so that
+  // test runs of several checkouts on one machine do not hear each other.
+  const int domain = 201 + static_cast<int>(::getpid() % 32);
+  const test::RunResult r = test::RunCairn(
+      "demo --domain " + std::to_string(domain) + " --out " + test::Quote((dir / "demo").string()),
+      dir);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::optional<DemoFigures> run = FindDemoSummary(r.output);
   ASSERT_TRUE(run) << r.output;
