@@ -110,9 +110,8 @@ DescriptorIndex::DescriptorIndex(const FeatureSet& features, std::vector<int> su
   if (impl_->subset.size() < 2) return;  // the ratio test needs two neighbours
   impl_->descriptors = Rows(features.descriptors, impl_->subset);
   cv::Ptr<cv::flann::IndexParams> index_params;
-  // LSH: 6 tables of 12-bit keys, without multi-probing. On the fr1/xyz frames (fast mode, 1,500
-  // ORB keypoints a frame) multi-probe level 1 cost 9 ms a frame against 2-3 ms for level 0, for
-  // the same trajectory (ATE 5.00 mm either way); brute force took 22 ms.
+  // LSH: 6 tables of 12-bit keys, without multi-probing (probing neighbouring buckets costs
+  // several times the matching time for the same trajectory; docs/frontend_tuning_log.md).
   if (impl_->binary)
     index_params = cv::makePtr<cv::flann::LshIndexParams>(6, 12, 0);
   else

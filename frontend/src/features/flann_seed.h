@@ -1,9 +1,10 @@
 #pragma once
 // OpenCV's FLANN draws the random choices of its index builds (the split dimensions of the
 // randomised kd-trees, the bits of the LSH tables) from cv::theRNG(), the calling thread's
-// generator, which everything else in OpenCV advances too. An index built after other work
-// therefore differed from one built first, and a trajectory depended on what the process had done
-// before (a benchmark's second sequence matched differently from the same sequence run alone).
+// generator, which everything else in OpenCV advances too. Without a fixed seed an index built
+// after other work differs from one built first, and a trajectory depends on what the process did
+// earlier (a sequence run second in a process would match differently from the same sequence run
+// alone).
 
 #include <cstdint>
 

@@ -290,8 +290,8 @@ struct NormalEquations {
 
 // The rows are summed in the target frame, J = D [n; R p x n] with D = diag(R^T, R^T) (as
 // p x R^T n = R^T (R p x n)), and rotated once at the end: H = D H' D^T, g = D g'. The upper
-// triangle of H' and g' are plain arrays of unrolled scalar sums; this loop is half of the cost of
-// an ICP with a prepared target.
+// triangle of H' and g' are plain arrays of unrolled scalar sums, because this loop is a large
+// share of the cost of an ICP with a prepared target.
 // The relative variance of a pair's residual under depth_noise_weighting (depth noise ~ z^2 in
 // each view: var ~ (z_source^4 + z_target^4) / 2, 1 at 1 m), else 1.
 double RelativeVariance(const Correspondence& c, bool depth_noise_weighting) {

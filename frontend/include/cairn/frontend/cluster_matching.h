@@ -1,5 +1,5 @@
 #pragma once
-// Cluster matching (seed 000 Sect. 3.3): approximate nearest neighbours over descriptors with a
+// Cluster matching (seed 000 Sect. 3.2.2, "Matching of clusters"): approximate nearest neighbours over descriptors with a
 // kd-tree (Best-Bin-First, OpenCV's FLANN; LSH for binary descriptors), Lowe's ratio test, and the
 // seed's rule: two clusters are the same landmark when at least three keypoints match between them.
 // Keypoint matches that disagree with their cluster's association are dropped. By default the ratio
@@ -22,7 +22,7 @@ struct ClusterMatchOptions {
   bool mutual_clusters = true;       // cluster b's best partner must be cluster a as well
   // The seed's use of the cluster association against similar-looking features on other
   // landmarks: the ratio test runs within each candidate pair of clusters (keypoints of cluster a
-  // against those of cluster b only), so a texture repeated on another object no longer makes a
+  // against those of cluster b only), so a texture repeated on another object does not make a
   // keypoint ambiguous. Candidate pairs are those that at least candidate_min_votes nearest
   // neighbours (over every clustered keypoint, no ratio test) link. false = one ratio test over
   // every clustered keypoint of view b (the votes are its matches).
@@ -89,9 +89,9 @@ struct GuidedClusterMatchOptions {
   double depth_tolerance_m = 0.02;
   double depth_tolerance_per_m2 = 0.01;
   // Lowe's ratio test among the candidates in the window (a lone candidate passes); 1 = the
-  // nearest descriptor in the window. Within 4 px the candidates are mostly the same corner found
-  // at another scale or orientation, so a ratio below 1 only loses matches (traverse, Kinect:
-  // recall 84.9 % at 0.8, 86.0 % at 1).
+  // nearest descriptor in the window. In (0, 1]. Within a window of a few pixels the candidates are
+  // mostly the same corner found at another scale or orientation, so a ratio below 1 only loses
+  // matches.
   float ratio = 1.0F;
   // A candidate's descriptor distance may be at most max_distance_factor times the median
   // distance of the appearance pass's matches (the distance of a right match in these two views),
@@ -104,11 +104,9 @@ struct GuidedClusterMatchOptions {
   // cluster of b, also those already associated (a keypoint of b still supports one association
   // only), and an association with a cluster of b that another association holds needs only the
   // votes (mutual_clusters applies among the clusters of b still free). false = one to one. The
-  // seed's clusters are "a portion of a true landmark". Over 300 frames with region_neck_px 4
-  // (bench/cluster_recall_bench.cpp --guided-one-to-one), one to one -> shared: loop Kinect
-  // 81.0 % / 0.993 / 1440 matched right -> 81.9 % / 0.988 / 1455. Without the neck split sharing
-  // traded precision for recall (77.3 % / 0.93 -> 79.6 % / 0.90): a cluster of b that merged two
-  // objects took the clusters of both.
+  // seed's clusters are "a portion of a true landmark". Sharing relies on the neck split
+  // (DepthClusterOptions::region_neck_px): a cluster of b that merges two objects takes the
+  // clusters of both.
   bool share_clusters_of_b = true;
 };
 

@@ -21,10 +21,9 @@
 // decided by region growing on depth bounded by the step-2 edges (depth_regions.h) rather than by
 // sampling single segments: the foreground pixels off the edges that are 4-connected through
 // neighbours without a depth step form regions; two keypoints are connected when they lie in the
-// same region, and the intensity keypoints of a cluster's region form its landmark. Measured on
-// the synthetic sequences (bench/cluster_recall_bench.cpp), the segment test left most objects
-// without a cluster in one of two views (sensor noise fails single segments here and there, and
-// which ones fail changes from frame to frame), so the same object was seldom a cluster in both.
+// same region, and the intensity keypoints of a cluster's region form its landmark. Regions are
+// the default because sensor noise fails single segments at random, so the segment test seldom
+// finds the same object in two views (docs/frontend_tuning_log.md, "Connectivity").
 // kSegments keeps the segment test of Eqs. 4-7 for both decisions.
 #include <vector>
 
@@ -62,8 +61,8 @@ struct SegmentTestOptions {
   // Eq. 7 as a test: the RMS deviation of the samples from the interpolated depth at most
   // rms_threshold_m + rms_threshold_relative * z (z the larger end depth). The seed ranks neighbours
   // by this "variation in depth"; a fold between two touching surfaces raises it although no single
-  // sample steps far. Both 0 = off. The defaults allow a Kinect-class sensor's noise (about 2 mm at
-  // 1 m) and reject folds of a few millimetres.
+  // sample steps far. Both 0 = off. Metres and a fraction of z, >= 0; the defaults admit the noise
+  // of a Kinect-class sensor and reject folds of a few millimetres.
   float rms_threshold_m = 0.0025F;
   float rms_threshold_relative = 0.0005F;
   // Eq. 6 and the step test fail on this many consecutive violating samples (a boundary moves a run
@@ -94,13 +93,8 @@ struct DepthClusterOptions {
   float support_plane_distance_relative = 0.005F;
   float support_plane_min_fraction = 0.2F;
   // The support plane has at most this fraction of the sampled foreground behind it (farther from
-  // the camera than 3x its inlier distance): the floor, not the largest face of an object on it.
-  // 1 = off. On the loop a slab filling much of the view was taken for the plane (keyframe at
-  // frame 89: the slab removed, the floor left as one large cluster); with 0.05, first 100 frames
-  // (bench/cluster_recall_bench.cpp): loop recall 56.9 -> 59.7 % (Kinect), 48.8 -> 50.5 %
-  // (structured light), precision 0.887 -> 0.899 / 0.885 -> 0.884; the traverses unchanged. Over
-  // the 300 frames (cairn_odometry_bench --synthetic 300) loop recall 59.3 / 55.0 % (56 / 50 %
-  // before), traverses 75.7 / 65.7 %; fr1/xyz ATE 5.01 mm (SIFT) / 5.00 mm (orb).
+  // the camera than 3x its inlier distance), in [0, 1]; 1 = off. It keeps the floor, not the
+  // largest face of an object that fills much of the view, as the plane.
   float support_plane_max_behind_fraction = 0.05F;
 
   // Step 2: Canny-Deriche. alpha (1/px) is the Deriche filter's sharpness (larger = less smoothing),
@@ -114,10 +108,9 @@ struct DepthClusterOptions {
   // Steps 3-4 and Sect. 3.2.2: how connectivity is decided (see the top of the file).
   ClusterConnectivity connectivity = ClusterConnectivity::kRegions;
   // kRegions: two 4-neighbouring pixels are on one surface when their depths differ by at most
-  // region_step_m + region_step_per_m2 * z^2 (depth noise and quantisation grow with z^2: the
-  // Kinect model quantises in steps of 2.9e-3 z^2; tighter limits, 0.002 + 0.0035 z^2, cut Kinect
-  // faces into strips: recall on the traverse 56 % instead of 76 %); regions smaller than
-  // region_min_area_px are dropped. A depth keypoint on a silhouette (on the edge that bounds its
+  // region_step_m + region_step_per_m2 * z^2 (metres, metres per m^2, >= 0; depth noise and
+  // quantisation grow with z^2, and the limit must stay above a Kinect-class quantisation step so
+  // that faces are not cut into strips); regions smaller than region_min_area_px are dropped. A depth keypoint on a silhouette (on the edge that bounds its
   // region) takes the region within region_search_px whose depth is nearest its own.
   float region_step_m = 0.01F;
   float region_step_per_m2 = 0.006F;
@@ -125,45 +118,28 @@ struct DepthClusterOptions {
   int region_search_px = 3;
   // kRegions: creases bound regions too (two touching surfaces at an angle, no depth step: a slab
   // leaning on a box), where |Hessian of 1/z| * z, 1/z smoothed by a Gaussian of
-  // region_crease_sigma_px, exceeds region_crease_threshold (1/z is affine in the image on a
-  // plane). 0 = off. On the synthetic Kinect frames faces stay below about 3e-4, creases reach 2e-3.
+  // region_crease_sigma_px, exceeds region_crease_threshold (dimensionless per px^2, >= 0; 1/z is
+  // affine in the image on a plane, so flat faces stay near 0). 0 = off.
   float region_crease_threshold = 1e-3F;
   double region_crease_sigma_px = 3.0;
-  // kRegions: only concave creases bound regions (depth_regions.h: a valley seen from the camera,
-  // where two touching objects meet); the convex edges between the faces of one box no longer cut
-  // it into one region per face. Off by default: measured (bench/cluster_recall_bench.cpp
-  // --concave-creases, first 100 / 80 frames) it raises recall on the traverse Kinect from 80 % to
-  // 90 % but lowers it on the structured-light traverse (76 -> 74 %) and the loop Kinect
-  // (56 -> 54 %), with precision 0.93-0.82 instead of 0.98-0.86: the valleys between touching
-  // objects are not continuous, and objects leak into each other through their gaps (lower
-  // thresholds cut noisy faces into specks on the structured-light frames).
+  // kRegions: true = only concave creases bound regions (depth_regions.h: a valley seen from the
+  // camera, where two touching objects meet), so the convex edges between the faces of one box do
+  // not cut it into one region per face. Off by default: the valleys between touching objects are
+  // not continuous, and objects leak into each other through their gaps.
   bool region_crease_concave_only = false;
   // kRegions: a region is split where it narrows to less than 2 region_neck_px + 1 pixels (two
   // objects that touch at a corner or along a short contact, with neither a depth step nor a
-  // crease between them: on the synthetic loop a slab joined the debris under its rim); no pixel
-  // is lost, each joins the part nearest to it (depth_regions.h). 0 = off. Over 300 frames
-  // (cairn_odometry_bench --synthetic 300), recall / precision, 0 -> 4 (with
-  // GuidedClusterMatchOptions::share_clusters_of_b): loop Kinect 77.3 % / 0.93 -> 81.4 % / 0.99
-  // (clusters matched right 1197 -> 1456, bench/cluster_recall_bench.cpp), structured light
-  // 77.6 % / 0.95 -> 78.3 % / 0.98, traverse Kinect 92.5 % -> 92.7 %, structured light 88.0 % ->
-  // 85.9 % (precision 1.00; more clusters in the overlap, more of them matched: 1140 -> 1333 in
-  // a first version). Larger necks raise the loop's recall a little more (82.1 % at 5, 82.4 % at
-  // 6, first version) with fewer clusters matched (thin objects break up).
+  // crease between them); no pixel is lost, each joins the part nearest to it (depth_regions.h).
+  // Pixels, >= 0; 0 = off. Larger necks break thin objects up.
   int region_neck_px = 4;
   // kRegions: a region is a cluster only when it holds a link component of depth keypoints (the
   // seed's depth cluster); false = every region with min_cluster_keypoints keypoints is one (a face
   // bounded by creases often has no depth keypoint of its own: they sit on its silhouette).
-  // false (with min_cluster_keypoints 6), first 100 frames (bench/cluster_recall_bench.cpp),
-  // recall / precision / clusters matched right: traverse Kinect 80.2 % / 0.997 / 736 -> 88.7 % /
-  // 1.000 / 840, structured light 76.1 % / 0.980 / 592 -> 83.5 % / 0.987 / 546, loop Kinect
-  // 59.7 % / 0.899 / 383 -> 67.8 % / 0.919 / 386, structured light 50.5 % / 0.884 / 220 ->
-  // 63.0 % / 0.903 / 223. It was measured and left off before the FLANN index builds were seeded
-  // (ScopedFlannSeed): the 300-frame loop (Kinect) then drifted 1.5 % instead of 0.1 % (one
-  // keyframe step 70 mm off in the landmark ICP); seeded, it drifts 0.2 %.
   bool region_requires_depth_members = false;
 
-  // Depth keypoints within merge_radius_px of each other (and within segment.depth_threshold_m in depth)
-  // are one node: SIFT finds a corner at several scales, and a clump is one point of the surface.
+  // Depth keypoints within merge_radius_px (pixels, >= 0) of each other (and within
+  // segment.depth_threshold_m in depth) are one node: SIFT finds a corner at several scales, and a
+  // clump is one point of the surface.
   float merge_radius_px = 4.0F;
 
   // Steps 3-4: the growing square search window (half-side r, pixels) around a keypoint starts at
@@ -194,24 +170,13 @@ struct DepthClusterOptions {
   // changes with the viewpoint).
   int keypoint_clearance_px = 2;
   int assignment_neighbours = 3;
-  // Intensity keypoints needed for a landmark (3 = the seed's minimum). Small clusters seldom
-  // match: with typical repeatability few of them show the 3 matches the seed's rule needs, and the
-  // same object is seldom a cluster in the keyframe too; the seed's landmarks are object-scale (6 a
-  // pose from 964 keypoints). Loop, Kinect, first 100 frames (bench/cluster_recall_bench.cpp
-  // --min-keypoints), with 6: clusters of 6-9 keypoints matched right 31 % of the time (41 of
-  // 132; 49 had no cluster of their object in the keyframe), of 10-19 73 %, of 20 or more 89 %;
-  // recall 71.8 %, precision 0.932, 427 clusters matched right. With 10: 80.1 %, 0.942, 371. The
-  // recall rises mostly because the small clusters are no longer landmarks (13 % fewer matched);
-  // those left are the ones worth keeping in a map. Clusters of 3-5 matched 16-19 % of the time.
+  // Intensity keypoints needed for a landmark, >= 3 (3 = the seed's minimum, Sect. 3.2.2). Small
+  // clusters seldom show the 3 matches the seed's rule needs; the seed's landmarks are object-scale.
   int min_cluster_keypoints = 10;
   // kRegions: regions with at least this many keypoints, but fewer than min_cluster_keypoints, are
   // weak clusters (LandmarkCluster::weak): matchable, no landmarks. Most clusters of an object
   // that found no partner in the keyframe had a region there, with too few keypoints (an object
   // near the border, farther away, or cut differently). 0 or >= min_cluster_keypoints = none.
-  // 0 -> 3 over 300 frames (cairn_odometry_bench --synthetic 300), recall / precision: loop
-  // Kinect 81.4 % / 0.988 -> 85.0 % / 0.984, structured light 78.3 % / 0.982 -> 85.7 % / 0.967,
-  // traverse Kinect 92.7 % -> 98.6 %, structured light 85.9 % -> 93.2 % (precision 1.00); the
-  // landmarks' "no cluster of the object in the keyframe" on the Kinect loop 121 -> 17 of 1788.
   int min_weak_cluster_keypoints = 3;
 };
 
@@ -223,7 +188,7 @@ cv::Mat DepthForegroundMask(const Frame& frame, const DepthClusterOptions& optio
 /// them: DepthToGrey over the foreground's own depth range (near = dark), the background painted
 /// white (far), so that the silhouettes of near objects stand out (DepthToGrey's 0 for "no depth"
 /// is the colour of the nearest surfaces). CV_8UC1. Depth grey images have little texture: SIFT
-/// needs a low contrast threshold on them (0.005 rather than 0.02) and no cap on the count.
+/// needs a contrast threshold well below its default on them and no cap on the count.
 cv::Mat ForegroundDepthGrey(const Frame& frame, const DepthClusterOptions& options = {});
 /// As above from the frame's DepthForegroundMask, computed once by a caller that needs it for
 /// several steps. Throws InputError when it is not CV_8UC1 of the frame's size.

@@ -21,7 +21,7 @@ struct DsigOptions {
   double radius_m = 0.8;     // sphere of interest (seed 001: 80 cm)
   int bins = 64;             // signature length (seed 001: 64)
   int min_neighbours = 64;   // fewer neighbours in the sphere: no descriptor
-  float min_depth_m = 0.3F;
+  float min_depth_m = 0.3F;  // depths outside [min_depth_m, max_depth_m] (metres) are not used
   float max_depth_m = 6.0F;
   int candidates = 4;        // nearest signatures considered per keypoint before the greedy pass
   double max_emd_m = 0.03;   // matches with a larger EMD (mean |difference| per bin) are dropped

@@ -50,14 +50,9 @@ struct FeatureOptions {
   // SIFT and AKAZE with max_features > 0: the budget is spread over the image, a grid of
   // spread_cell_px square cells, instead of going to the strongest responses wherever they are:
   // each cell first keeps its strongest keypoints up to an equal share of max_features, the budget
-  // the cells leave unused goes to the strongest of the rest. 0 = the strongest max_features.
-  // Off: on the loop (Kinect, first 100 frames, bench/cluster_recall_bench.cpp --spread-cell 40)
-  // cluster precision rises from 0.899 to 0.956 (half the wrong associations: checkerboard faces
-  // no longer take a third of the budget) but recall falls from 59.7 to 57.5 % (more objects get
-  // a small cluster in one view only); SIFT costs ~9 % more (detection, then descriptors for the
-  // selection). Uncapped (max_features 0: ~7000 keypoints a frame, 1500 strongest leave objects
-  // with 2-20 % of their keypoints) the loop's recall rose from 56.9 to 66.3 % (measured before
-  // the support-plane test), but SIFT costs ~60 % more.
+  // the cells leave unused goes to the strongest of the rest. Pixels, >= 0; 0 = the strongest
+  // max_features. Off by default: it trades cluster recall for precision and costs SIFT time
+  // (docs/frontend_tuning_log.md).
   int spread_cell_px = 0;
   // SIFT and AKAZE with max_features > 0: up to this many keypoints more, the strongest of those
   // inside the priority mask passed to Detect that the max_features left out (the odometry passes

@@ -14,46 +14,47 @@
 namespace cairn {
 
 struct IcpOptions {
-  double max_correspondence_distance_m = 0.05;  // d_max
-  int max_iterations = 30;
-  // Stop when an association round moves the pose less than both (or the associations repeat).
+  double max_correspondence_distance_m = 0.05;  // d_max, metres, > 0
+  int max_iterations = 30;                      // association rounds, >= 1
+  // Stop when an association round moves the pose less than both (or the associations repeat);
+  // metres and radians, >= 0.
   double translation_tolerance_m = 1e-5;
   double rotation_tolerance_rad = 1e-5;
-  // k nearest target points for each normal (PCA). The normals' noise falls as ~1/k: with 12
+  // k nearest target points for each normal (PCA), >= 3. The normals' noise falls as ~1/k: with 12
   // neighbours a plane sampled every 7 mm with 1 mm noise has ~3 degree normal errors.
   int normal_neighbours = 12;
   // Target points on the boundary of the target surface (the image border, the rim of a depth
   // shadow or of missing depth) get no normal, so no source point is associated with them. With
   // partial overlap, the source points outside the target's view would otherwise all be pulled to
   // the target's border points, a one-sided force that biases the pose in proportion to the
-  // non-overlapping part (on the synthetic loop, a rotation error growing with the baseline). A
-  // point is on the boundary when the centroid of its normal_neighbours, within their plane, is
-  // off the point by more than this fraction of their RMS in-plane radius: on a regular sampling
-  // ~0.1 inside, ~0.5 on a straight border, more in a corner; the test assumes the target is
-  // sampled on a grid (a depth image's pixels, as the odometry's clouds are): on randomly scattered
-  // points many inner points fail it, so it is off by default (0 keeps every point; the
-  // odometry uses 0.3, OdometryOptions::icp).
+  // non-overlapping part (a rotation error that grows with the baseline). A point is on the boundary
+  // when the centroid of its normal_neighbours, within their plane, is off the point by more than
+  // this fraction (>= 0) of their RMS in-plane radius: on a regular sampling ~0.1 inside, ~0.5 on a
+  // straight border, more in a corner; the test assumes the target is sampled on a grid (a depth
+  // image's pixels, as the odometry's clouds are): on randomly scattered points many inner points
+  // fail it, so it is off by default (0 keeps every point; the odometry uses 0.3,
+  // OdometryOptions::icp).
   double boundary_ratio = 0.0;
   // Robust weighting (Huber, by iteratively reweighted least squares): residuals beyond huber_k
   // robust standard deviations of the association round (1.4826 x the median absolute residual)
   // weigh as |r|, not r^2, so depth outliers within d_max (mixed pixels at depth edges,
-  // mis-decoded fringes) do not pull the pose. 0: plain least squares.
+  // mis-decoded fringes) do not pull the pose. >= 0; 0: plain least squares.
   double huber_k = 0.0;
   // Weigh each pair by the inverse of its depth noise variance, depth noise ~ z^2 in both views
   // (structured light, Kinect-type triangulation): var ~ (z_source^4 + z_target^4) / 2 with z the
   // points' third coordinates in their own clouds (camera frames), 1 at 1 m; min_sigma_m and
   // rmse_m then refer to a point at 1 m. false: all pairs weigh the same.
   bool depth_noise_weighting = false;
-  int min_correspondences = 12;
+  int min_correspondences = 12;  // fewer at the solution: not converged
   // A direction is unconstrained (aperture problem, seed 002 Sect. 4.2.2) when its eigenvalue of
   // the unit-free Hessian (IcpResult::normalized_eigenvalues) is below this fraction of the
-  // largest; the Gauss-Newton step leaves such directions at the guess. A plane's in-plane
+  // largest (in [0, 1)); the Gauss-Newton step leaves such directions at the guess. A plane's in-plane
   // eigenvalues are not zero but the mean squared error of the normals (~3e-3 in the example above,
   // ~1e-2 with 8 neighbours), so the ratio must sit above that; three orthogonal planes give ~0.25.
   double degeneracy_ratio = 0.03;
   // Floor of the residual standard deviation used for the information, metres (sensor noise).
   double min_sigma_m = 0.002;
-  // Use at most this many source points; 0 uses all. Of n finite source points, those at
+  // Use at most this many source points (>= 0); 0 uses all. Of n finite source points, those at
   // floor(k n / max_source_points), k = 0 .. max_source_points - 1, in input order: deterministic
   // and evenly spread over a depth image's rows. The cost of ICP is about linear in the source
   // points; the information counts only the points used (about max_source_points / n of it).

@@ -11,9 +11,9 @@
 namespace cairn {
 
 struct RigidRansacOptions {
-  double inlier_threshold_m = 0.02;  // point distance after the transform
-  int max_iterations = 500;
-  double probability = 0.999;
+  double inlier_threshold_m = 0.02;  // point distance after the transform, metres, > 0
+  int max_iterations = 500;          // sample draws at most, >= 1
+  double probability = 0.999;        // of drawing one all-inlier sample, in (0, 1)
   int min_inliers = 6;                // fewer: failure ("too few inliers")
   // Seed of the sample draws: the same input, options and seed give the same result.
   unsigned int random_seed = 1;

@@ -6,15 +6,15 @@
 namespace cairn::dds {
 
 struct LoopbackOptions {
-  // Largest UDP datagram and fragment size. Raised from Cyclone's defaults so that RGB-D frames
-  // (about 1.5 MB at 640x480) go in few datagrams; fine on loopback only, since 64 KB datagrams
-  // would fragment on a 1500-byte MTU link.
+  // Largest UDP datagram and fragment size, bytes (fragment <= message <= 65507, UDP's limit).
+  // Larger than Cyclone's defaults so that an RGB-D frame (about 1.5 MB at 640x480) goes in few
+  // datagrams; fine on loopback only, since 64 KB datagrams would fragment on a 1500-byte MTU link.
   int max_message_size_bytes = 65000;
   int fragment_size_bytes = 62000;
   // Upper bound on the socket receive buffer ("max", not "min": a minimum the kernel cannot give
-  // makes participant creation fail).
+  // makes participant creation fail). Megabytes, > 0.
   int socket_receive_buffer_max_mb = 8;
-  // Processes per domain on this host (Cyclone's default is 9).
+  // Participants (processes) per domain on this host, >= 1 (Cyclone's default is 9).
   int max_auto_participant_index = 32;
 };
 
