@@ -13,7 +13,7 @@
 namespace cairn {
 
 struct PinholeCamera {
-  int width = 640;
+  int width = 640;  // image size, pixels, > 0
   int height = 480;
   double fx = 525.0;  // focal lengths, pixels
   double fy = 525.0;

@@ -1,10 +1,11 @@
 #pragma once
-// Cluster matching (seed 000 Sect. 3.2.2, "Matching of clusters"): approximate nearest neighbours over descriptors with a
-// kd-tree (Best-Bin-First, OpenCV's FLANN; LSH for binary descriptors), Lowe's ratio test, and the
-// seed's rule: two clusters are the same landmark when at least three keypoints match between them.
-// Keypoint matches that disagree with their cluster's association are dropped. By default the ratio
-// test runs within candidate cluster pairs and a pair's votes must agree with a rigid motion
-// (ClusterMatchOptions), the seed's use of the clusters against similar-looking features.
+// Cluster matching (seed 000 Sect. 3.2.2, "Matching of clusters"): approximate nearest neighbours
+// over descriptors with a kd-tree (Best-Bin-First, OpenCV's FLANN; LSH for binary descriptors),
+// Lowe's ratio test, and the seed's rule: two clusters are the same landmark when at least three
+// keypoints match between them. Keypoint matches that disagree with their cluster's association are
+// dropped. By default the ratio test runs within candidate cluster pairs and a pair's votes must
+// agree with a rigid motion (ClusterMatchOptions), the seed's use of the clusters against
+// similar-looking features.
 #include <memory>
 #include <vector>
 
@@ -16,9 +17,9 @@
 namespace cairn {
 
 struct ClusterMatchOptions {
-  float ratio = 0.8F;                // Lowe's ratio test on the two nearest neighbours
-  int min_keypoint_matches = 3;      // the seed's rule for a cluster association
-  int flann_checks = 64;             // leaves visited by Best-Bin-First
+  float ratio = 0.8F;                // Lowe's ratio test on the two nearest neighbours, (0, 1]
+  int min_keypoint_matches = 3;      // the seed's rule for a cluster association, >= 1
+  int flann_checks = 64;             // leaves visited by Best-Bin-First, >= 1
   bool mutual_clusters = true;       // cluster b's best partner must be cluster a as well
   // The seed's use of the cluster association against similar-looking features on other
   // landmarks: the ratio test runs within each candidate pair of clusters (keypoints of cluster a
@@ -32,7 +33,8 @@ struct ClusterMatchOptions {
   // landmark moves rigidly between the views, so the 3D distance between two of its matched
   // keypoints is the same in both; a match is kept when its distances to at least
   // min_keypoint_matches - 1 other matches of the pair agree within rigid_check_threshold_m +
-  // rigid_check_relative * distance. A match to a similar texture elsewhere does not. 0 = off.
+  // rigid_check_relative * distance (metres and a fraction of the distance, >= 0). A match to a
+  // similar texture elsewhere does not. rigid_check_threshold_m 0 = off.
   double rigid_check_threshold_m = 0.015;
   double rigid_check_relative = 0.05;
 };
@@ -40,7 +42,7 @@ struct ClusterMatchOptions {
 struct KeypointMatch {
   int a = -1;  // index into feature set a
   int b = -1;  // index into feature set b
-  float distance = 0.0F;
+  float distance = 0.0F;  // descriptor distance as the matcher reports it, >= 0 (smaller: more alike)
 };
 
 struct ClusterMatch {
@@ -80,7 +82,8 @@ struct GuidedClusterMatchOptions {
   // A keypoint of b is a candidate when its projection lies within window_px of the predicted
   // projection (both undistorted, PinholeCamera::Project: keypoint detection and the registration
   // each add about a pixel) and its depth within depth_tolerance_m + depth_tolerance_per_m2 * z^2
-  // of the predicted depth (depth noise and quantisation grow with z^2).
+  // of the predicted depth (depth noise and quantisation grow with z^2). Pixels, metres and
+  // metres per m^2, > 0.
   float window_px = 4.0F;
   // An appearance association whose keypoint matches the motion does not confirm still stands
   // when the motion moves at least min_keypoint_matches keypoints of cluster a within this many

@@ -110,8 +110,9 @@ struct DepthClusterOptions {
   // kRegions: two 4-neighbouring pixels are on one surface when their depths differ by at most
   // region_step_m + region_step_per_m2 * z^2 (metres, metres per m^2, >= 0; depth noise and
   // quantisation grow with z^2, and the limit must stay above a Kinect-class quantisation step so
-  // that faces are not cut into strips); regions smaller than region_min_area_px are dropped. A depth keypoint on a silhouette (on the edge that bounds its
-  // region) takes the region within region_search_px whose depth is nearest its own.
+  // that faces are not cut into strips); regions smaller than region_min_area_px are dropped. A
+  // depth keypoint on a silhouette (on the edge that bounds its region) takes the region within
+  // region_search_px whose depth is nearest its own.
   float region_step_m = 0.01F;
   float region_step_per_m2 = 0.006F;
   int region_min_area_px = 150;
@@ -170,7 +171,7 @@ struct DepthClusterOptions {
   // changes with the viewpoint).
   int keypoint_clearance_px = 2;
   int assignment_neighbours = 3;
-  // Intensity keypoints needed for a landmark, >= 3 (3 = the seed's minimum, Sect. 3.2.2). Small
+  // Intensity keypoints needed for a landmark, >= 1 (3 = the seed's minimum, Sect. 3.2.2). Small
   // clusters seldom show the 3 matches the seed's rule needs; the seed's landmarks are object-scale.
   int min_cluster_keypoints = 10;
   // kRegions: regions with at least this many keypoints, but fewer than min_cluster_keypoints, are

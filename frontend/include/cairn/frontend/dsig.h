@@ -16,22 +16,22 @@
 namespace cairn {
 
 struct DsigOptions {
-  int downsample = 8;        // range image reduced by this factor (seed 001)
-  int grid_stride = 2;       // keypoints every n-th pixel of the downsampled image
-  double radius_m = 0.8;     // sphere of interest (seed 001: 80 cm)
-  int bins = 64;             // signature length (seed 001: 64)
+  int downsample = 8;        // range image reduced by this factor, >= 1 (seed 001)
+  int grid_stride = 2;       // keypoints every n-th pixel of the downsampled image, >= 1
+  double radius_m = 0.8;     // sphere of interest, metres, > 0 (seed 001: 80 cm)
+  int bins = 64;             // signature length, >= 1 (seed 001: 64)
   int min_neighbours = 64;   // fewer neighbours in the sphere: no descriptor
   float min_depth_m = 0.3F;  // depths outside [min_depth_m, max_depth_m] (metres) are not used
   float max_depth_m = 6.0F;
-  int candidates = 4;        // nearest signatures considered per keypoint before the greedy pass
-  double max_emd_m = 0.03;   // matches with a larger EMD (mean |difference| per bin) are dropped
+  int candidates = 4;        // nearest signatures considered per keypoint by the greedy pass, >= 1
+  double max_emd_m = 0.03;   // matches with a larger EMD (mean |difference| per bin, metres) are dropped
 };
 
 struct DsigFeatures {
-  std::vector<Eigen::Vector3d> points;  // keypoints in the camera frame
+  std::vector<Eigen::Vector3d> points;  // keypoints in the camera frame, metres
   std::vector<Eigen::Vector2f> pixels;  // full-resolution pixel of each keypoint
   cv::Mat signatures;                   // CV_32F, one row of `bins` sorted-distance means per keypoint
-  std::vector<Eigen::Vector3d> cloud;   // every valid pixel of the downsampled image (for ICP)
+  std::vector<Eigen::Vector3d> cloud;   // every valid pixel of the downsampled image, camera frame, m
 };
 
 /// Throws InputError for an empty or non-CV_32FC1 depth, or a mask of another size.

@@ -23,8 +23,8 @@ struct Keypoint {
   Eigen::Vector2f pixel = Eigen::Vector2f::Zero();  // (u, v), OpenCV's pixel convention
   float size = 0.0F;                                // diameter of the meaningful neighbourhood, px
   float angle = -1.0F;                              // degrees, -1 = none
-  float response = 0.0F;
-  int octave = 0;
+  float response = 0.0F;                            // detector strength, larger = stronger
+  int octave = 0;                                   // pyramid octave, as cv::KeyPoint packs it
   bool has_depth = false;
   Eigen::Vector3d point_camera = Eigen::Vector3d::Zero();
   // Kept by the priority budget beyond the max_features (FeatureOptions::priority_features); they
@@ -46,7 +46,7 @@ struct FeatureSet {
 
 struct FeatureOptions {
   DetectorKind detector = DetectorKind::kSift;
-  int max_features = 1500;  // strongest kept; 0 = all
+  int max_features = 1500;  // strongest kept, >= 0; 0 = all
   // SIFT and AKAZE with max_features > 0: the budget is spread over the image, a grid of
   // spread_cell_px square cells, instead of going to the strongest responses wherever they are:
   // each cell first keeps its strongest keypoints up to an equal share of max_features, the budget
@@ -57,7 +57,7 @@ struct FeatureOptions {
   // SIFT and AKAZE with max_features > 0: up to this many keypoints more, the strongest of those
   // inside the priority mask passed to Detect that the max_features left out (the odometry passes
   // the depth foreground, where the landmark clusters form). They come after the others and are
-  // marked (Keypoint::priority). 0 = none.
+  // marked (Keypoint::priority). >= 0; 0 = none.
   int priority_features = 0;
   // SIFT with priority_features: they are chosen among the strongest priority_candidates
   // detections (at least max_features), described in the same pass; 0 = among all detections,
@@ -65,9 +65,10 @@ struct FeatureOptions {
   int priority_candidates = 0;
   // SIFT's contrast threshold (OpenCV's default 0.04 finds few keypoints on dim RGB-D images).
   double sift_contrast_threshold = 0.02;
-  float orb_fast_threshold = 12.0F;
+  float orb_fast_threshold = 12.0F;  // ORB's FAST threshold, grey levels (0-255)
   // Detect on the image resized by this factor (keypoints are mapped back to full resolution).
-  // OpenCV's SIFT doubles its input for the first octave; 0.5 skips that 4x larger level.
+  // In (0.05, 1]. OpenCV's SIFT doubles its input for the first octave; 0.5 skips that 4x larger
+  // level.
   double detection_scale = 1.0;
 };
 

@@ -45,14 +45,14 @@ struct IcpOptions {
   // points' third coordinates in their own clouds (camera frames), 1 at 1 m; min_sigma_m and
   // rmse_m then refer to a point at 1 m. false: all pairs weigh the same.
   bool depth_noise_weighting = false;
-  int min_correspondences = 12;  // fewer at the solution: not converged
+  int min_correspondences = 12;  // >= 6; fewer at the solution: not converged
   // A direction is unconstrained (aperture problem, seed 002 Sect. 4.2.2) when its eigenvalue of
   // the unit-free Hessian (IcpResult::normalized_eigenvalues) is below this fraction of the
   // largest (in [0, 1)); the Gauss-Newton step leaves such directions at the guess. A plane's in-plane
   // eigenvalues are not zero but the mean squared error of the normals (~3e-3 in the example above,
   // ~1e-2 with 8 neighbours), so the ratio must sit above that; three orthogonal planes give ~0.25.
   double degeneracy_ratio = 0.03;
-  // Floor of the residual standard deviation used for the information, metres (sensor noise).
+  // Floor of the residual standard deviation used for the information, metres, > 0 (sensor noise).
   double min_sigma_m = 0.002;
   // Use at most this many source points (>= 0); 0 uses all. Of n finite source points, those at
   // floor(k n / max_source_points), k = 0 .. max_source_points - 1, in input order: deterministic

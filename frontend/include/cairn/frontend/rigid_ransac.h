@@ -30,8 +30,9 @@ struct RigidRansacResult {
 
 /// Never throws on degenerate data (fewer than 3 pairs, non-finite coordinates, identical points,
 /// too few inliers, points or inliers collinear: spreading off their main axis by no more than the
-/// inlier threshold, which leaves the rotation about it unobserved): it reports the failure. Throws InputError for a size mismatch or
-/// invalid options (threshold <= 0, max_iterations < 1, probability outside (0, 1)).
+/// inlier threshold, which leaves the rotation about it unobserved): it reports the failure. Throws
+/// InputError for a size mismatch or invalid options (threshold <= 0, max_iterations < 1,
+/// probability outside (0, 1)).
 RigidRansacResult EstimateRigidTransformRansac(const std::vector<Eigen::Vector3d>& points_a,
                                                const std::vector<Eigen::Vector3d>& points_b,
                                                const RigidRansacOptions& options = {});

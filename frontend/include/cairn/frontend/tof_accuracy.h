@@ -82,7 +82,7 @@ struct IntegrationTimeOptions {
   double set_point = 15000.0;  // I_a, intensity units (the seed's value for its SR-2)
   double gain = 1.0e-4;        // V_p, integration-time units per intensity unit (> 0)
   double initial = 10.0;       // c_0 (e.g. ms)
-  double min = 0.1;            // clamp of the integration time
+  double min = 0.1;            // clamp of the integration time, units of c_0, 0 < min < max
   double max = 50.0;
 };
 

@@ -29,7 +29,8 @@ class Qos {
   const dds_qos_t* get() const { return qos_; }
   dds_qos_t* get() { return qos_; }
 
-  // Builders; each returns *this.
+  // Builders; each returns *this. max_blocking: nanoseconds (dds_duration_t, DDS_SECS/DDS_MSECS),
+  // >= 0; depth: samples, >= 1.
   Qos& Reliable(dds_duration_t max_blocking);
   Qos& BestEffort();
   Qos& KeepLast(std::int32_t depth);
@@ -44,7 +45,7 @@ class Qos {
   dds_qos_t* qos_;
 };
 
-// How long a reliable writer may block in dds_write on a full history before it fails.
+// How long a reliable writer may block in dds_write on a full history before it fails (10 s).
 inline constexpr dds_duration_t kMaxBlocking = DDS_SECS(10);
 
 // rt/cairn/rgbd: reliable, keep-last 2, volatile. A late or slow reader gets the newest frames
