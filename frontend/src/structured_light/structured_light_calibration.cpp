@@ -46,9 +46,10 @@ bool ProjectorCalibration::IsValid(std::string* error) const {
 // the camera image at 0.7 m and 95 % or more at 1.05-1.4 m. Triangulation sensitivity
 // dz/du_p ~ z^2 / (b f_p): 2.7 mm per projector pixel at 0.7 m, 5.6 mm at 1 m, 11 mm at 1.4 m.
 // Periods {1200, 343, 98, 28, 8} (15 images): the 1200 px period covers the 1024 px width with a
-// 176 px guard band for the wrap point, and ratios of 3.5 keep the fringe-order decision (an error must reach pi) 3 sigma away even
-// at a modulation of 3 grey levels (phase noise 0.28 rad), which dark rubble faces need; the 8 px
-// fine period (5 camera pixels at 1 m) gives 0.07 mm per 0.01 rad of phase noise at 1 m.
+// 176 px guard band for the wrap point, and ratios of 3.5 keep the fringe-order decision (an error
+// must reach pi) 3 sigma away even at a modulation of 3 grey levels (phase noise 0.28 rad), which
+// dark rubble faces need; the 8 px fine period (5 camera pixels at 1 m) gives 0.07 mm per 0.01 rad
+// of phase noise at 1 m.
 ProjectorCalibration DefaultStructuredLightRig() {
   ProjectorCalibration c;
   c.camera.width = 640;

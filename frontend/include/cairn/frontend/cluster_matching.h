@@ -42,7 +42,7 @@ struct ClusterMatchOptions {
 struct KeypointMatch {
   int a = -1;  // index into feature set a
   int b = -1;  // index into feature set b
-  float distance = 0.0F;  // descriptor distance as the matcher reports it, >= 0 (smaller: more alike)
+  float distance = 0.0F;  // descriptor distance as the matcher reports it, >= 0 (smaller = closer)
 };
 
 struct ClusterMatch {

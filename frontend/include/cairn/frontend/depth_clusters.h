@@ -119,7 +119,7 @@ struct DepthClusterOptions {
   int region_search_px = 3;
   // kRegions: creases bound regions too (two touching surfaces at an angle, no depth step: a slab
   // leaning on a box), where |Hessian of 1/z| * z, 1/z smoothed by a Gaussian of
-  // region_crease_sigma_px, exceeds region_crease_threshold (dimensionless per px^2, >= 0; 1/z is
+  // region_crease_sigma_px, exceeds region_crease_threshold (1/px^2, >= 0; 1/z is
   // affine in the image on a plane, so flat faces stay near 0). 0 = off.
   float region_crease_threshold = 1e-3F;
   double region_crease_sigma_px = 3.0;
@@ -172,12 +172,13 @@ struct DepthClusterOptions {
   int keypoint_clearance_px = 2;
   int assignment_neighbours = 3;
   // Intensity keypoints needed for a landmark, >= 1 (3 = the seed's minimum, Sect. 3.2.2). Small
-  // clusters seldom show the 3 matches the seed's rule needs; the seed's landmarks are object-scale.
+  // clusters seldom show the 3 matches the seed's rule needs; the seed's landmarks are
+  // object-scale.
   int min_cluster_keypoints = 10;
   // kRegions: regions with at least this many keypoints, but fewer than min_cluster_keypoints, are
-  // weak clusters (LandmarkCluster::weak): matchable, no landmarks. Most clusters of an object
-  // that found no partner in the keyframe had a region there, with too few keypoints (an object
-  // near the border, farther away, or cut differently). 0 or >= min_cluster_keypoints = none.
+  // weak clusters (LandmarkCluster::weak): matchable, no landmarks. A cluster that finds no partner
+  // in the keyframe usually has a region of its object there with too few keypoints (an object near
+  // the border, farther away, or cut differently). 0 or >= min_cluster_keypoints = none.
   int min_weak_cluster_keypoints = 3;
 };
 

@@ -24,14 +24,14 @@ struct DsigOptions {
   float min_depth_m = 0.3F;  // depths outside [min_depth_m, max_depth_m] (metres) are not used
   float max_depth_m = 6.0F;
   int candidates = 4;        // nearest signatures considered per keypoint by the greedy pass, >= 1
-  double max_emd_m = 0.03;   // matches with a larger EMD (mean |difference| per bin, metres) are dropped
+  double max_emd_m = 0.03;   // metres: matches of larger EMD (mean |difference| per bin) dropped
 };
 
 struct DsigFeatures {
   std::vector<Eigen::Vector3d> points;  // keypoints in the camera frame, metres
   std::vector<Eigen::Vector2f> pixels;  // full-resolution pixel of each keypoint
   cv::Mat signatures;                   // CV_32F, one row of `bins` sorted-distance means per keypoint
-  std::vector<Eigen::Vector3d> cloud;   // every valid pixel of the downsampled image, camera frame, m
+  std::vector<Eigen::Vector3d> cloud;   // every valid downsampled pixel, camera frame, m (for ICP)
 };
 
 /// Throws InputError for an empty or non-CV_32FC1 depth, or a mask of another size.

@@ -27,12 +27,12 @@ struct IcpOptions {
   // shadow or of missing depth) get no normal, so no source point is associated with them. With
   // partial overlap, the source points outside the target's view would otherwise all be pulled to
   // the target's border points, a one-sided force that biases the pose in proportion to the
-  // non-overlapping part (a rotation error that grows with the baseline). A point is on the boundary
-  // when the centroid of its normal_neighbours, within their plane, is off the point by more than
-  // this fraction (>= 0) of their RMS in-plane radius: on a regular sampling ~0.1 inside, ~0.5 on a
-  // straight border, more in a corner; the test assumes the target is sampled on a grid (a depth
-  // image's pixels, as the odometry's clouds are): on randomly scattered points many inner points
-  // fail it, so it is off by default (0 keeps every point; the odometry uses 0.3,
+  // non-overlapping part (a rotation error that grows with the baseline). A point is on the
+  // boundary when the centroid of its normal_neighbours, within their plane, is off the point by
+  // more than this fraction (>= 0) of their RMS in-plane radius: on a regular sampling ~0.1 inside,
+  // ~0.5 on a straight border, more in a corner; the test assumes the target is sampled on a grid
+  // (a depth image's pixels, as the odometry's clouds are): on randomly scattered points many inner
+  // points fail it, so it is off by default (0 keeps every point; the odometry uses 0.3,
   // OdometryOptions::icp).
   double boundary_ratio = 0.0;
   // Robust weighting (Huber, by iteratively reweighted least squares): residuals beyond huber_k
@@ -47,8 +47,8 @@ struct IcpOptions {
   bool depth_noise_weighting = false;
   int min_correspondences = 12;  // >= 6; fewer at the solution: not converged
   // A direction is unconstrained (aperture problem, seed 002 Sect. 4.2.2) when its eigenvalue of
-  // the unit-free Hessian (IcpResult::normalized_eigenvalues) is below this fraction of the
-  // largest (in [0, 1)); the Gauss-Newton step leaves such directions at the guess. A plane's in-plane
+  // the unit-free Hessian (IcpResult::normalized_eigenvalues) is below this fraction of the largest
+  // (in [0, 1)); the Gauss-Newton step leaves such directions at the guess. A plane's in-plane
   // eigenvalues are not zero but the mean squared error of the normals (~3e-3 in the example above,
   // ~1e-2 with 8 neighbours), so the ratio must sit above that; three orthogonal planes give ~0.25.
   double degeneracy_ratio = 0.03;
