@@ -19,7 +19,7 @@ find_package(Ceres 2.1 REQUIRED COMPONENTS SuiteSparse)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
-find_package(SQLite3 REQUIRED)                  # backend graph store
+find_package(SQLite3 REQUIRED)                  # store/: the graph store
 find_package(CycloneDDS 0.10 REQUIRED CONFIG)   # idl/ and the DDS nodes in services/
 include(CairnStaticSolverStack)                  # the cairn program's link (services/)
 
@@ -29,6 +29,7 @@ set(CAIRN_SHARED_DATASETS "${CMAKE_CURRENT_SOURCE_DIR}/../shared/datasets" CACHE
 
 add_subdirectory(graph)
 add_subdirectory(backend)
+add_subdirectory(store)
 add_subdirectory(frontend)
 add_subdirectory(idl)
 add_subdirectory(services)
@@ -44,7 +45,7 @@ if(CAIRN_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
 
-# ---- exported CMake package: find_package(cairn) gives cairn::graph, cairn::backend ----
+# ---- exported CMake package: find_package(cairn) gives cairn::graph, cairn::backend, cairn::store ----
 include(CMakePackageConfigHelpers)
 install(EXPORT cairnTargets NAMESPACE cairn:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cairn)
 configure_package_config_file(cmake/cairnConfig.cmake.in

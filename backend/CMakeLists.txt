@@ -1,4 +1,5 @@
-# backend: the Ceres pose-graph optimiser, chordal initialisation, incremental updates.
+# backend: the pose-graph optimiser: residuals, chordal initialisation, batch and incremental
+# optimisers (Ceres, CHOLMOD), Cairn's sparse Levenberg-Marquardt for 2D graphs.
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 # Debian's Ceres links ATLAS' generic BLAS (libf77blas); OpenBLAS goes on the link line ahead of Ceres,
@@ -10,6 +11,5 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 file(GLOB CAIRN_BACKEND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 cairn_add_module(backend SOURCES ${CAIRN_BACKEND_SOURCES}
   PUBLIC_DEPS cairn::graph
-  PRIVATE_DEPS BLAS::BLAS OpenMP::OpenMP_CXX Ceres::ceres ${CHOLMOD_LIBRARY} SQLite::SQLite3
-               ${CMAKE_DL_LIBS})
+  PRIVATE_DEPS BLAS::BLAS OpenMP::OpenMP_CXX Ceres::ceres ${CHOLMOD_LIBRARY})
 target_include_directories(cairn_backend PRIVATE ${CHOLMOD_INCLUDE_DIR})

@@ -33,7 +33,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cairn/backend/graph_service.h"
+#include "cairn/store/graph_service.h"
 #include "cairn/dds/config.h"
 #include "cairn/dds/conversions.h"
 #include "cairn/dds/participant.h"

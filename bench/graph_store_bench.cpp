@@ -1,4 +1,4 @@
-// Append rate of the durable graph store (backend/graph_store.h): one record per transaction vs
+// Append rate of the durable graph store (store/graph_store.h): one record per transaction vs
 // batches of 3 (a keyframe, its odometry constraint and a loop constraint), with WAL +
 // synchronous=NORMAL (survives a process crash) vs FULL (survives a power loss). The store lives
 // in $CAIRN_BENCH_DIR, else the system temporary directory: the rates depend on its file system.
@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "cairn/backend/graph_store.h"
+#include "cairn/store/graph_store.h"
 
 namespace {
 

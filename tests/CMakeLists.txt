@@ -22,10 +22,11 @@ endfunction()
 
 cairn_add_test_suite(graph LIBS cairn::graph)
 cairn_add_test_suite(backend LIBS cairn::backend cairn::graph)
+cairn_add_test_suite(store LIBS cairn::store cairn::backend cairn::graph)
 cairn_add_test_suite(frontend LIBS cairn::frontend cairn::graph nlohmann_json::nlohmann_json)
 cairn_add_test_suite(dds LIBS cairn::dds cairn::graph)
 cairn_add_test_suite(cli LIBS cairn::backend cairn::graph nlohmann_json::nlohmann_json)
-cairn_add_test_suite(nodes LIBS cairn::nodes cairn::dds cairn::backend cairn::graph
+cairn_add_test_suite(nodes LIBS cairn::nodes cairn::dds cairn::store cairn::backend cairn::graph
                      nlohmann_json::nlohmann_json)
 foreach(suite cairn_cli_tests cairn_frontend_tests cairn_nodes_tests)  # they run the built programs
   if(TARGET ${suite})
@@ -44,9 +45,12 @@ if(TARGET cairn_dds_tests)
     CAIRN_DDS_TEST_HELPER="$<TARGET_FILE:cairn_dds_test_helper>")
 endif()
 
-# The backend tests exercise internal residual headers and need Ceres directly; the graph store
-# tests write foreign and future-version database files with SQLite itself.
+# The backend tests exercise internal residual headers and need Ceres directly.
 if(TARGET cairn_backend_tests)
-  target_link_libraries(cairn_backend_tests PRIVATE Ceres::ceres SQLite::SQLite3)
+  target_link_libraries(cairn_backend_tests PRIVATE Ceres::ceres)
   target_include_directories(cairn_backend_tests PRIVATE ${PROJECT_SOURCE_DIR})
+endif()
+# The graph store tests write foreign and future-version database files with SQLite itself.
+if(TARGET cairn_store_tests)
+  target_link_libraries(cairn_store_tests PRIVATE SQLite::SQLite3)
 endif()

@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cairn/backend/graph_store.h"
+#include "cairn/graph/keyframe_records.h"
 #include "cairn/graph/trajectory.h"
 #include "cairn/nodes/frontend_node.h"
 #include "cli/odometry_stats.h"

@@ -14,7 +14,7 @@
 
 #include <gmock/gmock.h>
 
-#include "cairn/backend/graph_store.h"
+#include "cairn/store/graph_store.h"
 #include "cairn/nodes/backend_node.h"
 #include "nodes/backend_process.h"
 

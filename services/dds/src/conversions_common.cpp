@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 #include "cairn/dds/conversions.h"
 #include "field_check.h"
@@ -17,14 +18,6 @@ double FieldCheck::Finite(double value, const std::string& field) const {
     Fail(field, problem.str());
   }
   return value;
-}
-
-Eigen::Vector3d FieldCheck::Finite(const msg::Point& p, const std::string& field) const {
-  return {Finite(p.x, field + ".x"), Finite(p.y, field + ".y"), Finite(p.z, field + ".z")};
-}
-
-Eigen::Vector3d FieldCheck::Finite(const msg::Vector3& v, const std::string& field) const {
-  return {Finite(v.x, field + ".x"), Finite(v.y, field + ".y"), Finite(v.z, field + ".z")};
 }
 
 Header FieldCheck::HeaderFrom(const msg::Header& header) const {
@@ -60,6 +53,30 @@ msg::Point PointToIdl(const Eigen::Vector3d& p) { return msg::Point{p.x(), p.y()
 
 msg::Vector3 Vector3ToIdl(const Eigen::Vector3d& v) { return msg::Vector3{v.x(), v.y(), v.z()}; }
 
+Pose3 UncheckedPoseFromIdl(const msg::Pose& pose) {
+  const msg::Quaternion& q = pose.orientation;
+  return Pose3(Eigen::Quaterniond(q.w, q.x, q.y, q.z),
+               Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z));
+}
+
+std::string IdlField(const std::string& record_field) {
+  static const std::pair<const char*, const char*> kRenames[] = {
+      {"T_world_keyframe", "pose_world_keyframe"}, {"T_from_to", "pose_from_to"},
+      {"translation", "position"}, {"rotation", "orientation"}, {"to", "to_keyframe_id"}};
+  std::string out;
+  std::size_t begin = 0;
+  while (begin <= record_field.size()) {
+    std::size_t end = record_field.find('.', begin);
+    if (end == std::string::npos) end = record_field.size();
+    std::string part = record_field.substr(begin, end - begin);
+    for (const auto& [from, to] : kRenames)
+      if (part == from) part = to;
+    out += (begin == 0 ? "" : ".") + part;
+    begin = end + 1;
+  }
+  return out;
+}
+
 }  // namespace internal
 
 msg::Pose ToIdl(const Pose3& pose) {
@@ -72,19 +89,10 @@ msg::Pose ToIdl(const Pose3& pose) {
 
 Pose3 PoseFromIdl(const msg::Pose& pose, const char* message, const std::string& field) {
   const internal::FieldCheck check(message);
-  const Eigen::Vector3d t = check.Finite(pose.position, field + ".position");
-  const std::string q_field = field + ".orientation";
-  const msg::Quaternion& m = pose.orientation;
-  const Eigen::Quaterniond q(check.Finite(m.w, q_field + ".w"), check.Finite(m.x, q_field + ".x"),
-                             check.Finite(m.y, q_field + ".y"), check.Finite(m.z, q_field + ".z"));
-  const double norm = q.norm();
-  if (!(std::abs(norm - 1.0) <= kUnitQuaternionTolerance)) {
-    std::ostringstream problem;
-    problem << "not a unit quaternion (norm " << norm << ", tolerance " << kUnitQuaternionTolerance
-            << ")";
-    check.Fail(q_field, problem.str());
-  }
-  return Pose3(q.normalized(), t);
+  Pose3 out = internal::UncheckedPoseFromIdl(pose);
+  check.Check(ValidatePose(out, field));
+  out.rotation.normalize();
+  return out;
 }
 
 }  // namespace cairn::dds

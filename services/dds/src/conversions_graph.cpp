@@ -1,14 +1,8 @@
 // Constraint_ and OptimizedPoses_ conversions (conversions.h).
 
-#include <algorithm>
-#include <cmath>
-#include <sstream>
 #include <string>
 
-#include <Eigen/Eigenvalues>
-
 #include "cairn/dds/conversions.h"
-#include "cairn/graph/information.h"
 #include "field_check.h"
 
 namespace cairn::dds {
@@ -30,33 +24,6 @@ ConstraintKind KindFrom(const FieldCheck& check, std::uint8_t kind) {
       check.Fail("kind", "unknown value " + std::to_string(kind) +
                              " (expected 0 odometry, 1 loop or 2 prior)");
   }
-}
-
-// Information in [translation, rotation] order from the row-major IDL array; symmetric PSD.
-// The tolerances are graph/information.h's IsPositiveSemiDefinite; the messages say which test
-// failed and where.
-ConstraintRecord::Information InformationFrom(const FieldCheck& check, const double (&m)[36]) {
-  ConstraintRecord::Information info;
-  for (int i = 0; i < 36; ++i)
-    info(i / 6, i % 6) = check.Finite(m[i], "information[" + std::to_string(i) + "]");
-  if (IsPositiveSemiDefinite<6>(info, kInformationTolerance)) return 0.5 * (info + info.transpose());
-  const double scale = info.cwiseAbs().maxCoeff();
-  for (int row = 0; row < 6; ++row) {
-    for (int col = row + 1; col < 6; ++col) {
-      if (std::abs(info(row, col) - info(col, row)) > kInformationTolerance * scale) {
-        std::ostringstream problem;
-        problem << "not symmetric: element (" << row << "," << col << ") = " << info(row, col)
-                << " but (" << col << "," << row << ") = " << info(col, row);
-        check.Fail("information", problem.str());
-      }
-    }
-  }
-  const Eigen::SelfAdjointEigenSolver<ConstraintRecord::Information> eigen(
-      0.5 * (info + info.transpose()), Eigen::EigenvaluesOnly);
-  std::ostringstream problem;
-  problem << "not positive semi-definite (smallest eigenvalue " << eigen.eigenvalues().minCoeff()
-          << ")";
-  check.Fail("information", problem.str());
 }
 
 }  // namespace
@@ -86,16 +53,13 @@ ConstraintRecord FromIdl(const msg::Constraint& m) {
   r.from = {m.from_robot_id, m.from_keyframe_id};
   r.to = {m.to_robot_id, m.to_keyframe_id};
   r.kind = KindFrom(check, m.kind);
-  if (r.kind == ConstraintKind::kPrior && !(r.from == r.to))
-    check.Fail("to_keyframe_id", "a prior must name the same keyframe at both ends");
-  if (r.kind != ConstraintKind::kPrior && r.from == r.to)
-    check.Fail("to_keyframe_id", std::string("a ") + ToString(r.kind) +
-                                     " constraint joins keyframe " +
-                                     std::to_string(r.from.keyframe) + " to itself");
-  r.T_from_to = PoseFromIdl(m.pose_from_to, check.message(), "pose_from_to");
-  r.information = InformationFrom(check, m.information);
+  r.T_from_to = internal::UncheckedPoseFromIdl(m.pose_from_to);
+  for (int i = 0; i < 36; ++i) r.information(i / 6, i % 6) = m.information[i];
   r.sequence = check.Sequence(m.sequence_number, "sequence_number");
   r.fallback = m.fallback;
+  check.Check(Validate(r));
+  r.T_from_to.rotation.normalize();
+  r.information = 0.5 * (r.information + r.information.transpose());
   return r;
 }
 

@@ -1,7 +1,6 @@
 // RgbdFrame_ and Keyframe_ conversions (conversions.h).
 
 #include <cstdint>
-#include <set>
 #include <string>
 
 #include "cairn/dds/conversions.h"
@@ -127,23 +126,20 @@ KeyframeRecord FromIdl(const msg::Keyframe& m) {
   r.robot = m.robot_id;
   r.keyframe = m.keyframe_id;
   r.sequence = check.Sequence(m.sequence_number, "sequence_number");
-  r.T_world_keyframe = PoseFromIdl(m.pose_world_keyframe, check.message(), "pose_world_keyframe");
+  r.T_world_keyframe = internal::UncheckedPoseFromIdl(m.pose_world_keyframe);
   const msg::LandmarkCluster* clusters = check.Elements(m.clusters, "clusters");
-  std::set<std::uint32_t> ids;
   r.clusters.reserve(m.clusters._length);
   for (std::uint32_t i = 0; i < m.clusters._length; ++i) {
     const msg::LandmarkCluster& e = clusters[i];
-    const std::string field = "clusters[" + std::to_string(i) + "]";
     ClusterSummary c;
     c.id = e.id;
-    if (!ids.insert(e.id).second)
-      check.Fail(field + ".id", "duplicate cluster id " + std::to_string(e.id));
-    c.centroid = check.Finite(e.centroid, field + ".centroid");
-    c.extent = check.Finite(e.extent, field + ".extent");
-    if ((c.extent.array() < 0).any()) check.Fail(field + ".extent", "negative extent");
+    c.centroid = internal::FromIdl(e.centroid);
+    c.extent = internal::FromIdl(e.extent);
     c.keypoint_count = e.keypoint_count;
     r.clusters.push_back(c);
   }
+  check.Check(Validate(r));
+  r.T_world_keyframe.rotation.normalize();
   return r;
 }
 

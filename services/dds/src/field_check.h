@@ -3,6 +3,7 @@
 // SampleError naming the message and the field.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,8 +12,14 @@
 #include "cairn/dds/error.h"
 #include "cairn/dds/messages.h"
 #include "cairn/dds/records.h"
+#include "cairn/graph/record_validation.h"
 
 namespace cairn::dds::internal {
+
+// A record's field (RecordProblem::field) in the IDL's spelling: T_world_keyframe ->
+// pose_world_keyframe, T_from_to -> pose_from_to, translation -> position, rotation ->
+// orientation, to -> to_keyframe_id; other parts are spelt alike.
+std::string IdlField(const std::string& record_field);
 
 class FieldCheck {
  public:
@@ -22,8 +29,6 @@ class FieldCheck {
     throw SampleError(message_, field, problem);
   }
   double Finite(double value, const std::string& field) const;
-  Eigen::Vector3d Finite(const msg::Point& p, const std::string& field) const;
-  Eigen::Vector3d Finite(const msg::Vector3& v, const std::string& field) const;
   Header HeaderFrom(const msg::Header& header) const;
   // A uint64 sequence number as Cairn's SequenceNumber (int64); fails above 2^63 - 1.
   SequenceNumber Sequence(std::uint64_t value, const std::string& field) const;
@@ -32,6 +37,11 @@ class FieldCheck {
   auto Elements(const Sequence& s, const std::string& field) const -> decltype(s._buffer) {
     if (s._length > 0 && s._buffer == nullptr) Fail(field, "sequence without a buffer");
     return s._buffer;
+  }
+  // Fails for a record's problem (graph/record_validation.h's Validate), naming its field in the
+  // IDL's spelling (IdlField).
+  void Check(const std::optional<RecordProblem>& problem) const {
+    if (problem) Fail(IdlField(problem->field), problem->problem);
   }
   const char* message() const { return message_; }
 
@@ -59,5 +69,9 @@ msg::Header HeaderToIdl(const Header& header);  // borrows header.frame_id
 msg::Header HeaderToIdl(double stamp_seconds, const char* frame_id);
 msg::Point PointToIdl(const Eigen::Vector3d& p);
 msg::Vector3 Vector3ToIdl(const Eigen::Vector3d& v);
+inline Eigen::Vector3d FromIdl(const msg::Point& p) { return {p.x, p.y, p.z}; }
+inline Eigen::Vector3d FromIdl(const msg::Vector3& v) { return {v.x, v.y, v.z}; }
+// The pose as sent, quaternion not normalised (checked by ValidatePose, then normalised).
+Pose3 UncheckedPoseFromIdl(const msg::Pose& pose);
 
 }  // namespace cairn::dds::internal

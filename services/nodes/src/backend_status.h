@@ -5,7 +5,7 @@
 #include <optional>
 #include <string>
 
-#include "cairn/backend/graph_service.h"
+#include "cairn/store/graph_service.h"
 #include "cairn/dds/records.h"
 
 namespace cairn::nodes::internal {

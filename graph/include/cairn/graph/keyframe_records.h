@@ -2,7 +2,8 @@
 // What the frontend announces and the backend service stores and optimises: keyframes and the
 // constraints between them, as records of streams with sequence numbers. One vocabulary for the
 // frontend node, the DDS messages (services/dds converts them to and from the IDL), the durable
-// store (backend/graph_store.h) and the service core (backend/graph_service.h).
+// store (store/graph_store.h) and the service core (store/graph_service.h). What a valid record
+// is: record_validation.h.
 //
 // Streams: every record belongs to a stream, the keyframes of one robot or the constraints of one
 // producer (a robot's frontend, a loop-closure node), and carries that stream's sequence number,
@@ -71,6 +72,20 @@ struct ConstraintRecord {
   SequenceNumber sequence = 0;
   double stamp = 0.0;     // when the measurement was made (the `to` keyframe's capture), seconds
   bool fallback = false;  // a fallback or degenerate registration produced it (weak information)
+};
+
+// The pose of one keyframe after an optimisation.
+struct OptimizedPose {
+  RobotId robot = 0;
+  VertexId keyframe = 0;
+  Pose3 T_world_keyframe;
+  std::int64_t revision = 0;  // the graph revision that computed this pose
+};
+
+// The optimised poses of every keyframe of a graph revision.
+struct OptimizedPoses {
+  std::int64_t revision = 0;         // the graph revision; 0: none yet
+  std::vector<OptimizedPose> poses;  // ordered by (robot, keyframe)
 };
 
 enum class StreamKind : std::uint8_t { kKeyframes = 0, kConstraints = 1 };

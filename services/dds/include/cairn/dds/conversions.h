@@ -11,15 +11,15 @@
 // From IDL (receiving): FromIdl(msg) validates every field and returns the record, or throws
 // SampleError naming the message and the field ("Constraint_.information: ..."). It never
 // crashes on a malformed sample and never returns a partly checked record. Checks:
-//  - every double finite (no NaN or infinity), stamps with nanosec < 1e9;
-//  - quaternions of unit norm within kUnitQuaternionTolerance (then normalised exactly);
-//  - Constraint_: a known kind; information symmetric (within kInformationTolerance relative to
-//    its largest entry) and positive semi-definite (smallest eigenvalue at least
-//    -kInformationTolerance * largest |eigenvalue|), then symmetrised exactly; a prior names the
-//    same keyframe at both ends, an odometry or loop constraint two different keyframes;
+//  - every double finite (no NaN or infinity), stamps with nanosec < 1e9, sequence numbers and
+//    sequences that fit Cairn's types;
+//  - Keyframe_ and Constraint_: the record is valid (graph/record_validation.h's Validate; the
+//    error names its field in the IDL's spelling); then quaternions are normalised exactly and
+//    information symmetrised exactly;
+//  - Constraint_: a known kind value;
+//  - poses (OptimizedPoses_): graph/record_validation.h's ValidatePose, then normalised;
 //  - RgbdFrame_: known encodings, width and height > 0, image sizes that match them, positive
 //    depth_scale, fx and fy;
-//  - Keyframe_: cluster extents >= 0, cluster ids unique within the keyframe;
 //  - NodeStatus_: a known health value.
 
 #include <string>
@@ -31,9 +31,6 @@
 #include "cairn/graph/pose.h"
 
 namespace cairn::dds {
-
-inline constexpr double kUnitQuaternionTolerance = 1e-6;  // | |q| - 1 |
-inline constexpr double kInformationTolerance = 1e-9;     // relative
 
 // A message ready to write, with storage for its sequences of `Element` structs. Move-only
 // (msg points into elements, whose buffer moves with it).

@@ -1,6 +1,6 @@
 #pragma once
 // The backend node: subscribes to rt/cairn/keyframes and rt/cairn/constraints, hands every sample
-// to the service core (backend/graph_service.h: validation, durable storage before
+// to the service core (store/graph_service.h: validation, durable storage before
 // acknowledgement, incremental optimisation), and publishes rt/cairn/optimized_poses (reliable,
 // transient-local, keep-last 1) after each update and rt/cairn/status (counters, acknowledged
 // sequence numbers per stream, last error).
@@ -30,7 +30,7 @@
 #include <memory>
 #include <string>
 
-#include "cairn/backend/graph_service.h"
+#include "cairn/store/graph_service.h"
 #include "cairn/dds/records.h"
 #include "cairn/nodes/node_config.h"
 

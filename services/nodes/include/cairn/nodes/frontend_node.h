@@ -26,7 +26,7 @@
 #include <string>
 #include <vector>
 
-#include "cairn/backend/graph_store.h"  // OptimizedPoses
+#include "cairn/graph/keyframe_records.h"  // OptimizedPoses
 #include "cairn/frontend/frame.h"
 #include "cairn/frontend/visual_odometry.h"
 #include "cairn/graph/keyframe_records.h"

@@ -7,7 +7,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "cairn/backend/graph_store.h"  // OptimizedPoses
+#include "cairn/graph/keyframe_records.h"  // OptimizedPoses
 #include "cairn/frontend/frame.h"
 #include "cairn/graph/constraint.h"
 #include "cairn/graph/ply_io.h"

@@ -5,7 +5,7 @@
 #include <optional>
 #include <string>
 
-#include "cairn/backend/graph_store.h"
+#include "cairn/store/graph_store.h"
 #include "graph_store_sqlite.h"
 
 namespace cairn {
@@ -47,17 +47,4 @@ struct GraphStore::Impl {
   std::optional<internal::Statement> load_records, load_streams, load_poses;
 };
 
-namespace internal {
-
-// "keyframe (robot 2, id 7, sequence 5)", "constraint (producer 1, sequence 9: robot 1 keyframe 3
-// -> robot 1 keyframe 4)".
-std::string Describe(const KeyframeRecord& keyframe);
-std::string Describe(const ConstraintRecord& constraint);
-
-// Why the store must not hold a record ("stamp is not finite"); empty when it may.
-std::string Problem(const KeyframeRecord& keyframe, const GraphStoreOptions& options);
-std::string Problem(const ConstraintRecord& constraint);
-std::string Problem(const OptimizedPose& pose);
-
-}  // namespace internal
 }  // namespace cairn

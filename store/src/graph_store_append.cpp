@@ -1,7 +1,8 @@
 // Appending records and optimised poses, each call one write transaction.
 
-#include "cairn/backend/graph_store.h"
+#include "cairn/store/graph_store.h"
 
+#include "cairn/graph/record_validation.h"
 #include "graph_store_clusters.h"
 #include "graph_store_impl.h"
 #include "graph_store_schema.h"
@@ -17,9 +18,9 @@ constexpr int kUniqueViolation = SQLITE_CONSTRAINT_UNIQUE;
 
 template <class Record>
 std::string Context(const Record& record, const internal::RecordPosition& position) {
-  if (position.count == 0) return "append " + internal::Describe(record);
+  if (position.count == 0) return "append " + Describe(record);
   return "append batch, record " + std::to_string(position.index + 1) + " of " +
-         std::to_string(position.count) + ", " + internal::Describe(record);
+         std::to_string(position.count) + ", " + Describe(record);
 }
 
 // Binds qw, qx, qy, qz, tx, ty, tz from parameter `first` on.
@@ -71,9 +72,9 @@ std::optional<std::int64_t> GraphStore::Impl::InsertJournal(StreamKind kind, Rob
 
 AppendStatus GraphStore::Impl::AppendInTransaction(const KeyframeRecord& k,
                                                    const internal::RecordPosition& position) {
-  if (auto problem = internal::Problem(k, options); !problem.empty()) {
+  if (const auto problem = Validate(k, options.max_clusters)) {
     throw InputError("graph store " + db.file().string() + ": " + Context(k, position) + ": " +
-                     problem);
+                     problem->ToString());
   }
   {
     const auto id = InsertJournal(StreamKind::kKeyframes, k.robot, k.sequence);
@@ -103,9 +104,9 @@ AppendStatus GraphStore::Impl::AppendInTransaction(const KeyframeRecord& k,
 
 AppendStatus GraphStore::Impl::AppendInTransaction(const ConstraintRecord& c,
                                                    const internal::RecordPosition& position) {
-  if (auto problem = internal::Problem(c); !problem.empty()) {
+  if (const auto problem = Validate(c)) {
     throw InputError("graph store " + db.file().string() + ": " + Context(c, position) + ": " +
-                     problem);
+                     problem->ToString());
   }
   {
     const auto id = InsertJournal(StreamKind::kConstraints, c.producer, c.sequence);
@@ -193,10 +194,10 @@ void GraphStore::StoreOptimizedPoses(std::int64_t revision,
   Impl& impl = Checked("store optimized poses");
   const std::string context = "store optimized poses of revision " + std::to_string(revision);
   for (std::size_t i = 0; i < poses.size(); ++i) {
-    if (auto problem = internal::Problem(poses[i]); !problem.empty()) {
+    if (const auto problem = Validate(poses[i])) {
       throw InputError("graph store " + impl.db.file().string() + ": " + context + ": pose " +
                        std::to_string(i) + " (robot " + std::to_string(poses[i].robot) +
-                       ", keyframe " + std::to_string(poses[i].keyframe) + "): " + problem);
+                       ", keyframe " + std::to_string(poses[i].keyframe) + "): " + problem->ToString());
     }
   }
   WithContext(

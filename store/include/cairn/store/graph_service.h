@@ -6,9 +6,12 @@
 // rules below are tested without a network.
 //
 // Validation (a rejected sample is counted, its reason kept, and nothing of it is applied):
-//  - numbers finite, quaternions unit (within 1e-6), a known constraint kind, from != to;
+//  - sequence numbers >= 1;
 //  - priors (kind kPrior) are rejected: the backend has no unary factors yet;
-//  - information symmetric positive semi-definite (graph/information.h, relative 1e-9) and not zero;
+//  - the record is valid (graph/record_validation.h's Validate: finite numbers, unit quaternions,
+//    a known kind, from != to, symmetric positive semi-definite information, at most
+//    GraphServiceOptions::store.max_clusters cluster summaries with unique ids);
+//  - information not zero;
 //  - ends: a constraint needs at least one known end; an unknown end is created from the known one
 //    and the measurement (the constraint's keyframe may arrive after it, on its own topic). A
 //    keyframe announced after it was created keeps the estimate the graph already has.
@@ -36,8 +39,8 @@
 #include <utility>
 #include <vector>
 
-#include "cairn/backend/graph_store.h"
 #include "cairn/backend/incremental_optimizer.h"
+#include "cairn/store/graph_store.h"
 
 namespace cairn {
 

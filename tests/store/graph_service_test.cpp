@@ -1,6 +1,6 @@
 // The backend service core (graph_service.h): validation, sequence numbers, vertex creation,
 // several robots, and restart from the durable store.
-#include "cairn/backend/graph_service.h"
+#include "cairn/store/graph_service.h"
 
 #include <cmath>
 #include <filesystem>
@@ -144,11 +144,11 @@ TEST(GraphServiceTest, MalformedSamplesAreRejectedAndCountedWhileValidOnesApply)
   const double nan = std::numeric_limits<double>::quiet_NaN();
   add("not finite", [&](ConstraintRecord& c) { c.T_from_to.translation.x() = nan; });
   add("not a unit quaternion", [](ConstraintRecord& c) { c.T_from_to.rotation.coeffs() *= 1.1; });
-  add("information is not finite", [&](ConstraintRecord& c) { c.information(2, 3) = nan; });
-  add("not symmetric positive semi-definite", [](ConstraintRecord& c) {
+  add("information[15]: not finite", [&](ConstraintRecord& c) { c.information(2, 3) = nan; });
+  add("information: not positive semi-definite", [](ConstraintRecord& c) {
     c.information(0, 0) = -5.0;
   });
-  add("not symmetric positive semi-definite",
+  add("information: not symmetric",
       [](ConstraintRecord& c) { c.information(0, 1) = 30.0; });  // asymmetric
   add("information is zero", [](ConstraintRecord& c) { c.information.setZero(); });
   add("unknown constraint kind", [](ConstraintRecord& c) {

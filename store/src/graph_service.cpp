@@ -1,10 +1,9 @@
-#include "cairn/backend/graph_service.h"
+#include "cairn/store/graph_service.h"
 
 #include <optional>
 #include <utility>
 
-#include "cairn/graph/information.h"
-#include "graph_store_impl.h"
+#include "cairn/graph/record_validation.h"
 #include "sequence_tracker.h"
 
 namespace cairn {
@@ -59,23 +58,21 @@ struct GraphService::Impl {
     return id;
   }
 
-  // "" when the sample can be applied; otherwise why not.
+  // "" when the sample can be applied; otherwise why not: the record's own problem
+  // (graph/record_validation.h), or a rule of the service (graph_service.h).
   std::string Problem(const KeyframeRecord& k) const {
     if (k.sequence <= 0) return "sequence number " + std::to_string(k.sequence) + " is not >= 1";
-    return internal::Problem(k, options.store);
+    if (const auto problem = Validate(k, options.store.max_clusters)) return problem->ToString();
+    return {};
   }
   std::string Problem(const ConstraintRecord& c) const {
     if (c.sequence <= 0) return "sequence number " + std::to_string(c.sequence) + " is not >= 1";
-    if (std::string problem = internal::Problem(c); !problem.empty()) return problem;
-    if (!IsPositiveSemiDefinite<6>(c.information))
-      return "information is not symmetric positive semi-definite";
-    if (c.information.isZero(0.0)) return "information is zero";
-    const KeyframeKey &from = c.from, &to = c.to;
     if (c.kind == ConstraintKind::kPrior)
       return "prior constraints are not supported by this backend (no unary factors yet)";
-    if (from == to) return "constraint connects " + KeyName(from) + " to itself";
-    if (!Find(from) && !Find(to))
-      return "neither end is known (" + KeyName(from) + ", " + KeyName(to) + ")";
+    if (const auto problem = Validate(c)) return problem->ToString();
+    if (c.information.isZero(0.0)) return "information is zero";
+    if (!Find(c.from) && !Find(c.to))
+      return "neither end is known (" + KeyName(c.from) + ", " + KeyName(c.to) + ")";
     return {};
   }
 
@@ -119,7 +116,7 @@ struct GraphService::Impl {
     if (std::string problem = Problem(record); !problem.empty()) {
       ++counters.rejected;
       result.verdict = SampleVerdict::kRejected;
-      result.reason = internal::Describe(record) + ": " + problem;
+      result.reason = Describe(record) + ": " + problem;
       last_error = result.reason;
       if (record.sequence > 0) Track(tracker, record.sequence, result);  // its number is used
       return result;
@@ -162,7 +159,7 @@ struct GraphService::Impl {
             internal::SequenceTracker& tracker = trackers[StreamOf(record)];
             if (std::string problem = Problem(r); !problem.empty()) {
               ++counters.replay_failures;
-              last_error = "stored " + internal::Describe(r) + " does not apply: " + problem;
+              last_error = "stored " + Describe(r) + " does not apply: " + problem;
             } else {
               Apply(r);
               ++counters.replayed;

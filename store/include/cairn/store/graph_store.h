@@ -26,12 +26,12 @@
 //
 // Values are stored losslessly: every double is kept bit for bit (-0.0, subnormals and the
 // quaternion's sign included), integers as 64-bit integers, the cluster summaries as a
-// little-endian blob (backend/src/graph_store_clusters.h).
+// little-endian blob (store/src/graph_store_clusters.h).
 //
-// What the store checks: finite numbers, unit quaternions (|q| within 1e-6 of 1), a known
-// constraint kind, finite cluster summaries with extents >= 0 (at most max_clusters), one
-// keyframe per (robot, keyframe id). It does not check
-// what the backend node validates (positive semi-definite information, known constraint ends).
+// What the store checks: that every record is valid (graph/record_validation.h's Validate, with at
+// most GraphStoreOptions::max_clusters cluster summaries), one keyframe per (robot, keyframe id).
+// It does not check what the graph service adds (known constraint ends, no priors, non-zero
+// information; graph_service.h).
 //
 // Errors: an invalid record throws InputError (graph/error.h) naming the store file, the record
 // and the problem; a failure of the database (not a Cairn store, newer schema, missing or
@@ -90,19 +90,6 @@ struct StreamState {
 
 using GraphRecord = std::variant<KeyframeRecord, ConstraintRecord>;
 StreamKey StreamOf(const GraphRecord& record);
-
-// The pose of one keyframe after an optimisation.
-struct OptimizedPose {
-  RobotId robot = 0;
-  VertexId keyframe = 0;
-  Pose3 T_world_keyframe;
-  std::int64_t revision = 0;  // the graph revision that stored this pose (set by Load)
-};
-
-struct OptimizedPoses {
-  std::int64_t revision = 0;         // the latest revision stored; 0: none yet
-  std::vector<OptimizedPose> poses;  // ordered by (robot, keyframe)
-};
 
 // Everything in a store, read in one consistent snapshot.
 struct GraphStoreContents {

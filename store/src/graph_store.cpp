@@ -1,6 +1,6 @@
 // Opening and closing the graph store; the error type and small helpers of graph_store.h.
 
-#include "cairn/backend/graph_store.h"
+#include "cairn/store/graph_store.h"
 
 #include <unistd.h>
 

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <set>
 
-#include "cairn/backend/graph_store.h"
+#include "cairn/store/graph_store.h"
 
 namespace cairn::internal {
 

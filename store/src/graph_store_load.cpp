@@ -1,6 +1,6 @@
 // Reading the whole store back in one read transaction.
 
-#include "cairn/backend/graph_store.h"
+#include "cairn/store/graph_store.h"
 
 #include <limits>
 #include <utility>

@@ -10,7 +10,7 @@
 
 #include <sqlite3.h>
 
-#include "cairn/backend/graph_store.h"
+#include "cairn/store/graph_store.h"
 
 namespace cairn::internal {
 

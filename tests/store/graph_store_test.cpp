@@ -1,7 +1,7 @@
-// The durable graph store (backend/graph_store.h): bit-exact round trips, duplicates, batch
+// The durable graph store (store/graph_store.h): bit-exact round trips, duplicates, batch
 // atomicity, bad files, a SIGKILL mid-run, and a reader beside a writer.
 
-#include "cairn/backend/graph_store.h"
+#include "cairn/store/graph_store.h"
 
 #include <poll.h>
 #include <signal.h>
@@ -114,7 +114,8 @@ Pose3 PoseFromIndex(std::int64_t i) {
 }
 
 // Record i of a deterministic stream: even i a keyframe of robot 1 (id and sequence i / 2), odd i
-// a constraint produced by robot 1 (sequence i / 2) between consecutive keyframes.
+// a constraint produced by robot 1 (sequence i / 2) between consecutive keyframes (a prior, every
+// third kind, on keyframe i / 2 alone).
 GraphRecord MakeRecord(std::int64_t i) {
   if (i % 2 == 0) {
     KeyframeRecord k;
@@ -135,8 +136,8 @@ GraphRecord MakeRecord(std::int64_t i) {
   }
   ConstraintRecord c;
   c.from = {1, i / 2};
-  c.to = {1, i / 2 + 1};
   c.kind = static_cast<ConstraintKind>(i % 3);
+  c.to = c.kind == ConstraintKind::kPrior ? c.from : KeyframeKey{1, i / 2 + 1};
   c.T_from_to = PoseFromIndex(i * 7);
   for (int r = 0; r < 6; ++r) {
     for (int col = 0; col < 6; ++col) {
@@ -188,12 +189,19 @@ std::vector<GraphRecord> ExtremeRecords() {
     c.from = {-5 + kind, std::numeric_limits<VertexId>::min() + kind};
     c.to = {std::numeric_limits<RobotId>::max() - kind, std::numeric_limits<VertexId>::max() - kind};
     c.kind = static_cast<ConstraintKind>(kind);
+    if (c.kind == ConstraintKind::kPrior) c.to = c.from;
     c.T_from_to.rotation = Eigen::Quaterniond(Eigen::Vector4d::Random().normalized());
     c.T_from_to.translation = Eigen::Vector3d(uniform(random), -0.0, subnormal);
-    for (int i = 0; i < 36; ++i) c.information(i / 6, i % 6) = uniform(random);
+    // Symmetric and positive semi-definite (a valid record): random off-diagonal entries among
+    // rows 1-4 under a dominant diagonal; rows 0 and 5 only their extreme diagonal entries.
+    c.information.setZero();
+    for (int r = 1; r < 5; ++r)
+      for (int col = r + 1; col < 5; ++col) c.information(r, col) = c.information(col, r) = uniform(random);
+    for (int r = 1; r < 5; ++r) c.information(r, r) = 4e6 + std::abs(uniform(random));
     c.information(0, 0) = -0.0;
+    c.information(0, 4) = c.information(4, 0) = -0.0;
     c.information(5, 5) = 1e-310;  // subnormal
-    c.information(2, 3) = 1.0;     // integral: stored as a real all the same
+    c.information(2, 3) = c.information(3, 2) = 1.0;  // integral: stored as a real all the same
     c.producer = std::numeric_limits<RobotId>::min() + kind;
     c.sequence = std::numeric_limits<SequenceNumber>::max() - kind;
     c.fallback = kind == 1;
@@ -329,7 +337,7 @@ TEST(GraphStore, BatchWithOneInvalidRecordStoresNothing) {
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr(file.string()));
     EXPECT_THAT(e.what(), HasSubstr("record 4 of 4"));
-    EXPECT_THAT(e.what(), HasSubstr("stamp is not finite"));
+    EXPECT_THAT(e.what(), HasSubstr("stamp: not finite"));
     EXPECT_EQ(dynamic_cast<const StoreError*>(&e), nullptr) << "an invalid record is no StoreError";
   }
   // A keyframe stored twice under new sequence numbers: refused by the schema mid-transaction.
@@ -347,7 +355,7 @@ TEST(GraphStore, BatchWithOneInvalidRecordStoresNothing) {
     static_cast<void>(store.AppendConstraint(infinite));
     FAIL() << "no error";
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("information is not finite"));
+    EXPECT_THAT(e.what(), HasSubstr("information[16]: not finite"));  // row 2, column 4
   }
   auto unknown_kind = std::get<ConstraintRecord>(MakeRecord(1));
   unknown_kind.kind = static_cast<ConstraintKind>(9);
