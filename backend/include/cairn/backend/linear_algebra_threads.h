@@ -4,19 +4,12 @@
 //
 // Debian's CHOLMOD asks OpenMP for four threads in its supernodal loops whatever OMP_NUM_THREADS
 // says, and OpenBLAS starts one thread per core. On a small machine these threads mostly wait on
-// each other: on sphere2500 (2 cores) the solve spends more time in futex calls than in the
-// factorisation. Cairn therefore runs the linear algebra on the optimiser's `num_threads`; with one
+// each other (futex calls) instead of factorising. Cairn therefore runs the linear algebra on the optimiser's `num_threads`; with one
 // thread, OpenMP's nested parallel regions are switched off (max-active-levels 0) and OpenBLAS runs
 // single-threaded.
 //
 // The settings are process-wide (they belong to OpenMP and OpenBLAS, not to Cairn). The scoped form
 // restores the caller's settings on exit, so a program with its own OpenMP work is left as it was.
-//
-// A program linking the backend also gets the backend's GOMP_parallel, in front of libgomp's: a
-// parallel region that libgomp would run on the calling thread alone (one thread asked for, or
-// parallel regions switched off, outside any other region) runs directly, without the team of one
-// and the futex system call libgomp spends on it (see linear_algebra_threads.cpp); the others go
-// to libgomp.
 
 namespace cairn {
 
@@ -35,8 +28,8 @@ void RestoreLinearAlgebraThreads(const LinearAlgebraThreadState& state);
 /// Runs BLAS on one thread (the optimisers' default) and stops OpenBLAS' worker threads. OpenBLAS
 /// (its pthread build) starts a worker per core as it loads, and each worker spins in sched_yield
 /// for OpenBLAS' thread timeout (about 0.1 s) before it sleeps, although Cairn runs BLAS on one
-/// thread unless asked for more: in a short `cairn optimize` (M3500: 0.08 s) the spinning worker
-/// takes as much CPU as the whole solve. One-thread solves keep the pool stopped;
+/// thread unless asked for more: in a short `cairn optimize` the spinning worker takes as much CPU
+/// as the whole solve. One-thread solves keep the pool stopped;
 /// SetLinearAlgebraThreads(n > 1) starts it again. Does nothing more with a BLAS that has no such
 /// pool. Call first thing in main (cairn and cairn-sensor do), not while another thread runs BLAS.
 void StopIdleBlasThreads();
