@@ -11,9 +11,6 @@ endforeach()
 # OpenCV's RGB-D odometry (contrib rgbd) as the reference the frontend is measured against.
 find_package(OpenCV 4 REQUIRED COMPONENTS rgbd)
 target_link_libraries(cairn_odometry_bench PRIVATE opencv_rgbd nlohmann_json::nlohmann_json)
-# It runs with the programs' heap settings, as `cairn odometry` does.
-target_sources(cairn_odometry_bench PRIVATE ${PROJECT_SOURCE_DIR}/services/cli/heap_pages.cpp)
-target_include_directories(cairn_odometry_bench PRIVATE ${PROJECT_SOURCE_DIR}/services)
 
 # The backend node under load over loopback DDS.
 target_link_libraries(cairn_backend_load_bench PRIVATE cairn::nodes nlohmann_json::nlohmann_json)

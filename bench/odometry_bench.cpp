@@ -53,7 +53,6 @@
 #include "synthetic_bench_source.h"
 #include "cairn/graph/trajectory.h"
 #include "cairn/graph/trajectory_metrics.h"
-#include "cli/heap_pages.h"
 
 namespace {
 
@@ -341,9 +340,6 @@ void RunSynthetic(std::size_t frames, const std::string& only_trajectory,
 }  // namespace
 
 int main(int argc, char** argv) {
-  // The programs' heap settings (as in `cairn odometry`); process-wide, so the OpenCV methods run
-  // with them as well.
-  cairn::cli::PreferLargeHeapPages();
   std::string folder = std::string(CAIRN_SHARED_DATASETS_DIR) + "/rgbd/tum_fr1_xyz_first37";
   int repeats = 3;
   std::size_t synthetic_frames = 0;

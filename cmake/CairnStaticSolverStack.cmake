@@ -1,13 +1,12 @@
 # The solver stack as static archives, for the program whose start-up time counts (`cairn`, the
-# graph tools; services/CMakeLists.txt). Linked against the shared libraries, `cairn --version`
-# took 13-14 ms, most of it the dynamic loader relocating and page-faulting in 25 libraries (three
-# copies of OpenBLAS' symbols among them: libopenblas, and libblas/liblapack through Debian's
-# alternatives). Debian ships position-independent archives of Ceres, glog, gflags, CHOLMOD and
-# its orderings, CXSparse, OpenBLAS (with its LAPACK) and gfortran, which a PIE executable can
-# take in; what stays shared: libgomp (the backend's GOMP_parallel forwards to it through
-# dlsym(RTLD_NEXT), backend/src/linear_algebra_threads.cpp), METIS (no archive in Debian), the
-# libunwind that glog's archive calls (its archive is not position-independent), libgcc_s, libc
-# (services/CMakeLists.txt links libstdc++ statically into `cairn` as well).
+# graph tools; services/CMakeLists.txt): linked against the shared libraries, most of a short
+# `cairn` run is the dynamic loader relocating and page-faulting in 25 libraries (three copies of
+# OpenBLAS' symbols among them: libopenblas, and libblas/liblapack through Debian's
+# alternatives). What it gains: docs/process_tuning.md. Debian ships position-independent
+# archives of Ceres, glog, gflags, CHOLMOD and its orderings, CXSparse, OpenBLAS (with its LAPACK)
+# and gfortran, which a PIE executable can take in; what stays shared: libgomp, METIS (no archive
+# in Debian), the libunwind that glog's archive calls (its archive is not position-independent),
+# libgcc_s, libc (services/CMakeLists.txt links libstdc++ statically into `cairn` as well).
 #
 # CAIRN_STATIC_SOLVER_STACK (cache): AUTO (default) uses the archives when every one is there and a
 # test program links with them, ON insists on them, OFF links the shared libraries as the library

@@ -16,7 +16,7 @@ if(CAIRN_STATIC_SOLVER_STACK_ENABLED)
   # The archives (cmake/CairnStaticSolverStack.cmake) come right after cairn's own libraries and
   # ahead of the shared ones that cairn::backend brings, so they resolve the solver's symbols;
   # --as-needed then drops the shared libraries nothing refers to any more. libstdc++ goes in too
-  # (1-2 ms less start-up: its symbols were the loader's largest relocation work left).
+  # (its symbols are the loader's largest relocation work left). docs/process_tuning.md.
   target_link_libraries(cairn PRIVATE ${CAIRN_STATIC_SOLVER_STACK_LIBRARIES})
   target_link_options(cairn PRIVATE LINKER:--as-needed -static-libstdc++)
 endif()
