@@ -97,11 +97,11 @@ std::optional<RecordProblem> Validate(const ConstraintRecord& constraint) {
   if (constraint.kind == ConstraintKind::kPrior && !one_keyframe)
     return RecordProblem{"to", "a prior must name the same keyframe at both ends"};
   if (constraint.kind != ConstraintKind::kPrior && one_keyframe)
-    return RecordProblem{"to", std::string(constraint.kind == ConstraintKind::kOdometry ? "an " : "a ") +
-                                   ToString(constraint.kind) +
-                                   " constraint joins robot " +
-                                   std::to_string(constraint.from.robot) + " keyframe " +
-                                   std::to_string(constraint.from.keyframe) + " to itself"};
+    return RecordProblem{"to",
+                         std::string(constraint.kind == ConstraintKind::kOdometry ? "an " : "a ") +
+                             ToString(constraint.kind) + " constraint joins robot " +
+                             std::to_string(constraint.from.robot) + " keyframe " +
+                             std::to_string(constraint.from.keyframe) + " to itself"};
   if (auto problem = FiniteStamp(constraint.stamp)) return problem;
   if (auto problem = ValidatePose(constraint.T_from_to, "T_from_to")) return problem;
   return ValidateInformation(constraint.information);

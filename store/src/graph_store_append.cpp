@@ -197,7 +197,8 @@ void GraphStore::StoreOptimizedPoses(std::int64_t revision,
     if (const auto problem = Validate(poses[i])) {
       throw InputError("graph store " + impl.db.file().string() + ": " + context + ": pose " +
                        std::to_string(i) + " (robot " + std::to_string(poses[i].robot) +
-                       ", keyframe " + std::to_string(poses[i].keyframe) + "): " + problem->ToString());
+                       ", keyframe " + std::to_string(poses[i].keyframe) +
+                       "): " + problem->ToString());
     }
   }
   WithContext(

@@ -196,11 +196,12 @@ std::vector<GraphRecord> ExtremeRecords() {
     // rows 1-4 under a dominant diagonal; rows 0 and 5 only their extreme diagonal entries.
     c.information.setZero();
     for (int r = 1; r < 5; ++r)
-      for (int col = r + 1; col < 5; ++col) c.information(r, col) = c.information(col, r) = uniform(random);
+      for (int col = r + 1; col < 5; ++col)
+        c.information(r, col) = c.information(col, r) = uniform(random);
     for (int r = 1; r < 5; ++r) c.information(r, r) = 4e6 + std::abs(uniform(random));
     c.information(0, 0) = -0.0;
     c.information(0, 4) = c.information(4, 0) = -0.0;
-    c.information(5, 5) = 1e-310;  // subnormal
+    c.information(5, 5) = 1e-310;                     // subnormal
     c.information(2, 3) = c.information(3, 2) = 1.0;  // integral: stored as a real all the same
     c.producer = std::numeric_limits<RobotId>::min() + kind;
     c.sequence = std::numeric_limits<SequenceNumber>::max() - kind;

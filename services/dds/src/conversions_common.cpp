@@ -61,8 +61,11 @@ Pose3 UncheckedPoseFromIdl(const msg::Pose& pose) {
 
 std::string IdlField(const std::string& record_field) {
   static const std::pair<const char*, const char*> kRenames[] = {
-      {"T_world_keyframe", "pose_world_keyframe"}, {"T_from_to", "pose_from_to"},
-      {"translation", "position"}, {"rotation", "orientation"}, {"to", "to_keyframe_id"}};
+      {"T_world_keyframe", "pose_world_keyframe"},
+      {"T_from_to", "pose_from_to"},
+      {"translation", "position"},
+      {"rotation", "orientation"},
+      {"to", "to_keyframe_id"}};
   std::string out;
   std::size_t begin = 0;
   while (begin <= record_field.size()) {

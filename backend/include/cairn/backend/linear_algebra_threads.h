@@ -4,9 +4,9 @@
 //
 // Debian's CHOLMOD asks OpenMP for four threads in its supernodal loops whatever OMP_NUM_THREADS
 // says, and OpenBLAS starts one thread per core. On a small machine these threads mostly wait on
-// each other (futex calls) instead of factorising. Cairn therefore runs the linear algebra on the optimiser's `num_threads`; with one
-// thread, OpenMP's nested parallel regions are switched off (max-active-levels 0) and OpenBLAS runs
-// single-threaded.
+// each other (futex calls) instead of factorising. Cairn therefore runs the linear algebra on the
+// optimiser's `num_threads`; with one thread, OpenMP's nested parallel regions are switched off
+// (max-active-levels 0) and OpenBLAS runs single-threaded.
 //
 // The settings are process-wide (they belong to OpenMP and OpenBLAS, not to Cairn). The scoped form
 // restores the caller's settings on exit, so a program with its own OpenMP work is left as it was.
