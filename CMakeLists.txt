@@ -31,6 +31,7 @@ add_subdirectory(graph)
 add_subdirectory(backend)
 add_subdirectory(store)
 add_subdirectory(frontend)
+add_subdirectory(evaluation)
 add_subdirectory(idl)
 add_subdirectory(services)
 

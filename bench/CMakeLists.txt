@@ -10,7 +10,7 @@ foreach(source ${CAIRN_BENCH_SOURCES})
 endforeach()
 # OpenCV's RGB-D odometry (contrib rgbd) as the reference the frontend is measured against.
 find_package(OpenCV 4 REQUIRED COMPONENTS rgbd)
-target_link_libraries(cairn_odometry_bench PRIVATE opencv_rgbd nlohmann_json::nlohmann_json)
+target_link_libraries(cairn_odometry_bench PRIVATE opencv_rgbd cairn::evaluation nlohmann_json::nlohmann_json)
 
 # The backend node under load over loopback DDS.
 target_link_libraries(cairn_backend_load_bench PRIVATE cairn::nodes nlohmann_json::nlohmann_json)

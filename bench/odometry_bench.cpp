@@ -44,15 +44,15 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/rgbd.hpp>
 
+#include "cairn/evaluation/trajectory_metrics.h"
 #include "cairn/frontend/synthetic/scene.h"
 #include "cairn/frontend/synthetic/sensor_models.h"
 #include "cairn/frontend/synthetic/sequence.h"
 #include "cairn/frontend/synthetic/trajectories.h"
 #include "cairn/frontend/tum_rgbd_source.h"
 #include "cairn/frontend/visual_odometry.h"
-#include "synthetic_bench_source.h"
 #include "cairn/graph/trajectory.h"
-#include "cairn/graph/trajectory_metrics.h"
+#include "synthetic_bench_source.h"
 
 namespace {
 
@@ -438,7 +438,7 @@ int main(int argc, char** argv) {
       const RunResult& median = runs[runs.size() / 2];
       nlohmann::json line{{"method", m.name},
                           {"frames", frames.size()},
-                          {"ate_rmse_m", cairn::ComputeAte(truth, median.trajectory).error.rmse},
+                          {"ate_rmse_m", cairn::evaluation::ComputeAte(truth, median.trajectory).error.rmse},
                           {"ms_per_frame_median", median.ms_per_frame},
                           {"cpu_ms_per_frame_median", cpu[cpu.size() / 2]},
                           {"repeats", repeats}};

@@ -4,13 +4,9 @@
 add_subdirectory(dds)  # cairn::dds, the C++ layer over Cyclone DDS
 add_subdirectory(nodes)  # cairn::nodes, the backend and frontend nodes
 set(CAIRN_CLI_COMMON cli/terminal.cpp cli/run_app.cpp cli/heap_pages.cpp)
-# The accuracy report (`cairn report`), also written by `cairn run` / `cairn demo` in cairn-sensor.
-add_library(cairn_cli_report STATIC cli/report_model.cpp cli/report_html.cpp
-  cli/report_markdown.cpp cli/report_write.cpp cli/svg_plot.cpp cli/trajectory_plots.cpp)
-target_link_libraries(cairn_cli_report PUBLIC cairn::graph nlohmann_json::nlohmann_json)
 add_executable(cairn cli/main.cpp ${CAIRN_CLI_COMMON} cli/optimize_command.cpp
   cli/graph_sim_command.cpp cli/eval_command.cpp cli/demo_command.cpp cli/report_command.cpp)
-target_link_libraries(cairn PRIVATE cairn_cli_report cairn::backend cairn::graph CLI11::CLI11
+target_link_libraries(cairn PRIVATE cairn::evaluation cairn::backend cairn::graph CLI11::CLI11
                       nlohmann_json::nlohmann_json Threads::Threads)
 if(CAIRN_STATIC_SOLVER_STACK_ENABLED)
   # The archives (cmake/CairnStaticSolverStack.cmake) come right after cairn's own libraries and
@@ -24,13 +20,13 @@ endif()
 add_executable(cairn-sensor cli/sensor_main.cpp ${CAIRN_CLI_COMMON} cli/synth_command.cpp
   cli/decode_command.cpp cli/odometry_command.cpp
   cli/landmarks_command.cpp cli/node_command.cpp cli/shutdown_signals.cpp
-  cli/node_frontend_command.cpp cli/odometry_stats.cpp cli/run_command.cpp cli/run_pipeline.cpp
-  cli/run_outputs.cpp cli/demo_pipeline_command.cpp)
-target_link_libraries(cairn-sensor PRIVATE cairn_cli_report cairn::nodes cairn::frontend cairn::graph CLI11::CLI11
+  cli/node_frontend_command.cpp cli/run_command.cpp cli/pipeline_command.cpp
+  cli/demo_pipeline_command.cpp)
+target_link_libraries(cairn-sensor PRIVATE cairn::evaluation cairn::nodes cairn::frontend cairn::graph CLI11::CLI11
                       nlohmann_json::nlohmann_json Threads::Threads)
 add_dependencies(cairn cairn-sensor)
 
-foreach(target cairn_cli_report cairn cairn-sensor)
+foreach(target cairn cairn-sensor)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   cairn_target_options(${target})
 endforeach()

@@ -24,8 +24,9 @@ cairn_add_test_suite(graph LIBS cairn::graph)
 cairn_add_test_suite(backend LIBS cairn::backend cairn::graph)
 cairn_add_test_suite(store LIBS cairn::store cairn::backend cairn::graph)
 cairn_add_test_suite(frontend LIBS cairn::frontend cairn::graph nlohmann_json::nlohmann_json)
+cairn_add_test_suite(evaluation LIBS cairn::evaluation cairn::graph)
 cairn_add_test_suite(dds LIBS cairn::dds cairn::graph)
-cairn_add_test_suite(cli LIBS cairn::backend cairn::graph nlohmann_json::nlohmann_json)
+cairn_add_test_suite(cli LIBS cairn::evaluation cairn::backend cairn::graph nlohmann_json::nlohmann_json)
 cairn_add_test_suite(nodes LIBS cairn::nodes cairn::dds cairn::store cairn::backend cairn::graph
                      nlohmann_json::nlohmann_json)
 foreach(suite cairn_cli_tests cairn_frontend_tests cairn_nodes_tests)  # they run the built programs

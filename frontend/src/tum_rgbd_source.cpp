@@ -13,7 +13,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "cairn/graph/error.h"
-#include "cairn/graph/trajectory_metrics.h"
+#include "cairn/graph/timestamp_association.h"
 
 namespace cairn {
 namespace fs = std::filesystem;

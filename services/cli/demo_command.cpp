@@ -18,17 +18,24 @@
 #include <nlohmann/json.hpp>
 
 #include "cairn/backend/optimizer.h"
+#include "cairn/evaluation/trajectory_metrics.h"
+#include "cairn/evaluation/trajectory_plots.h"
 #include "cairn/graph/error.h"
 #include "cairn/graph/g2o_io.h"
 #include "cairn/graph/synthetic_graph.h"
 #include "cairn/graph/trajectory.h"
-#include "cairn/graph/trajectory_metrics.h"
 #include "cli/commands.h"
 #include "cli/terminal.h"
-#include "cli/trajectory_plots.h"
 
 namespace cairn::cli {
 namespace {
+
+using evaluation::AteResult;
+using evaluation::ComputeAte;
+using evaluation::ComputeRpe;
+using evaluation::RpeOptions;
+using evaluation::RpeResult;
+using evaluation::WriteAtePlot;
 
 struct DemoArgs {
   std::string out = "cairn-graph-demo";

@@ -8,9 +8,9 @@
 #include <iostream>
 #include <memory>
 
+#include "cairn/evaluation/report_model.h"
 #include "cli/commands.h"
-#include "cli/report_model.h"
-#include "cli/run_pipeline.h"
+#include "cli/pipeline_command.h"
 
 namespace cairn::cli {
 
@@ -32,12 +32,12 @@ void AddDemoCommand(CLI::App& app) {
     args->source = "synthetic";
     args->domain = *domain;
     const auto start = std::chrono::steady_clock::now();
-    const PipelineResult result = RunPipeline(*args);
+    const nodes::PipelineResult result = RunPipelineCommand(*args);
     if (args->quiet) return;
     PrintPipelineSummary("demo", result);
     const double total =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::cout << "demo: " << FormatFixed(total, 1) << " s in all; open " << result.out
+    std::cout << "demo: " << evaluation::FormatFixed(total, 1) << " s in all; open " << result.out
               << "/report.html (accuracy report) and " << result.out << "/map.ply (map)\n";
   });
 }

@@ -1,32 +1,27 @@
 // `cairn eval ate` and `cairn eval rpe`: trajectory accuracy with the TUM RGB-D benchmark rules
-// (graph/trajectory_metrics.h), as a table on stdout, optionally JSON and an SVG plot.
+// (evaluation/trajectory_metrics.h), as a table on stdout, optionally JSON and an SVG plot
+// (evaluation/trajectory_evaluation.h).
 
-#include <algorithm>
-#include <array>
-#include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
-#include <limits>
 #include <memory>
 #include <string>
-#include <vector>
 
-#include <nlohmann/json.hpp>
-
-#include "cairn/graph/error.h"
+#include "cairn/evaluation/trajectory_evaluation.h"
+#include "cairn/evaluation/trajectory_metrics.h"
+#include "cairn/evaluation/trajectory_plots.h"
 #include "cairn/graph/trajectory.h"
-#include "cairn/graph/trajectory_metrics.h"
 #include "cli/commands.h"
-#include "cli/svg_plot.h"
-#include "cli/trajectory_plots.h"
 
 namespace cairn::cli {
 namespace {
 
-using nlohmann::json;
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using evaluation::AteOptions;
+using evaluation::AteResult;
+using evaluation::ErrorStatistics;
+using evaluation::EvaluatedFiles;
+using evaluation::RpeOptions;
+using evaluation::RpeResult;
 
 struct CommonOptions {
   std::string gt_path;
@@ -84,22 +79,13 @@ std::string Fixed(double value, int decimals) {
   return buffer;
 }
 
-void WriteJson(const std::string& path, const json& document) {
-  std::ofstream file(path);
-  if (!file) throw InputError("cannot write JSON file '" + path + "'");
-  file << document.dump(2) << "\n";
-  file.flush();
-  if (!file) throw InputError("error while writing JSON file '" + path + "'");
-}
-
-json StatisticsJson(const ErrorStatistics& s) {
-  return {{"count", s.count}, {"rmse", s.rmse}, {"mean", s.mean}, {"median", s.median},
-          {"std", s.std},     {"min", s.min},   {"max", s.max}};
-}
-
 std::string BaseName(const std::string& path) {
   const std::size_t slash = path.find_last_of('/');
   return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+EvaluatedFiles Files(const CommonOptions& o, const LoadedTrajectory& gt, const LoadedTrajectory& est) {
+  return {o.gt_path, o.est_path, gt.poses.size(), est.poses.size(), o.duplicates};
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -112,7 +98,7 @@ void RunAte(const CommonOptions& o, double max_difference) {
   options.max_difference = max_difference;
   options.offset = o.offset;
   options.scale = o.scale;
-  const AteResult ate = ComputeAte(gt.poses, est.poses, options);
+  const AteResult ate = evaluation::ComputeAte(gt.poses, est.poses, options);
   const ErrorStatistics& e = ate.error;
 
   std::cout << "ATE (TUM evaluate_ate.py rule: greedy association < " << max_difference
@@ -127,41 +113,10 @@ void RunAte(const CommonOptions& o, double max_difference) {
             << "  min           " << Fixed(e.min, 6) << " m\n"
             << "  max           " << Fixed(e.max, 6) << " m\n";
 
-  if (!o.json_path.empty()) {
-    const Eigen::Matrix3d R = ate.T_gt_est.rotationMatrix();
-    const Eigen::Quaterniond& q = ate.T_gt_est.rotation;
-    const Eigen::Vector3d& t = ate.T_gt_est.translation;
-    json document = {
-        {"metric", "ate"},
-        {"rule", "TUM rgbd_benchmark_tools evaluate_ate.py"},
-        {"gt", o.gt_path},
-        {"est", o.est_path},
-        {"gt_poses", gt.poses.size()},
-        {"est_poses", est.poses.size()},
-        {"pairs", e.count},
-        {"rmse", e.rmse},
-        {"mean", e.mean},
-        {"median", e.median},
-        {"std", e.std},
-        {"min", e.min},
-        {"max", e.max},
-        {"units", "m"},
-        {"max_difference", max_difference},
-        {"offset", o.offset},
-        {"scale", o.scale},
-        {"duplicate_stamps", o.duplicates},
-        {"alignment",
-         {{"description", "p_gt = R * (scale * p_est) + t"},
-          {"rotation",
-           {{R(0, 0), R(0, 1), R(0, 2)}, {R(1, 0), R(1, 1), R(1, 2)}, {R(2, 0), R(2, 1), R(2, 2)}}},
-          {"quaternion_xyzw", {q.x(), q.y(), q.z(), q.w()}},
-          {"translation", {t.x(), t.y(), t.z()}}}},
-    };
-    WriteJson(o.json_path, document);
-  }
+  if (!o.json_path.empty()) evaluation::WriteJsonFile(o.json_path, evaluation::AteJson(ate, options, Files(o, gt, est)));
 
   if (!o.plot_path.empty())
-    WriteAtePlot(gt.poses, est.poses, ate, o.scale, BaseName(o.est_path) + " vs " + BaseName(o.gt_path),
+    evaluation::WriteAtePlot(gt.poses, est.poses, ate, o.scale, BaseName(o.est_path) + " vs " + BaseName(o.gt_path),
                  o.plot_path);
 }
 
@@ -175,26 +130,17 @@ struct RpeCliOptions {
   std::size_t max_pairs = 10000;
 };
 
-RpeOptions::Unit ParseUnit(const std::string& unit) {
-  if (unit == "s") return RpeOptions::Unit::kSeconds;
-  if (unit == "m") return RpeOptions::Unit::kMeters;
-  if (unit == "rad") return RpeOptions::Unit::kRadians;
-  if (unit == "deg") return RpeOptions::Unit::kDegrees;
-  if (unit == "f") return RpeOptions::Unit::kFrames;
-  throw InputError("unknown --delta-unit '" + unit + "' (use s, m, rad, deg or f)");
-}
-
 void RunRpe(const CommonOptions& o, const RpeCliOptions& r) {
   const LoadedTrajectory gt = Load(o.gt_path, o.duplicates, "ground truth");
   const LoadedTrajectory est = Load(o.est_path, o.duplicates, "estimate");
   RpeOptions options;
   options.delta = r.delta;
-  options.unit = ParseUnit(r.unit);
+  options.unit = evaluation::ParseRpeUnit(r.unit);
   options.fixed_delta = !r.all_pairs;
   options.max_pairs = r.max_pairs;
   options.offset = o.offset;
   options.scale = o.scale;
-  const RpeResult rpe = ComputeRpe(gt.poses, est.poses, options);
+  const RpeResult rpe = evaluation::ComputeRpe(gt.poses, est.poses, options);
   const ErrorStatistics& t = rpe.translation;
   const ErrorStatistics& a = rpe.rotation_deg;
 
@@ -219,70 +165,9 @@ void RunRpe(const CommonOptions& o, const RpeCliOptions& r) {
   row("min", t.min, a.min);
   row("max", t.max, a.max);
 
-  if (!o.json_path.empty()) {
-    json document = {
-        {"metric", "rpe"},
-        {"rule", "TUM rgbd_benchmark_tools evaluate_rpe.py"},
-        {"gt", o.gt_path},
-        {"est", o.est_path},
-        {"gt_poses", gt.poses.size()},
-        {"est_poses", est.poses.size()},
-        {"pairs", rpe.pairs},
-        {"trans_rmse", t.rmse},
-        {"trans_mean", t.mean},
-        {"trans_median", t.median},
-        {"trans_std", t.std},
-        {"trans_min", t.min},
-        {"trans_max", t.max},
-        {"rot_rmse_deg", a.rmse},
-        {"rot_mean_deg", a.mean},
-        {"rot_median_deg", a.median},
-        {"rot_std_deg", a.std},
-        {"rot_min_deg", a.min},
-        {"rot_max_deg", a.max},
-        {"delta", r.delta},
-        {"delta_unit", r.unit},
-        {"fixed_delta", !r.all_pairs},
-        {"max_pairs", r.max_pairs},
-        {"offset", o.offset},
-        {"scale", o.scale},
-        {"duplicate_stamps", o.duplicates},
-        {"translation", StatisticsJson(t)},
-        {"rotation_deg", StatisticsJson(a)},
-    };
-    WriteJson(o.json_path, document);
-  }
-
-  if (!o.plot_path.empty()) {
-    // Error over time, in the order of the first pose of each pair.
-    std::vector<std::size_t> order(rpe.pairs);
-    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
-      return rpe.timestamps[x] < rpe.timestamps[y];
-    });
-    const double t0 = rpe.timestamps[order.front()];
-    std::vector<double> stamps;
-    std::vector<Eigen::Vector2d> points;
-    for (std::size_t k : order) {
-      stamps.push_back(rpe.timestamps[k]);
-      points.emplace_back(rpe.timestamps[k] - t0, rpe.translation_errors[k]);
-    }
-    SvgPlot plot(960, 520);
-    plot.SetTitle("Relative pose error: translational RMSE " + Fixed(t.rmse, 4) +
-                  " m, rotational " + Fixed(a.rmse, 3) + " deg (" + std::to_string(rpe.pairs) +
-                  " pairs)");
-    plot.SetSubtitle(
-        BaseName(o.est_path) + " vs " + BaseName(o.gt_path) + " | " +
-        (r.all_pairs ? std::string("all pairs") : "delta " + Fixed(r.delta, 3) + " " + r.unit));
-    plot.SetXLabel("time since first pair [s] (t0 = " + Fixed(t0, 3) + ")");
-    plot.SetYLabel("translational error [m]");
-    plot.SetIncludeZeroY(true);
-    plot.AddLine(WithGaps(stamps, points, 5.0), {"#1f77b4", 1.3, 1.0, false},
-                 "translational error per pair");
-    plot.AddHorizontalLine(t.rmse, {"#d62728", 1.4, 0.9, true}, "RMSE " + Fixed(t.rmse, 4) + " m");
-    plot.AddHorizontalLine(t.mean, {"#2ca02c", 1.4, 0.9, true}, "mean " + Fixed(t.mean, 4) + " m");
-    plot.Write(o.plot_path);
-  }
+  if (!o.json_path.empty()) evaluation::WriteJsonFile(o.json_path, evaluation::RpeJson(rpe, options, Files(o, gt, est)));
+  if (!o.plot_path.empty())
+    evaluation::WriteRpePlot(rpe, options, BaseName(o.est_path) + " vs " + BaseName(o.gt_path), o.plot_path);
 }
 
 }  // namespace

@@ -11,6 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cairn/evaluation/odometry_stats.h"
+#include "cairn/frontend/keyframe_graph.h"
 #include "cairn/frontend/tum_rgbd_source.h"
 #include "cairn/frontend/visual_odometry.h"
 #include "cairn/graph/error.h"
@@ -18,7 +20,6 @@
 #include "cairn/graph/pose_graph.h"
 #include "cairn/graph/trajectory.h"
 #include "cli/commands.h"
-#include "cli/odometry_stats.h"
 #include "cli/terminal.h"
 
 namespace cairn::cli {
@@ -57,7 +58,7 @@ void RunOdometry(const OdometryArgs& args) {
       args.max_frames > 0 ? std::min(args.max_frames, source.Size()) : source.Size();
   const bool draw = !args.quiet && StderrIsTerminal();
   Trajectory trajectory;
-  OdometryStats stats;
+  evaluation::OdometryStats stats;
   const auto start = std::chrono::steady_clock::now();
   for (std::size_t i = 0; i < total; ++i) {
     const Frame frame = source.Load(i);
@@ -83,9 +84,7 @@ void RunOdometry(const OdometryArgs& args) {
   WriteTumTrajectory(args.out, trajectory);
   const auto& keyframes = odometry.Keyframes();
   if (!args.keyframes_out.empty()) {
-    Trajectory kf_trajectory;
-    for (const OdometryKeyframe& kf : keyframes) kf_trajectory.push_back({kf.timestamp, kf.T_world_camera});
-    WriteTumTrajectory(args.keyframes_out, kf_trajectory);
+    WriteTumTrajectory(args.keyframes_out, KeyframeTrajectory(keyframes));
   }
   if (!args.graph_out.empty()) WriteG2o(args.graph_out, KeyframeGraph(keyframes));
 

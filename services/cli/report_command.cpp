@@ -11,13 +11,19 @@
 #include <string>
 #include <vector>
 
+#include "cairn/evaluation/report_model.h"
+#include "cairn/evaluation/report_render.h"
 #include "cairn/graph/error.h"
 #include "cli/commands.h"
-#include "cli/report_model.h"
-#include "cli/report_render.h"
 
 namespace cairn::cli {
 namespace {
+
+using evaluation::FormatFixed;
+using evaluation::LoadRun;
+using evaluation::ReportOptions;
+using evaluation::RunData;
+using evaluation::WriteReportFiles;
 
 namespace fs = std::filesystem;
 

@@ -1,10 +1,10 @@
 // cairn run [--source synthetic|tum:DIR] [--config FILE] [--out DIR] [--domain N] [--frames N]:
-// the frontend and backend nodes in one process over DDS, and the run folder (run_pipeline.h).
+// the frontend and backend nodes in one process over DDS, and the run folder (cairn/nodes/pipeline.h).
 
 #include <memory>
 
 #include "cli/commands.h"
-#include "cli/run_pipeline.h"
+#include "cli/pipeline_command.h"
 
 namespace cairn::cli {
 
@@ -27,7 +27,7 @@ void AddRunCommand(CLI::App& app) {
                       "); tum: at most this many (0 = all)");
   cmd->add_flag("--quiet,-q", args->quiet, "No progress and no summary");
   cmd->callback([args] {
-    const PipelineResult result = RunPipeline(*args);
+    const nodes::PipelineResult result = RunPipelineCommand(*args);
     if (!args->quiet) PrintPipelineSummary("run", result);
   });
 }

@@ -6,9 +6,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cairn/evaluation/trajectory_metrics.h"
 #include "cairn/graph/g2o_io.h"
 #include "cairn/graph/trajectory.h"
-#include "cairn/graph/trajectory_metrics.h"
 #include "common/cli_runner.h"
 #include "common/test_data.h"
 
@@ -17,6 +17,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using evaluation::ComputeAte;
 
 class OdometryCli : public ::testing::Test {
  protected:

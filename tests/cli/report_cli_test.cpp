@@ -17,8 +17,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cairn/evaluation/trajectory_metrics.h"
 #include "cairn/graph/trajectory.h"
-#include "cairn/graph/trajectory_metrics.h"
 #include "common/cli_runner.h"
 #include "common/test_data.h"
 
@@ -32,6 +32,8 @@ using test::RunCairn;
 using test::RunResult;
 using ::testing::HasSubstr;
 using ::testing::Not;
+using evaluation::ComputeRpe;
+using evaluation::RpeResult;
 
 constexpr std::size_t kPoses = 120;  // a multiple of 4 (see above)
 constexpr double kRate = 30.0;       // Hz

@@ -13,26 +13,13 @@
 
 #include "cairn/frontend/camera_io.h"
 #include "cairn/frontend/synthetic/image_files.h"
+#include "cairn/frontend/tum_rgbd_writer.h"
 #include "cairn/graph/error.h"
 
 namespace cairn::synthetic {
 namespace {
 
 namespace fs = std::filesystem;
-
-cv::Mat DepthTo16(const cv::Mat& depth) {
-  cv::Mat out(depth.size(), CV_16UC1, cv::Scalar(0));
-  for (int y = 0; y < depth.rows; ++y) {
-    const float* d = depth.ptr<float>(y);
-    std::uint16_t* o = out.ptr<std::uint16_t>(y);
-    for (int x = 0; x < depth.cols; ++x) {
-      const double v = d[x];
-      if (!(v > 0) || !std::isfinite(v)) continue;
-      o[x] = static_cast<std::uint16_t>(std::min(65535.0, v * 5000.0 + 0.5));  // v > 0: rounds half up
-    }
-  }
-  return out;
-}
 
 class TextFile {
  public:
@@ -116,9 +103,12 @@ SequenceStats WriteSequence(const std::string& dir, const Scene& scene, const Tr
   Trajectory truth;
   truth.reserve(trajectory.size());
 
-  TextFile rgb_txt(root + "rgb.txt"), depth_txt(root + "depth.txt"), assoc_txt(root + "associations.txt");
-  rgb_txt.stream() << "# color images\n# synthetic rubble scene (cairn synth)\n# timestamp filename\n";
-  depth_txt.stream() << "# depth maps\n# synthetic rubble scene (cairn synth), 5000 units per metre\n# timestamp filename\n";
+  TumRgbdWriterOptions layout;
+  layout.rgb_header = "# color images\n# synthetic rubble scene (cairn synth)\n";
+  layout.depth_header = "# depth maps\n# synthetic rubble scene (cairn synth), 5000 units per metre\n";
+  layout.write_rgb = [](const std::string& path, const cv::Mat& image) { WritePng(path, image, PngFilter::kAverage); };
+  layout.write_depth = [](const std::string& path, const cv::Mat& image) { WritePng(path, image, PngFilter::kSub); };
+  TumRgbdWriter tum(dir, layout);
   std::unique_ptr<TextFile> fringe_txt;
   if (sl) {
     fringe_txt = std::make_unique<TextFile>(root + "fringe.txt");
@@ -136,8 +126,7 @@ SequenceStats WriteSequence(const std::string& dir, const Scene& scene, const Tr
                                       options.sensor, MixSeed(options.noise_seed, i), sl ? &visible : nullptr);
     const auto t1 = Clock::now();
     const std::string stamp = StampName(trajectory[i].timestamp);
-    WritePng(root + "rgb/" + stamp + ".png", frame.image, PngFilter::kAverage);
-    WritePng(root + "depth/" + stamp + ".png", DepthTo16(frame.depth), PngFilter::kSub);
+    tum.Add(stamp, frame.image, frame.depth);
     WriteTiff(root + "depth_gt/" + stamp + ".tiff", frame.depth_truth);
     WriteTiff(root + "ids/" + stamp + ".tiff", frame.object_ids);
     WriteTiff(root + "faces/" + stamp + ".tiff", frame.face_ids);
@@ -155,9 +144,6 @@ SequenceStats WriteSequence(const std::string& dir, const Scene& scene, const Tr
       if (!visible.empty())
         WritePng(root + "projector_visible/" + stamp + ".png", visible, PngFilter::kUp, PngContent::kFlat);
     }
-    rgb_txt.stream() << stamp << " rgb/" << stamp << ".png\n";
-    depth_txt.stream() << stamp << " depth/" << stamp << ".png\n";
-    assoc_txt.stream() << stamp << " rgb/" << stamp << ".png " << stamp << " depth/" << stamp << ".png\n";
     truth.push_back({trajectory[i].timestamp, trajectory[i].T_world_body});
     const auto t2 = Clock::now();
     stats.render_seconds += std::chrono::duration<double>(t1 - t0).count();
@@ -165,9 +151,7 @@ SequenceStats WriteSequence(const std::string& dir, const Scene& scene, const Tr
     ++stats.frames;
     if (options.progress) options.progress(i + 1, trajectory.size());
   }
-  rgb_txt.Close();
-  depth_txt.Close();
-  assoc_txt.Close();
+  tum.Close();
   if (fringe_txt) fringe_txt->Close();
   WriteTumTrajectory(root + "groundtruth.txt", truth);
   return stats;

@@ -1,4 +1,4 @@
-#include "cli/svg_plot.h"
+#include "cairn/evaluation/svg_plot.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 
 #include "cairn/graph/error.h"
 
-namespace cairn::cli {
+namespace cairn::evaluation {
 namespace {
 
 constexpr double kMarginLeft = 78.0;
@@ -367,4 +367,4 @@ void SvgPlot::Write(const std::string& path) const {
   if (!file) throw InputError("error while writing plot file '" + path + "'");
 }
 
-}  // namespace cairn::cli
+}  // namespace cairn::evaluation

@@ -6,10 +6,10 @@
 
 #include <Eigen/Core>
 
+#include "cairn/evaluation/trajectory_metrics.h"
 #include "cairn/graph/trajectory.h"
-#include "cairn/graph/trajectory_metrics.h"
 
-namespace cairn::cli {
+namespace cairn::evaluation {
 
 // Inserts NaN breaks where consecutive stamps are more than `factor` median intervals apart
 // (as the TUM tools' plot_traj does), so that tracking gaps are not drawn as straight jumps.
@@ -25,4 +25,4 @@ void WriteAtePlot(const Trajectory& groundtruth, const Trajectory& estimate, con
 std::string RenderAtePlot(const Trajectory& groundtruth, const Trajectory& estimate,
                           const AteResult& ate, double scale, const std::string& description);
 
-}  // namespace cairn::cli
+}  // namespace cairn::evaluation

@@ -1,13 +1,13 @@
-#include "cli/trajectory_plots.h"
+#include "cairn/evaluation/trajectory_plots.h"
 
 #include <algorithm>
 #include <array>
 #include <cstdio>
 #include <limits>
 
-#include "cli/svg_plot.h"
+#include "cairn/evaluation/svg_plot.h"
 
-namespace cairn::cli {
+namespace cairn::evaluation {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -120,4 +120,4 @@ SvgPlot AtePlot(const Trajectory& groundtruth, const Trajectory& estimate, const
 
 }  // namespace
 
-}  // namespace cairn::cli
+}  // namespace cairn::evaluation

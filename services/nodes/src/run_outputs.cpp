@@ -1,21 +1,33 @@
-#include "cli/run_outputs.h"
+#include "run_outputs.h"
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
 
+#include "cairn/evaluation/report_model.h"
+#include "cairn/evaluation/report_render.h"
+#include "cairn/frontend/keyframe_graph.h"
 #include "cairn/graph/error.h"
 #include "cairn/graph/g2o_io.h"
 #include "cairn/graph/ply_io.h"
 #include "cairn/nodes/keyframe_map.h"
-#include "cli/report_model.h"
-#include "cli/report_render.h"
 
-namespace cairn::cli {
+namespace cairn::nodes {
 namespace {
 
 namespace fs = std::filesystem;
+using evaluation::FormatFixed;
+using evaluation::kRunGraph;
+using evaluation::kRunGroundTruth;
+using evaluation::kRunKeyframes;
+using evaluation::kRunStats;
+using evaluation::kRunSummary;
+using evaluation::kRunTrajectory;
+using evaluation::LoadRun;
+using evaluation::ReportOptions;
+using evaluation::RunData;
+using evaluation::WriteReportFiles;
 using nlohmann::ordered_json;
 
 void WriteJson(const fs::path& path, const nlohmann::ordered_json& value) {
@@ -103,4 +115,4 @@ PipelineResult WriteRunFolder(const RunOutputInputs& in, double seconds) {
   return result;
 }
 
-}  // namespace cairn::cli
+}  // namespace cairn::nodes

@@ -6,11 +6,11 @@
 #include <string>
 #include <vector>
 
-#include "cli/report_render.h"
-#include "cli/svg_plot.h"
-#include "cli/trajectory_plots.h"
+#include "cairn/evaluation/report_render.h"
+#include "cairn/evaluation/svg_plot.h"
+#include "cairn/evaluation/trajectory_plots.h"
 
-namespace cairn::cli {
+namespace cairn::evaluation {
 namespace {
 
 constexpr const char* kCss = R"(
@@ -245,4 +245,4 @@ std::string RenderHtmlReport(const std::vector<RunData>& runs) {
   return out.str();
 }
 
-}  // namespace cairn::cli
+}  // namespace cairn::evaluation

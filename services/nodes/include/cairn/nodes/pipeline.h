@@ -1,5 +1,5 @@
 #pragma once
-// `cairn run` and `cairn demo`: the whole pipeline in one process, still over DDS. The frontend
+// The whole pipeline in one process, still over DDS (`cairn run`, `cairn demo`). The frontend
 // node (services/nodes/frontend_node.h) runs on the calling thread, the backend node
 // (backend_node.h) on its own; at the end the frontend waits for the backend's acknowledgement of
 // everything it published, one final full optimisation runs over the backend's graph, and the run
@@ -14,27 +14,23 @@
 //   summary.json     frames, keyframes, ate_rmse, rpe_trans_rmse, rpe_rot_rmse_deg, seconds, ...
 //   report.html, report.md   the accuracy report (`cairn report`), when there is ground truth
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
 
-namespace cairn::cli {
+namespace cairn::nodes {
 
-// Frames of the default synthetic loop (`--source synthetic`, `cairn demo`): one lap of the
-// default room in about a minute on a 2-core machine (see the README's demo section).
-inline constexpr std::size_t kDefaultLoopFrames = 240;
-
-struct PipelineArgs {
-  // "synthetic": the default rubble scene (seed 1) with the `loop` trajectory, rendered by
-  // `cairn synth` into OUT/input first; "tum:DIR": a TUM-layout folder (a `cairn synth` output).
-  std::string source = "synthetic";
+struct PipelineOptions {
+  std::string input;   // the TUM-layout folder the frontend reads (e.g. a `cairn synth` output)
+  std::string source;  // how the input was chosen, for summary.json (e.g. "synthetic", "tum:DIR")
+  double input_seconds = 0;  // time spent making the input, for summary.json
   std::string config;                  // node configuration file (node_config.h); "" = defaults
   std::optional<std::uint32_t> domain;  // overrides the configuration's domain
-  std::string out = "cairn_run";
-  // synthetic: frames of the loop (0 = kDefaultLoopFrames); tum: at most this many (0 = all).
-  std::size_t frames = 0;
-  bool quiet = false;  // no progress lines and no summary
+  std::string out = "cairn_run";        // the run folder (must exist)
+  std::size_t max_frames = 0;           // at most this many frames of the input (0 = all)
+  bool quiet = false;                   // no progress lines
 };
 
 struct PipelineResult {
@@ -50,13 +46,11 @@ struct PipelineResult {
   bool acknowledged = false;  // the backend acknowledged everything before the end
 };
 
-// Runs the pipeline and writes the run folder args.out (created). SIGINT / SIGTERM while the
-// nodes run stop them cleanly (ShutdownSignals; participants deleted) and throw InputError
-// ("interrupted"); while the synthetic input is rendered they end the process as usual. Throws
-// InputError for bad arguments or input, DdsError / StoreError when a node cannot start.
-PipelineResult RunPipeline(const PipelineArgs& args);
+// Runs the pipeline on options.input and writes the run folder options.out (seconds,
+// input_seconds and acknowledged filled in). `stop` set while the nodes run (e.g. by a signal
+// handler in the program) stops them cleanly (participants deleted) and throws InputError
+// ("interrupted"). Throws InputError for bad arguments or input, DdsError / StoreError when a
+// node cannot start.
+PipelineResult RunPipeline(const PipelineOptions& options, const std::atomic<bool>& stop);
 
-// The short summary on standard output: frames, keyframes, ATE, RPE, time, the files.
-void PrintPipelineSummary(const char* command, const PipelineResult& result);
-
-}  // namespace cairn::cli
+}  // namespace cairn::nodes

@@ -10,12 +10,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "cairn/evaluation/trajectory_metrics.h"
 #include "cairn/graph/error.h"
 #include "cairn/graph/trajectory.h"
-#include "cairn/graph/trajectory_metrics.h"
 #include "common/test_data.h"
 
-namespace cairn {
+namespace cairn::evaluation {
 namespace {
 
 using Matches = std::vector<std::pair<std::size_t, std::size_t>>;
@@ -489,4 +489,4 @@ TEST(TumRegression, TimingOf3500PoseEvaluation) {
 }
 
 }  // namespace
-}  // namespace cairn
+}  // namespace cairn::evaluation

@@ -1,7 +1,7 @@
 #pragma once
 // The frontend statistics of a run, as `cairn odometry --stats-json` writes them and `cairn
-// report` reads them (docs/run_folder.md, stats.json), gathered frame by frame; and the keyframe
-// pose graph of a run. Shared by `cairn odometry` and `cairn run` / `cairn demo`.
+// report` reads them (docs/run_folder.md, stats.json), gathered frame by frame. Shared by
+// `cairn odometry` and `cairn run` / `cairn demo`.
 
 #include <cstddef>
 #include <string>
@@ -10,9 +10,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cairn/frontend/visual_odometry.h"
-#include "cairn/graph/pose_graph.h"
 
-namespace cairn::cli {
+namespace cairn::evaluation {
 
 class OdometryStats {
  public:
@@ -38,8 +37,4 @@ class OdometryStats {
   bool has_recall_ = false, has_appearance_ = false;
 };
 
-// The keyframes and their odometry constraints as a pose graph (vertex = keyframe id, value = the
-// frontend's estimate), the first keyframe fixed.
-PoseGraph3 KeyframeGraph(const std::vector<OdometryKeyframe>& keyframes);
-
-}  // namespace cairn::cli
+}  // namespace cairn::evaluation

@@ -29,11 +29,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cairn/evaluation/trajectory_metrics.h"
 #include "cairn/graph/g2o_io.h"
 #include "cairn/graph/trajectory.h"
-#include "cairn/graph/trajectory_metrics.h"
 
-namespace cairn::cli {
+namespace cairn::evaluation {
 
 // File names inside a run folder.
 inline constexpr const char* kRunTrajectory = "trajectory.txt";
@@ -115,4 +115,4 @@ std::vector<std::pair<std::string, double>> StageTimes(const RunData& run);
 // printf("%.*f") of a value; "n/a" for NaN.
 std::string FormatFixed(double value, int decimals);
 
-}  // namespace cairn::cli
+}  // namespace cairn::evaluation

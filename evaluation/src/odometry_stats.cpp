@@ -1,6 +1,6 @@
-#include "cli/odometry_stats.h"
+#include "cairn/evaluation/odometry_stats.h"
 
-namespace cairn::cli {
+namespace cairn::evaluation {
 namespace {
 
 using nlohmann::json;
@@ -76,14 +76,4 @@ json OdometryStats::Json(std::size_t keyframes, const std::string& mode,
   return stats;
 }
 
-PoseGraph3 KeyframeGraph(const std::vector<OdometryKeyframe>& keyframes) {
-  PoseGraph3 graph;
-  for (const OdometryKeyframe& kf : keyframes) {
-    graph.vertices[kf.id] = kf.T_world_camera;
-    if (kf.constraint_from_previous) graph.constraints.push_back(*kf.constraint_from_previous);
-  }
-  if (!keyframes.empty()) graph.fixed.insert(keyframes.front().id);
-  return graph;
-}
-
-}  // namespace cairn::cli
+}  // namespace cairn::evaluation

@@ -1,6 +1,6 @@
 #pragma once
-// The run folder of `cairn run` / `cairn demo` (run_pipeline.h lists its files), written from
-// the nodes' results after the final optimisation.
+// The run folder of the pipeline (cairn/nodes/pipeline.h lists its files), written from the
+// nodes' results after the final optimisation.
 
 #include <optional>
 #include <string>
@@ -8,12 +8,12 @@
 #include <nlohmann/json.hpp>
 
 #include "cairn/graph/keyframe_records.h"
+#include "cairn/evaluation/odometry_stats.h"
 #include "cairn/graph/trajectory.h"
 #include "cairn/nodes/frontend_node.h"
-#include "cli/odometry_stats.h"
-#include "cli/run_pipeline.h"
+#include "cairn/nodes/pipeline.h"
 
-namespace cairn::cli {
+namespace cairn::nodes {
 
 struct RunOutputInputs {
   std::string out;
@@ -21,7 +21,7 @@ struct RunOutputInputs {
   RobotId robot = 0;
   OptimizedPoses poses;  // after the final optimisation
   double voxel_size = 0.015;
-  const OdometryStats* stats = nullptr;
+  const evaluation::OdometryStats* stats = nullptr;
   std::string mode;        // odometry mode name
   std::string intrinsics;  // where the camera came from
   double frontend_seconds = 0;  // frontend wall time without the recall evaluation
@@ -34,4 +34,4 @@ struct RunOutputInputs {
 // acknowledged are left to the caller). Throws InputError naming a file that cannot be written.
 PipelineResult WriteRunFolder(const RunOutputInputs& in, double seconds);
 
-}  // namespace cairn::cli
+}  // namespace cairn::nodes

@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "cli/report_model.h"
+#include "cairn/evaluation/report_model.h"
 
-namespace cairn::cli {
+namespace cairn::evaluation {
 
 // report_html.cpp
 std::string RenderHtmlReport(const std::vector<RunData>& runs);
@@ -32,4 +32,4 @@ std::string HtmlEscape(const std::string& text);
 // show as written; line breaks become spaces.
 std::string MarkdownEscape(const std::string& text);
 
-}  // namespace cairn::cli
+}  // namespace cairn::evaluation

@@ -5,10 +5,10 @@
 #include <string>
 #include <vector>
 
-#include "cli/report_render.h"
-#include "cli/svg_plot.h"
+#include "cairn/evaluation/report_render.h"
+#include "cairn/evaluation/svg_plot.h"
 
-namespace cairn::cli {
+namespace cairn::evaluation {
 namespace {
 
 void WriteTable(std::ostringstream& out, const Table& table) {
@@ -121,4 +121,4 @@ std::string RenderMarkdownReport(const std::vector<RunData>& runs) {
   return out.str();
 }
 
-}  // namespace cairn::cli
+}  // namespace cairn::evaluation

@@ -4,10 +4,10 @@
 #include <filesystem>
 #include <fstream>
 
+#include "cairn/evaluation/report_render.h"
 #include "cairn/graph/error.h"
-#include "cli/report_render.h"
 
-namespace cairn::cli {
+namespace cairn::evaluation {
 namespace {
 
 namespace fs = std::filesystem;
@@ -37,4 +37,4 @@ std::string WriteReportFiles(const std::vector<RunData>& runs, const std::string
   return md.string();
 }
 
-}  // namespace cairn::cli
+}  // namespace cairn::evaluation

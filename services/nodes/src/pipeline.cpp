@@ -1,4 +1,4 @@
-#include "cli/run_pipeline.h"
+#include "cairn/nodes/pipeline.h"
 
 #include <chrono>
 #include <exception>
@@ -7,16 +7,15 @@
 #include <thread>
 
 #include "cairn/backend/optimizer.h"
+#include "cairn/evaluation/odometry_stats.h"
+#include "cairn/evaluation/report_model.h"
 #include "cairn/frontend/tum_rgbd_source.h"
 #include "cairn/graph/error.h"
 #include "cairn/nodes/backend_node.h"
 #include "cairn/nodes/frontend_node.h"
-#include "cli/report_model.h"
-#include "cli/run_outputs.h"
-#include "cli/shutdown_signals.h"
-#include "cli/synth.h"
+#include "run_outputs.h"
 
-namespace cairn::cli {
+namespace cairn::nodes {
 namespace {
 
 namespace fs = std::filesystem;
@@ -53,36 +52,11 @@ OptimizedPoses FinalPoses(const nodes::BackendNode& backend, nlohmann::ordered_j
   return poses;
 }
 
-// The input folder: args.source's TUM folder, or the synthetic loop rendered into OUT/input.
-std::string PrepareInput(const PipelineArgs& args, double* seconds) {
-  const auto start = Clock::now();
-  if (args.source.rfind("tum:", 0) == 0) {
-    const std::string dir = args.source.substr(4);
-    if (dir.empty()) throw InputError("--source tum:DIR: the folder is missing");
-    return dir;
-  }
-  if (args.source != "synthetic")
-    throw InputError("--source must be 'synthetic' or 'tum:DIR', not '" + args.source + "'");
-  SynthArgs synth;
-  synth.out = (fs::path(args.out) / "input").string();
-  synth.trajectory = "loop";
-  synth.frames = args.frames > 0 ? args.frames : kDefaultLoopFrames;
-  synth.sensor = "kinect";
-  synth.quiet = args.quiet;
-  RunSynth(synth, false);
-  *seconds = SecondsSince(start);
-  return synth.out;
-}
-
 }  // namespace
 
-PipelineResult RunPipeline(const PipelineArgs& args) {
-  std::error_code ec;
-  fs::create_directories(args.out, ec);
-  if (ec) throw InputError("--out: cannot create '" + args.out + "': " + ec.message());
-  double input_seconds = 0;
-  const std::string input = PrepareInput(args, &input_seconds);
-
+PipelineResult RunPipeline(const PipelineOptions& args, const std::atomic<bool>& stop) {
+  const std::string& input = args.input;
+  const double input_seconds = args.input_seconds;
   nodes::FrontendNodeOptions frontend_options;
   nodes::BackendNodeOptions backend_options;
   if (!args.config.empty()) {
@@ -94,8 +68,6 @@ PipelineResult RunPipeline(const PipelineArgs& args) {
 
   const auto start = Clock::now();
   TumRgbdSource source(input);
-  ShutdownSignals signals;  // before the participants, so a signal during start-up is seen
-  const std::atomic<bool>& stop = signals.stop();
   nodes::BackendNode backend(backend_options);
   nodes::FrontendNode frontend(frontend_options);
 
@@ -121,8 +93,8 @@ PipelineResult RunPipeline(const PipelineArgs& args) {
     }
   } joiner{backend_stop, backend, backend_thread};
 
-  OdometryStats stats;
-  const std::size_t max_frames = args.source == "synthetic" ? 0 : args.frames;
+  evaluation::OdometryStats stats;
+  const std::size_t max_frames = args.max_frames;
   frontend.Run(
       source, stop, [&](std::size_t i, const OdometryFrameResult& r) { stats.Add(i, r); },
       max_frames);
@@ -151,7 +123,8 @@ PipelineResult RunPipeline(const PipelineArgs& args) {
   if (source.HasGroundTruth()) {
     TumReadOptions read;
     read.duplicates = DuplicateTimestamps::kKeepLast;
-    out.groundtruth = ReadTumTrajectory((fs::path(input) / kRunGroundTruth).string(), read);
+    out.groundtruth =
+        ReadTumTrajectory((fs::path(input) / evaluation::kRunGroundTruth).string(), read);
   }
   const GraphServiceStatus status = backend.Status();
   out.summary_extra["source"] = args.source;
@@ -173,19 +146,4 @@ PipelineResult RunPipeline(const PipelineArgs& args) {
   return result;
 }
 
-void PrintPipelineSummary(const char* command, const PipelineResult& r) {
-  auto metric = [](const std::optional<double>& v, int decimals) {
-    return v ? FormatFixed(*v, decimals) : std::string("n/a");
-  };
-  std::cout << command << ": " << r.frames << " frames, " << r.keyframes << " keyframes, ATE rmse "
-            << metric(r.ate_rmse, 4) << " m, RPE " << metric(r.rpe_trans_rmse, 4) << " m / "
-            << metric(r.rpe_rot_rmse_deg, 3) << " deg per s, " << FormatFixed(r.seconds, 1)
-            << " s";
-  if (r.input_seconds > 0) std::cout << " (+ " << FormatFixed(r.input_seconds, 1) << " s input)";
-  std::cout << "\n"
-            << command << ": map " << r.map_points << " points; wrote " << r.out
-            << "/{trajectory.txt, keyframes.txt, graph.g2o, map.ply, stats.json, summary.json"
-            << (r.ate_rmse ? ", groundtruth.txt, report.html, report.md" : "") << "}\n";
-}
-
-}  // namespace cairn::cli
+}  // namespace cairn::nodes

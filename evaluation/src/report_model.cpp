@@ -1,4 +1,5 @@
-#include "cli/report_model.h"
+// Over 400 lines: the run-folder loader and the report tables share its reading helpers.
+#include "cairn/evaluation/report_model.h"
 
 #include <algorithm>
 #include <cmath>
@@ -11,7 +12,7 @@
 
 #include "cairn/graph/error.h"
 
-namespace cairn::cli {
+namespace cairn::evaluation {
 namespace {
 
 namespace fs = std::filesystem;
@@ -217,15 +218,6 @@ std::string FolderName(const std::string& dir) {
     return dir;
   }
   return path.filename().string();
-}
-
-RpeOptions::Unit ParseRpeUnit(const std::string& unit) {
-  if (unit == "s") return RpeOptions::Unit::kSeconds;
-  if (unit == "m") return RpeOptions::Unit::kMeters;
-  if (unit == "rad") return RpeOptions::Unit::kRadians;
-  if (unit == "deg") return RpeOptions::Unit::kDegrees;
-  if (unit == "f") return RpeOptions::Unit::kFrames;
-  throw InputError("unknown RPE unit '" + unit + "' (use s, m, rad, deg or f)");
 }
 
 }  // namespace
@@ -630,4 +622,4 @@ Table SummaryTable(const RunData& run) {
   return table;
 }
 
-}  // namespace cairn::cli
+}  // namespace cairn::evaluation

@@ -1,6 +1,6 @@
 #pragma once
-// Trajectory accuracy metrics of the TUM RGB-D benchmark: timestamp association, absolute
-// trajectory error (ATE) and relative pose error (RPE).
+// Trajectory accuracy metrics of the TUM RGB-D benchmark: absolute trajectory error (ATE) and
+// relative pose error (RPE), over poses paired by timestamp (graph/timestamp_association.h).
 //
 // The rules are those of the TUM benchmark tools (rgbd_benchmark_tools: associate.py,
 // evaluate_ate.py, evaluate_rpe.py), reproduced exactly, so numbers can be compared with
@@ -12,27 +12,15 @@
 // ground truth's (ATE aligns it; RPE is invariant to it).
 
 #include <cstddef>
+#include <string>
 #include <utility>
 #include <vector>
 
 #include "cairn/graph/pose.h"
+#include "cairn/graph/timestamp_association.h"
 #include "cairn/graph/trajectory.h"
 
-namespace cairn {
-
-// Associates the poses of two trajectories by timestamp, as TUM's associate.py does:
-//  - candidates are all pairs (a in first, b in second) with |a - (b + offset)| < max_difference;
-//  - candidates are taken in order of increasing |a - (b + offset)| (ties: smaller a, then
-//    smaller b), skipping any whose a or b is already matched (one-to-one);
-//  - the matches are returned sorted by time.
-// Returns pairs (index into first, index into second). Both trajectories must be sorted by
-// strictly increasing timestamp (as ReadTumTrajectory returns them); otherwise InputError.
-// Runs in O((N + M + C) log C) for C candidates: only stamps inside the window are visited.
-// offset and max_difference in seconds; offset is added to the second trajectory's stamps.
-std::vector<std::pair<std::size_t, std::size_t>> AssociateByTimestamp(const Trajectory& first,
-                                                                      const Trajectory& second,
-                                                                      double max_difference = 0.02,
-                                                                      double offset = 0.0);
+namespace cairn::evaluation {
 
 // Summary statistics of a set of errors (numpy conventions: median of an even count is the mean
 // of the two middle values; std is the population standard deviation, numpy.std).
@@ -99,6 +87,11 @@ struct RpeOptions {
   double scale = 1.0;   // factor on the estimate's relative translations
 };
 
+// The unit's short name, as the command-line tools take it: s, m, rad, deg or f.
+const char* RpeUnitName(RpeOptions::Unit unit);
+// The unit of a short name (RpeUnitName); throws InputError naming the text otherwise.
+RpeOptions::Unit ParseRpeUnit(const std::string& name);
+
 struct RpeResult {
   ErrorStatistics translation;              // metres
   ErrorStatistics rotation_deg;             // degrees
@@ -120,4 +113,4 @@ struct RpeResult {
 RpeResult ComputeRpe(const Trajectory& groundtruth, const Trajectory& estimate,
                      const RpeOptions& options = {});
 
-}  // namespace cairn
+}  // namespace cairn::evaluation

@@ -10,7 +10,7 @@
 
 #include <Eigen/Core>
 
-namespace cairn::cli {
+namespace cairn::evaluation {
 
 struct SvgStyle {
   std::string color = "#1f77b4";  // any SVG colour
@@ -78,4 +78,4 @@ std::string XmlEscape(const std::string& text);
 // that Markdown passes through) and returns true; returns false for any other character.
 bool AppendMarkupEntity(char c, std::string& out);
 
-}  // namespace cairn::cli
+}  // namespace cairn::evaluation
