@@ -1,6 +1,8 @@
 # services: the `cairn` command-line program (and, later, the DDS nodes).
-#   cairn         graph tools (optimize, graph-sim, eval, demo): graph + backend, no OpenCV
-#   cairn-sensor  sensor tools (synth, decode): + frontend/OpenCV; `cairn synth` execs it
+#   cairn         graph tools (optimize, graph-sim, eval, report, graph-demo): graph, backend and
+#                 evaluation's trajectory parts; OpenCV is not loaded (docs/programs.md)
+#   cairn-sensor  sensor tools (synth, decode, odometry, landmarks, node, run, demo): + frontend,
+#                 nodes, OpenCV; `cairn synth ...` execs it
 add_subdirectory(dds)  # cairn::dds, the C++ layer over Cyclone DDS
 add_subdirectory(nodes)  # cairn::nodes, the backend and frontend nodes
 set(CAIRN_CLI_COMMON cli/terminal.cpp cli/run_app.cpp cli/heap_pages.cpp)
@@ -8,13 +10,16 @@ add_executable(cairn cli/main.cpp ${CAIRN_CLI_COMMON} cli/optimize_command.cpp
   cli/graph_sim_command.cpp cli/eval_command.cpp cli/demo_command.cpp cli/report_command.cpp)
 target_link_libraries(cairn PRIVATE cairn::evaluation cairn::backend cairn::graph CLI11::CLI11
                       nlohmann_json::nlohmann_json Threads::Threads)
+# cairn::evaluation brings OpenCV (through cairn::frontend) for the parts only cairn-sensor calls;
+# --as-needed keeps the shared libraries that nothing in cairn refers to out of its start-up.
+target_link_options(cairn PRIVATE LINKER:--as-needed)
 if(CAIRN_STATIC_SOLVER_STACK_ENABLED)
   # The archives (cmake/CairnStaticSolverStack.cmake) come right after cairn's own libraries and
   # ahead of the shared ones that cairn::backend brings, so they resolve the solver's symbols;
   # --as-needed then drops the shared libraries nothing refers to any more. libstdc++ goes in too
   # (its symbols are the loader's largest relocation work left). docs/process_tuning.md.
   target_link_libraries(cairn PRIVATE ${CAIRN_STATIC_SOLVER_STACK_LIBRARIES})
-  target_link_options(cairn PRIVATE LINKER:--as-needed -static-libstdc++)
+  target_link_options(cairn PRIVATE -static-libstdc++)
 endif()
 
 add_executable(cairn-sensor cli/sensor_main.cpp ${CAIRN_CLI_COMMON} cli/synth_command.cpp

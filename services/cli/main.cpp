@@ -1,6 +1,6 @@
 // cairn: the command-line entry point. Subcommands are in *_command.cpp beside this file. The
 // sensor subcommands (which need OpenCV) live in the program cairn-sensor beside this one, run
-// through exec, so the graph tools start fast.
+// through exec, so the graph tools start without loading OpenCV (docs/programs.md).
 
 #include <unistd.h>
 

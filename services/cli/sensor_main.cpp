@@ -1,7 +1,7 @@
 // cairn-sensor: the subcommands that need OpenCV (synth, decode, odometry, landmarks) and the DDS
 // nodes (node backend|frontend; the frontend node needs OpenCV).
 // `cairn` runs this program for them (see main.cpp), so that the graph tools (optimize, eval,
-// graph-sim) start without loading OpenCV's ~150 shared libraries (0.1-0.2 s per process).
+// graph-sim, report) start without loading OpenCV's shared libraries (docs/programs.md).
 
 #include "cairn/backend/linear_algebra_threads.h"
 #include "cli/commands.h"
