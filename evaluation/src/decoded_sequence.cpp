@@ -44,8 +44,8 @@ DecodedSequence DecodeSequence(const DecodeSequenceOptions& options) {
     if (!frame->depth_truth.empty()) {
       ++result.frames_with_ground_truth;
       bool from_generator = false;
-      const cv::Mat visible =
-          BothVisibleMask(options.input, entry.stamp, frame->depth_truth, calibration, &from_generator);
+      const cv::Mat visible = BothVisibleMask(options.input, entry.stamp, frame->depth_truth,
+                                              calibration, &from_generator);
       result.depth_error.AddFrame(frame->depth, frame->valid, frame->depth_truth, visible,
                                   from_generator);
     }

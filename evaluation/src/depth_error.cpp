@@ -20,7 +20,9 @@ void DepthErrorHistogram::Add(double error_m) {
   ++hist_[bin];
 }
 
-double DepthErrorHistogram::RmsMm() const { return count_ ? std::sqrt(sum_sq_ / count_) * 1e3 : 0.0; }
+double DepthErrorHistogram::RmsMm() const {
+  return count_ ? std::sqrt(sum_sq_ / count_) * 1e3 : 0.0;
+}
 double DepthErrorHistogram::MeanMm() const { return count_ ? sum_abs_ / count_ * 1e3 : 0.0; }
 double DepthErrorHistogram::MaxMm() const { return max_ * 1e3; }
 
@@ -49,16 +51,22 @@ void DepthErrorEvaluator::AddFrame(const cv::Mat& depth_m, const cv::Mat& valid,
       if (vis[u]) ++visible_pixels_;
       if (!ok[u]) continue;
       ++valid_total_;
-      if (vis[u]) ++valid_visible_; else ++valid_outside_;
-      if (gt[u] > 0.0f && std::isfinite(gt[u])) errors_.Add(static_cast<double>(d[u]) - gt[u]);
-      else ++valid_without_truth_;
+      if (vis[u])
+        ++valid_visible_;
+      else
+        ++valid_outside_;
+      if (gt[u] > 0.0f && std::isfinite(gt[u]))
+        errors_.Add(static_cast<double>(d[u]) - gt[u]);
+      else
+        ++valid_without_truth_;
     }
   }
 }
 
 double DepthErrorEvaluator::ValidFraction() const {
-  return visible_pixels_ ? static_cast<double>(valid_visible_) / static_cast<double>(visible_pixels_)
-                         : 0.0;
+  return visible_pixels_
+             ? static_cast<double>(valid_visible_) / static_cast<double>(visible_pixels_)
+             : 0.0;
 }
 
 void DepthErrorEvaluator::AppendJson(nlohmann::ordered_json& stats) const {

@@ -128,9 +128,8 @@ void WriteRpePlot(const RpeResult& rpe, const RpeOptions& options, const std::st
     points.emplace_back(rpe.timestamps[k] - t0, rpe.translation_errors[k]);
   }
   SvgPlot plot(960, 520);
-  plot.SetTitle("Relative pose error: translational RMSE " + Fixed(t.rmse, 4) +
-                " m, rotational " + Fixed(a.rmse, 3) + " deg (" + std::to_string(rpe.pairs) +
-                " pairs)");
+  plot.SetTitle("Relative pose error: translational RMSE " + Fixed(t.rmse, 4) + " m, rotational " +
+                Fixed(a.rmse, 3) + " deg (" + std::to_string(rpe.pairs) + " pairs)");
   plot.SetSubtitle(description + " | " + RpePairingName(options));
   plot.SetXLabel("time since first pair [s] (t0 = " + Fixed(t0, 3) + ")");
   plot.SetYLabel("translational error [m]");

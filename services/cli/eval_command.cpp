@@ -84,7 +84,8 @@ std::string BaseName(const std::string& path) {
   return slash == std::string::npos ? path : path.substr(slash + 1);
 }
 
-EvaluatedFiles Files(const CommonOptions& o, const LoadedTrajectory& gt, const LoadedTrajectory& est) {
+EvaluatedFiles Files(const CommonOptions& o, const LoadedTrajectory& gt,
+                     const LoadedTrajectory& est) {
   return {o.gt_path, o.est_path, gt.poses.size(), est.poses.size(), o.duplicates};
 }
 
@@ -113,11 +114,11 @@ void RunAte(const CommonOptions& o, double max_difference) {
             << "  min           " << Fixed(e.min, 6) << " m\n"
             << "  max           " << Fixed(e.max, 6) << " m\n";
 
-  if (!o.json_path.empty()) evaluation::WriteJsonFile(o.json_path, evaluation::AteJson(ate, options, Files(o, gt, est)));
-
+  if (!o.json_path.empty())
+    evaluation::WriteJsonFile(o.json_path, evaluation::AteJson(ate, options, Files(o, gt, est)));
   if (!o.plot_path.empty())
-    evaluation::WriteAtePlot(gt.poses, est.poses, ate, o.scale, BaseName(o.est_path) + " vs " + BaseName(o.gt_path),
-                 o.plot_path);
+    evaluation::WriteAtePlot(gt.poses, est.poses, ate, o.scale,
+                             BaseName(o.est_path) + " vs " + BaseName(o.gt_path), o.plot_path);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -165,9 +166,11 @@ void RunRpe(const CommonOptions& o, const RpeCliOptions& r) {
   row("min", t.min, a.min);
   row("max", t.max, a.max);
 
-  if (!o.json_path.empty()) evaluation::WriteJsonFile(o.json_path, evaluation::RpeJson(rpe, options, Files(o, gt, est)));
+  if (!o.json_path.empty())
+    evaluation::WriteJsonFile(o.json_path, evaluation::RpeJson(rpe, options, Files(o, gt, est)));
   if (!o.plot_path.empty())
-    evaluation::WriteRpePlot(rpe, options, BaseName(o.est_path) + " vs " + BaseName(o.gt_path), o.plot_path);
+    evaluation::WriteRpePlot(rpe, options, BaseName(o.est_path) + " vs " + BaseName(o.gt_path),
+                             o.plot_path);
 }
 
 }  // namespace

@@ -60,8 +60,7 @@ void PrintPipelineSummary(const char* command, const nodes::PipelineResult& r) {
   };
   std::cout << command << ": " << r.frames << " frames, " << r.keyframes << " keyframes, ATE rmse "
             << metric(r.ate_rmse, 4) << " m, RPE " << metric(r.rpe_trans_rmse, 4) << " m / "
-            << metric(r.rpe_rot_rmse_deg, 3) << " deg per s, " << FormatFixed(r.seconds, 1)
-            << " s";
+            << metric(r.rpe_rot_rmse_deg, 3) << " deg per s, " << FormatFixed(r.seconds, 1) << " s";
   if (r.input_seconds > 0) std::cout << " (+ " << FormatFixed(r.input_seconds, 1) << " s input)";
   std::cout << "\n"
             << command << ": map " << r.map_points << " points; wrote " << r.out

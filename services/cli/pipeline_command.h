@@ -20,7 +20,7 @@ struct PipelineArgs {
   // "synthetic": the default rubble scene (seed 1) with the `loop` trajectory, rendered by
   // `cairn synth` into OUT/input first; "tum:DIR": a TUM-layout folder (a `cairn synth` output).
   std::string source = "synthetic";
-  std::string config;                  // node configuration file (node_config.h); "" = defaults
+  std::string config;                   // node configuration file (node_config.h); "" = defaults
   std::optional<std::uint32_t> domain;  // overrides the configuration's domain
   std::string out = "cairn_run";
   // synthetic: frames of the loop (0 = kDefaultLoopFrames); tum: at most this many (0 = all).

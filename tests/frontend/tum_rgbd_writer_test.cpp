@@ -25,12 +25,12 @@ std::string ReadText(const fs::path& path) {
 
 TEST(DepthToTum16, RoundsToFiveThousandthsAndZeroesWhatHasNoDepth) {
   cv::Mat depth(1, 6, CV_32FC1);
-  depth.at<float>(0, 0) = 1.0f;                                        // 5000
-  depth.at<float>(0, 1) = 0.00011f;                                    // 0.55 -> 1
-  depth.at<float>(0, 2) = 0.0f;                                        // no depth
-  depth.at<float>(0, 3) = std::numeric_limits<float>::quiet_NaN();     // no depth
-  depth.at<float>(0, 4) = 20.0f;                                       // clipped to 65535
-  depth.at<float>(0, 5) = 2.0f;                                        // masked out below
+  depth.at<float>(0, 0) = 1.0f;                                     // 5000
+  depth.at<float>(0, 1) = 0.00011f;                                 // 0.55 -> 1
+  depth.at<float>(0, 2) = 0.0f;                                     // no depth
+  depth.at<float>(0, 3) = std::numeric_limits<float>::quiet_NaN();  // no depth
+  depth.at<float>(0, 4) = 20.0f;                                    // clipped to 65535
+  depth.at<float>(0, 5) = 2.0f;                                     // masked out below
   cv::Mat valid(1, 6, CV_8UC1, cv::Scalar(255));
   valid.at<unsigned char>(0, 5) = 0;
   const cv::Mat out = DepthToTum16(depth, valid);

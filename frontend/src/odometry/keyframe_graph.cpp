@@ -15,7 +15,8 @@ PoseGraph3 KeyframeGraph(const std::vector<OdometryKeyframe>& keyframes) {
 Trajectory KeyframeTrajectory(const std::vector<OdometryKeyframe>& keyframes) {
   Trajectory trajectory;
   trajectory.reserve(keyframes.size());
-  for (const OdometryKeyframe& kf : keyframes) trajectory.push_back({kf.timestamp, kf.T_world_camera});
+  for (const OdometryKeyframe& kf : keyframes)
+    trajectory.push_back({kf.timestamp, kf.T_world_camera});
   return trajectory;
 }
 

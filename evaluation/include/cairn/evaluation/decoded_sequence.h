@@ -26,7 +26,7 @@ struct DecodeSequenceOptions {
 struct DecodedSequence {
   std::size_t frames = 0;
   std::size_t frames_with_ground_truth = 0;
-  double decode_seconds = 0.0;  // reading and decoding the fringe images, writing excluded
+  double decode_seconds = 0.0;      // reading and decoding the fringe images, writing excluded
   DepthErrorEvaluator depth_error;  // over the frames with ground truth
 
   double FramesPerSecond() const { return decode_seconds > 0.0 ? frames / decode_seconds : 0.0; }

@@ -21,9 +21,11 @@ struct EvaluatedFiles {
 };
 
 // The ATE document: statistics, options and the alignment p_gt = R * (scale * p_est) + t.
-nlohmann::json AteJson(const AteResult& ate, const AteOptions& options, const EvaluatedFiles& files);
+nlohmann::json AteJson(const AteResult& ate, const AteOptions& options,
+                       const EvaluatedFiles& files);
 // The RPE document: translation (m) and rotation (deg) statistics, flat and nested, and options.
-nlohmann::json RpeJson(const RpeResult& rpe, const RpeOptions& options, const EvaluatedFiles& files);
+nlohmann::json RpeJson(const RpeResult& rpe, const RpeOptions& options,
+                       const EvaluatedFiles& files);
 
 // Writes `document` (2-space indent, a final newline); throws InputError naming the file.
 void WriteJsonFile(const std::string& path, const nlohmann::json& document);
