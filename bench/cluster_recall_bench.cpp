@@ -42,13 +42,16 @@
 #include "cairn/frontend/cluster_matching.h"
 #include "cairn/frontend/depth_clusters.h"
 #include "cairn/frontend/features.h"
+#include "cairn/frontend/frame_detail_observer.h"
 #include "cairn/frontend/landmark_recall.h"
+#include "cairn/frontend/recall_observer.h"
 #include "cairn/frontend/synthetic/scene.h"
 #include "cairn/frontend/synthetic/sensor_models.h"
 #include "cairn/frontend/synthetic/sequence.h"
 #include "cairn/frontend/synthetic/trajectories.h"
 #include "cairn/frontend/visual_odometry.h"
 #include "synthetic_bench_source.h"
+#include "truth_beside.h"
 
 namespace {
 
@@ -300,6 +303,10 @@ void Run(std::size_t frames, std::size_t limit, const std::string& trajectory_na
   const SyntheticSource source = RubbleBenchSequence(scene, trajectory_name, frames, model);
   const cairn::Trajectory& truth = source.trajectory();
   cairn::VisualOdometry odometry(options);
+  cairn::RecallObserver recall(options);
+  cairn::FrameDetailObserver detail(options.ransac.inlier_threshold_m);
+  odometry.AddObserver(&recall);
+  odometry.AddObserver(&detail);
   std::map<int, cairn::Frame> keyframe_frames;
   cairn::RecallCounts cluster_recall, keypoint_recall, appearance_recall;
   Breakdown breakdown;
@@ -307,13 +314,16 @@ void Run(std::size_t frames, std::size_t limit, const std::string& trajectory_na
   const std::size_t n = std::min(limit, truth.size());
   for (std::size_t i = 0; i < n; ++i) {
     const cairn::Frame frame = source.FrameAt(i);
+    recall.Expect(cairn::bench::TruthBeside(frame));
     const cairn::OdometryFrameResult r = odometry.Process(frame);
-    if (r.cluster_recall) cluster_recall += *r.cluster_recall;
-    if (r.keypoint_recall) keypoint_recall += *r.keypoint_recall;
-    appearance_recall += r.appearance_cluster_recall.value_or(r.cluster_recall.value_or(cairn::RecallCounts{}));
+    const cairn::FrameRecall& frame_recall = recall.Last();
+    if (frame_recall.cluster) cluster_recall += *frame_recall.cluster;
+    if (frame_recall.keypoint) keypoint_recall += *frame_recall.keypoint;
+    appearance_recall +=
+        frame_recall.appearance_cluster.value_or(frame_recall.cluster.value_or(cairn::RecallCounts{}));
     if (r.times.cluster > 0) cluster_ms += r.times.cluster, ++clustered_frames;
     match_ms += r.times.match;
-    const cairn::OdometryFrameDetail& d = odometry.LastFrameDetail();
+    const cairn::OdometryFrameDetail& d = detail.Last();
     clusters += static_cast<double>(d.clusters.size());
     if (static_cast<long>(i) == dump_frame) Dump(frame, d, dump_prefix);
     Fragmentation(frame, d.features, d.clusters, cairn::DepthForegroundMask(frame, options.clusters), &breakdown);

@@ -45,14 +45,16 @@
 #include <opencv2/rgbd.hpp>
 
 #include "cairn/evaluation/trajectory_metrics.h"
+#include "cairn/frontend/recall_observer.h"
 #include "cairn/frontend/synthetic/scene.h"
 #include "cairn/frontend/synthetic/sensor_models.h"
 #include "cairn/frontend/synthetic/sequence.h"
 #include "cairn/frontend/synthetic/trajectories.h"
 #include "cairn/frontend/tum_rgbd_source.h"
 #include "cairn/frontend/visual_odometry.h"
-#include "cairn/graph/trajectory.h"
 #include "synthetic_bench_source.h"
+#include "truth_beside.h"
+#include "cairn/graph/trajectory.h"
 
 namespace {
 
@@ -253,6 +255,8 @@ void RunSynthetic(std::size_t frames, const std::string& only_trajectory,
       if (icp_source_points >= 0) options.icp.max_source_points = icp_source_points;
       ApplyOverrides(&options);
       cairn::VisualOdometry odometry(options);
+      cairn::RecallObserver recall(options);
+      odometry.AddObserver(&recall);
       double max_error = 0, odometry_ms = 0;
       int fallbacks = 0;
       cairn::RecallCounts cluster_recall, keypoint_recall, appearance_recall;
@@ -269,15 +273,18 @@ void RunSynthetic(std::size_t frames, const std::string& only_trajectory,
           cache_path = folder + "/" + std::to_string(i) + ".bin";
         }
         const cairn::Frame frame = CachedFrame(cache_path, [&] { return source.FrameAt(i); }, source.Camera());
+        recall.Expect(cairn::bench::TruthBeside(frame));
         const cairn::OdometryFrameResult r = odometry.Process(frame);
+        const cairn::FrameRecall& frame_recall = recall.Last();
         odometry_ms += r.times.total;
         stages += r.times;
         fallbacks += r.fallback_reason.empty() ? 0 : 1;
         clusters += r.clusters;
-        if (r.cluster_recall) cluster_recall += *r.cluster_recall;
+        if (frame_recall.cluster) cluster_recall += *frame_recall.cluster;
         // The appearance-only pass (the seed's matching), before the guided pass replaced it.
-        appearance_recall += r.appearance_cluster_recall.value_or(r.cluster_recall.value_or(cairn::RecallCounts{}));
-        if (r.keypoint_recall) keypoint_recall += *r.keypoint_recall;
+        appearance_recall +=
+            frame_recall.appearance_cluster.value_or(frame_recall.cluster.value_or(cairn::RecallCounts{}));
+        if (frame_recall.keypoint) keypoint_recall += *frame_recall.keypoint;
         const cairn::Pose3 T_first_i = truth.front().T_world_body.inverse() * truth[i].T_world_body;
         max_error = std::max(max_error, (r.T_world_camera.translation - T_first_i.translation).norm());
         estimates.push_back(r.T_world_camera);

@@ -33,15 +33,18 @@ void OdometryStats::Add(std::size_t frame, const OdometryFrameResult& r) {
   degenerate_ += r.degenerate ? 1 : 0;
   single_keypoint_frames_ += r.single_keypoints ? 1 : 0;
   dsig_frames_ += r.used_dsig ? 1 : 0;
-  if (r.cluster_recall) cluster_recall_ += *r.cluster_recall, has_recall_ = true;
-  if (r.appearance_cluster_recall) appearance_cluster_recall_ += *r.appearance_cluster_recall, has_appearance_ = true;
-  if (r.keypoint_recall) keypoint_recall_ += *r.keypoint_recall, has_recall_ = true;
   if (!r.fallback_reason.empty()) {
     ++fallbacks_;
     fallback_list_.push_back({{"frame", frame},
                               {"registration", RegistrationName(r.registration)},
                               {"reason", r.fallback_reason}});
   }
+}
+
+void OdometryStats::AddRecall(const FrameRecall& r) {
+  if (r.cluster) cluster_recall_ += *r.cluster, has_recall_ = true;
+  if (r.appearance_cluster) appearance_cluster_recall_ += *r.appearance_cluster, has_appearance_ = true;
+  if (r.keypoint) keypoint_recall_ += *r.keypoint, has_recall_ = true;
 }
 
 json OdometryStats::Json(std::size_t keyframes, const std::string& mode,

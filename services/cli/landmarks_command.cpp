@@ -9,6 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "cairn/evaluation/landmark_picture.h"
+#include "cairn/frontend/frame_detail_observer.h"
 #include "cairn/frontend/tum_rgbd_source.h"
 #include "cairn/frontend/visual_odometry.h"
 #include "cairn/graph/error.h"
@@ -33,16 +34,17 @@ void RunLandmarks(const LandmarksArgs& args) {
     throw InputError("--frame " + std::to_string(args.frame) + ": " + args.tum + " has " +
                      std::to_string(source.Size()) + " frames");
   OdometryOptions options = OdometryOptions::ForMode(ParseOdometryMode(args.mode));
-  options.evaluate_recall = false;
   VisualOdometry odometry(options);
+  FrameDetailObserver detail_observer(options.ransac.inlier_threshold_m);
   std::map<int, std::size_t> keyframe_frame;  // keyframe id -> frame index
   std::map<int, OdometryKeyframe> keyframe_data;
   OdometryFrameResult last;
   for (std::size_t i = 0; i <= args.frame; ++i) {
+    if (i == args.frame) odometry.AddObserver(&detail_observer);  // the drawn frame only
     last = odometry.Process(source.Load(i));
     if (last.is_keyframe) keyframe_frame[last.keyframe_id] = i;
   }
-  const OdometryFrameDetail& detail = odometry.LastFrameDetail();
+  const OdometryFrameDetail& detail = detail_observer.Last();
   const Frame current = source.Load(args.frame);
   Frame reference_frame;
   evaluation::ReferenceView reference;

@@ -13,6 +13,8 @@
 
 #include "cairn/evaluation/odometry_stats.h"
 #include "cairn/frontend/keyframe_graph.h"
+#include "cairn/frontend/frame_truth.h"
+#include "cairn/frontend/recall_observer.h"
 #include "cairn/frontend/tum_rgbd_source.h"
 #include "cairn/frontend/visual_odometry.h"
 #include "cairn/graph/error.h"
@@ -26,6 +28,16 @@ namespace cairn::cli {
 namespace {
 
 using nlohmann::json;
+
+// The ground truth the source gives beside a frame.
+FrameTruth TruthBeside(const Frame& frame) {
+  FrameTruth truth;
+  truth.T_world_camera = frame.T_world_camera_truth;
+  truth.depth = frame.depth_truth;
+  truth.object_ids = frame.object_ids;
+  truth.face_ids = frame.face_ids;
+  return truth;
+}
 
 struct OdometryArgs {
   std::string tum;
@@ -53,6 +65,9 @@ void RunOdometry(const OdometryArgs& args) {
   if (args.detection_scale > 0) options.features.detection_scale = args.detection_scale;
   options.icp_pixel_stride = args.icp_stride;
   VisualOdometry odometry(options);
+  // Recall against the folder's ground truth (synthetic folders: object ids and true poses).
+  RecallObserver recall(options);
+  odometry.AddObserver(&recall);
 
   const std::size_t total =
       args.max_frames > 0 ? std::min(args.max_frames, source.Size()) : source.Size();
@@ -62,9 +77,11 @@ void RunOdometry(const OdometryArgs& args) {
   const auto start = std::chrono::steady_clock::now();
   for (std::size_t i = 0; i < total; ++i) {
     const Frame frame = source.Load(i);
+    recall.Expect(TruthBeside(frame));
     const OdometryFrameResult r = odometry.Process(frame);
     trajectory.push_back({r.timestamp, r.T_world_camera});
     stats.Add(i, r);
+    stats.AddRecall(recall.Last());
     if (draw) {
       std::ostringstream line;
       const int width = 30;

@@ -10,6 +10,8 @@
 #include <gtest/gtest.h>
 
 #include "cairn/frontend/depth_clusters.h"
+#include "cairn/frontend/frame_detail_observer.h"
+#include "cairn/frontend/recall_observer.h"
 #include "cairn/frontend/synthetic/sensor_models.h"
 #include "cairn/frontend/synthetic/trajectories.h"
 #include "cairn/frontend/visual_odometry.h"
@@ -184,23 +186,26 @@ TEST(VisualOdometry, DarkTraverseIsTrackedByDsig) {
       << "path " << length << " m";
 }
 
-// Clusters are extracted where they are used (keyframes, frames with truth for the recall), and
-// for the frame the detail describes; the registration does not depend on them.
-TEST(VisualOdometry, ClustersOnKeyframesAndInTheDetailOfAnyFrame) {
+// Clusters are extracted where they are used (keyframes, every frame for an observer that wants
+// them, such as the frame detail); the registration does not depend on them.
+TEST(VisualOdometry, ClustersOnKeyframesAndForObservers) {
   synthetic::TrajectoryOptions to;
   to.frames = 4;
   to.speed = 0.05;
   const Trajectory truth = synthetic::TraverseTrajectory(6, to);
   OdometryOptions options;
-  options.evaluate_recall = false;  // no truth-driven clustering: only keyframes need clusters
-  VisualOdometry lazy(options);
+  VisualOdometry lazy(options), detailed(options);
+  FrameDetailObserver detail_observer(options.ransac.inlier_threshold_m);
+  detailed.AddObserver(&detail_observer);
   options.clusters_every_frame = true;
   VisualOdometry eager(options);
   for (std::size_t i = 0; i < truth.size(); ++i) {
     const Frame frame = SyntheticFrame(truth[i], synthetic::SensorModel::kNone, 1);
     const OdometryFrameResult a = lazy.Process(frame);
     const OdometryFrameResult b = eager.Process(frame);
+    const OdometryFrameResult c = detailed.Process(frame);
     EXPECT_GT(b.clusters, 0) << "frame " << i;
+    EXPECT_EQ(c.clusters, b.clusters) << "frame " << i;
     if (a.is_keyframe) {
       EXPECT_EQ(a.clusters, b.clusters) << "frame " << i;
       EXPECT_FALSE(lazy.Keyframes().back().clusters.empty());
@@ -210,9 +215,11 @@ TEST(VisualOdometry, ClustersOnKeyframesAndInTheDetailOfAnyFrame) {
       EXPECT_GT(b.matched_clusters, 0);
     }
     EXPECT_EQ(a.is_keyframe, b.is_keyframe);
+    EXPECT_EQ(a.is_keyframe, c.is_keyframe);
     EXPECT_LT((a.T_world_camera.translation - b.T_world_camera.translation).norm(), 1e-3);
-    // The detail has the frame's clusters either way, and its matches to the keyframe.
-    const OdometryFrameDetail& detail = lazy.LastFrameDetail();
+    EXPECT_LT((a.T_world_camera.translation - c.T_world_camera.translation).norm(), 1e-3);
+    // The detail has the frame's clusters and its matches to the keyframe.
+    const OdometryFrameDetail& detail = detail_observer.Last();
     EXPECT_EQ(LandmarkCount(detail.clusters), b.clusters) << "frame " << i;
     EXPECT_EQ(static_cast<int>(detail.clusters.size()), b.clusters + b.clustering.weak_clusters) << "frame " << i;
     EXPECT_EQ(detail.clustering.keypoints_kept, b.clustering.keypoints_kept);
@@ -228,6 +235,73 @@ TEST(VisualOdometry, ClustersOnKeyframesAndInTheDetailOfAnyFrame) {
       ASSERT_LT(k, static_cast<int>(matches.size()));
     }
   }
+}
+
+// Recall comes from the truth the caller gives beside each frame (FrameTruth), never from the
+// odometry: without an observer nothing is evaluated; with one, every frame after the first is
+// evaluated against its keyframe, and the poses are those of the odometry without it.
+TEST(VisualOdometry, RecallObserverUsesTheTruthGivenBesideTheFrame) {
+  synthetic::TrajectoryOptions to;
+  to.frames = 4;
+  to.speed = 0.05;
+  const Trajectory truth = synthetic::TraverseTrajectory(6, to);
+  OdometryOptions options;
+  VisualOdometry plain(options), evaluated(options);
+  RecallObserver recall(options);
+  evaluated.AddObserver(&recall);
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    const Frame frame = SyntheticFrame(truth[i], synthetic::SensorModel::kKinect, 3 + i);
+    FrameTruth frame_truth;
+    frame_truth.T_world_camera = frame.T_world_camera_truth;
+    frame_truth.depth = frame.depth_truth;
+    frame_truth.object_ids = frame.object_ids;
+    ASSERT_TRUE(frame_truth.HasLabels());
+    recall.Expect(frame_truth);
+    const OdometryFrameResult a = plain.Process(frame);
+    const OdometryFrameResult b = evaluated.Process(frame);
+    EXPECT_EQ(a.T_world_camera.translation, b.T_world_camera.translation) << "frame " << i;
+    EXPECT_EQ(recall.Last().keypoint.has_value(), i > 0) << "frame " << i;
+    EXPECT_EQ(recall.Last().cluster.has_value(), i > 0) << "frame " << i;
+  }
+  // Seed 000 reports 85 % for the clusters; these are small, easy steps.
+  EXPECT_GT(recall.Totals().cluster.in_overlap, 0);
+  EXPECT_GT(recall.Totals().cluster.Recall(), 0.5);
+  EXPECT_GT(recall.Totals().keypoint.Recall(), 0.2);
+}
+
+// The keyframe store's bound: only the last keyframes_with_images keyframes keep their colour and
+// depth images; every keyframe keeps its features, clusters, pose and constraint.
+TEST(VisualOdometry, KeyframeStoreKeepsImagesOfTheLastKeyframesOnly) {
+  synthetic::TrajectoryOptions to;
+  to.frames = 12;
+  to.speed = 0.6;  // a keyframe every frame or two
+  const Trajectory truth = synthetic::TraverseTrajectory(6, to);
+  OdometryOptions options;
+  options.keyframe_store.keyframes_with_images = 2;
+  VisualOdometry odometry(options);
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    odometry.Process(SyntheticFrame(truth[i], synthetic::SensorModel::kNone, 5 + i));
+    const std::vector<OdometryKeyframe>& kfs = odometry.Keyframes();
+    std::size_t with_images = 0;
+    for (std::size_t k = 0; k < kfs.size(); ++k) {
+      EXPECT_EQ(kfs[k].id, static_cast<int>(k));
+      EXPECT_FALSE(kfs[k].features.empty()) << "keyframe " << k;
+      EXPECT_EQ(kfs[k].constraint_from_previous.has_value(), k > 0);
+      const bool recent = k + 2 >= kfs.size();
+      EXPECT_EQ(kfs[k].HasImages(), recent) << "keyframe " << k << " of " << kfs.size();
+      with_images += kfs[k].HasImages() ? 1 : 0;
+    }
+    EXPECT_LE(with_images, 2u);
+  }
+  ASSERT_GT(odometry.Keyframes().size(), 3u) << "the test needs keyframes beyond the bound";
+  // The bytes reported hold the two keyframes' images and every keyframe's descriptors.
+  std::size_t images = 0, descriptors = 0;
+  for (const OdometryKeyframe& kf : odometry.Keyframes()) {
+    images += kf.image.total() * kf.image.elemSize() + kf.depth.total() * kf.depth.elemSize();
+    descriptors += kf.features.descriptors.total() * kf.features.descriptors.elemSize();
+  }
+  EXPECT_GT(images, 0u);
+  EXPECT_GT(odometry.keyframe_store().Bytes(), images + descriptors);
 }
 
 // The priority keypoints (FeatureOptions::priority_features) are for the clusters: the
@@ -246,6 +320,9 @@ TEST(VisualOdometry, PriorityKeypointsFeedTheClustersNotTheRegistration) {
   OdometryOptions without = with;
   without.features.priority_features = 0;
   VisualOdometry a(with), b(without);
+  FrameDetailObserver detail_a(with.ransac.inlier_threshold_m), detail_b(without.ransac.inlier_threshold_m);
+  a.AddObserver(&detail_a);
+  b.AddObserver(&detail_b);
   int more_kept = 0;
   for (std::size_t i = 0; i < truth.size(); ++i) {
     const Frame frame = SyntheticFrame(truth[i], synthetic::SensorModel::kKinect, 7 + i);
@@ -255,11 +332,11 @@ TEST(VisualOdometry, PriorityKeypointsFeedTheClustersNotTheRegistration) {
     EXPECT_NEAR(ra.inliers, rb.inliers, 0.02 * rb.inliers) << "frame " << i;
     EXPECT_LT((ra.T_world_camera.translation - rb.T_world_camera.translation).norm(), 2e-4) << "frame " << i;
     more_kept += ra.clustering.keypoints_kept > rb.clustering.keypoints_kept ? 1 : 0;
-    const OdometryFrameDetail& detail = a.LastFrameDetail();
+    const OdometryFrameDetail& detail = detail_a.Last();
     std::set<std::pair<float, float>> registered_with, registered_without;
     for (const Keypoint& k : detail.features.keypoints)
       if (!k.priority) registered_with.insert({k.pixel.x(), k.pixel.y()});
-    for (const Keypoint& k : b.LastFrameDetail().features.keypoints)
+    for (const Keypoint& k : detail_b.Last().features.keypoints)
       registered_without.insert({k.pixel.x(), k.pixel.y()});
     EXPECT_EQ(registered_with, registered_without) << "frame " << i;
     const cv::Mat foreground = DepthForegroundMask(frame, with.clusters);

@@ -49,6 +49,16 @@ class Progress {
   bool drawn_ = false;
 };
 
+// The ground truth the source gives beside a frame.
+FrameTruth TruthBeside(const Frame& frame) {
+  FrameTruth truth;
+  truth.T_world_camera = frame.T_world_camera_truth;
+  truth.depth = frame.depth_truth;
+  truth.object_ids = frame.object_ids;
+  truth.face_ids = frame.face_ids;
+  return truth;
+}
+
 }  // namespace
 
 struct FrontendNode::Impl {
@@ -139,6 +149,7 @@ struct FrontendNode::Impl {
   SequenceNumber acknowledged_keyframes = 0;
   SequenceNumber acknowledged_constraints = 0;
   bool waited_for_backend = false;
+  RecallObserver* recall = nullptr;
   std::size_t rejected_frame_samples = 0;
   std::size_t rejected_status_samples = 0;
 };
@@ -182,6 +193,7 @@ std::size_t FrontendNode::Run(FrameSource& source, const std::atomic<bool>& stop
   while (!stop.load() && (max_frames == 0 || done < max_frames)) {
     std::optional<Frame> frame = source.Next();
     if (!frame) break;
+    if (impl_->recall != nullptr) impl_->recall->Expect(TruthBeside(*frame));
     const OdometryFrameResult r = Process(*frame);
     if (observer) observer(done, r);
     ++done;
@@ -201,6 +213,12 @@ std::size_t FrontendNode::Run(FrameSource& source, const std::atomic<bool>& stop
     progress.Show(line.str());
   }
   return done;
+}
+
+void FrontendNode::EvaluateRecall(RecallObserver* recall) {
+  if (impl_->recall != nullptr) impl_->odometry.RemoveObserver(impl_->recall);
+  impl_->recall = recall;
+  if (recall != nullptr) impl_->odometry.AddObserver(recall);
 }
 
 std::size_t FrontendNode::RunOnTopic(const std::atomic<bool>& stop, const FrameObserver& observer) {

@@ -94,9 +94,15 @@ PipelineResult RunPipeline(const PipelineOptions& args, const std::atomic<bool>&
   } joiner{backend_stop, backend, backend_thread};
 
   evaluation::OdometryStats stats;
+  RecallObserver recall(frontend_options.odometry);
+  frontend.EvaluateRecall(&recall);
   const std::size_t max_frames = args.max_frames;
   frontend.Run(
-      source, stop, [&](std::size_t i, const OdometryFrameResult& r) { stats.Add(i, r); },
+      source, stop,
+      [&](std::size_t i, const OdometryFrameResult& r) {
+        stats.Add(i, r);
+        stats.AddRecall(recall.Last());
+      },
       max_frames);
   const double frontend_seconds = SecondsSince(start) - stats.times().evaluation / 1000.0;
   if (stop.load()) throw InputError("interrupted");

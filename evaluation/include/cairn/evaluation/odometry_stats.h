@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cairn/frontend/recall_observer.h"
 #include "cairn/frontend/visual_odometry.h"
 
 namespace cairn::evaluation {
@@ -17,6 +18,8 @@ class OdometryStats {
  public:
   // Counts one processed frame (`frame`: its 0-based index in the run).
   void Add(std::size_t frame, const OdometryFrameResult& result);
+  // Counts one frame's recall (RecallObserver::Last()), when the run evaluates it.
+  void AddRecall(const FrameRecall& recall);
 
   std::size_t frames() const { return frames_; }
   long fallbacks() const { return fallbacks_; }

@@ -1,16 +1,17 @@
 #pragma once
-// The frontend pipeline (seed 000 Sect. 3.2-3.3, seed 001 Sect. III keyframing): keypoints on the
-// intensity and depth images -> landmark clusters -> cluster matching against the last keyframe ->
-// three-point RANSAC -> point-to-plane ICP on the landmark points -> pose and constraint.
+// The frontend pipeline (seed 000 Sect. 3.2-3.3 and Fig. 3, seed 001 Sect. III keyframing), as
+// explicit steps over one frame's value (processed_frame.h): keypoints on the intensity image ->
+// depth keypoints and landmark clusters -> registration to the last keyframe (keypoint matches,
+// three-point RANSAC, point-to-plane ICP; registration.h) -> the keyframe rule (keyframe_rule.h)
+// -> pose and constraint. Keyframes go to a bounded store (odometry_keyframe.h); recall
+// evaluation and drawing detail are observers (odometry_observer.h), none unless attached.
 //
 // Keyframes: every frame is matched against the last keyframe. When the matches fall below
 // `keyframe_min_matches`, the frame becomes a keyframe. When matching against the keyframe fails,
 // the frame is registered to the previous frame and becomes a keyframe. When that fails too (dark,
 // depth-less or featureless frames), the pose is the constant-velocity guess with a weak
 // information, and the constraint is marked as a fallback.
-#include <map>
 #include <memory>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,9 +21,9 @@
 #include "cairn/frontend/features.h"
 #include "cairn/frontend/frame.h"
 #include "cairn/frontend/icp.h"
-#include "cairn/frontend/landmark_recall.h"
+#include "cairn/frontend/odometry_keyframe.h"
+#include "cairn/frontend/odometry_observer.h"
 #include "cairn/frontend/rigid_ransac.h"
-#include "cairn/graph/constraint.h"
 #include "cairn/graph/pose.h"
 
 namespace cairn {
@@ -63,9 +64,9 @@ struct OdometryOptions {
   double depth_sift_contrast_threshold = 0.005;  // depth grey images have little texture
   bool use_clusters = true;        // extract landmark clusters (keyframes carry them)
   // The clusters (and the depth keypoints they come from) are extracted where they are used:
-  // keyframes, every frame when register_with_clusters, frames with synthetic truth when
-  // evaluate_recall, and the frame LastFrameDetail() describes. true: on every frame (for the
-  // per-frame cluster statistics of OdometryFrameResult; the registration does not change).
+  // keyframes, every frame when register_with_clusters, and frames an observer wants them on
+  // (OdometryObserver::WantsClusters). true: on every frame (for the per-frame cluster statistics
+  // of OdometryFrameResult; the registration does not change).
   bool clusters_every_frame = false;
   // Register with the cluster matches only (seed 000: keypoints outside clusters are dropped).
   // Off by default: on the synthetic rubble and on fr1/xyz, matching every keypoint with depth
@@ -125,9 +126,8 @@ struct OdometryOptions {
   int registration_flann_checks = 32;
   // Weak information of a constant-velocity fallback (per unit: 1/m^2, 1/rad^2).
   double fallback_information = 1.0;
-  // Synthetic frames (object ids and true poses): measure cluster and single-keypoint recall
-  // against the keyframe (extra matching, timed separately, not part of `total`).
-  bool evaluate_recall = true;
+  // The keyframes' memory bound (odometry_keyframe.h).
+  KeyframeStoreOptions keyframe_store;
 
   /// The defaults of a mode (mode set, everything else as above except): kOrb, the fast mode,
   /// trades a little accuracy for time, with the intensity keypoints detected at half size
@@ -142,7 +142,7 @@ struct OdometryOptions {
 struct OdometryStageTimes {
   double detect_intensity = 0, detect_depth = 0, cluster = 0, match = 0, ransac = 0, icp = 0,
          total = 0;
-  double evaluation = 0;  // recall evaluation (synthetic truth only), outside `total`
+  double evaluation = 0;  // the observers (OdometryObserver::OnFrame), outside `total`
   OdometryStageTimes& operator+=(const OdometryStageTimes& o);
 };
 
@@ -166,43 +166,7 @@ struct OdometryFrameResult {
   int appearance_matched_clusters = 0;  // of those, before the guided pass (= matched_clusters without it)
   int keypoint_matches = 0;
   int inliers = 0;
-  // Against the keyframe, when the frames carry synthetic truth and evaluate_recall is set.
-  std::optional<RecallCounts> cluster_recall;
-  // The cluster recall of the appearance-only matching (MatchClusters, the seed's method), when
-  // the guided pass replaced its association.
-  std::optional<RecallCounts> appearance_cluster_recall;
-  std::optional<RecallCounts> keypoint_recall;
   OdometryStageTimes times;
-};
-
-/// A keyframe: its pose estimate, what was extracted from it, and the constraint from its
-/// predecessor (T_from_to with from = previous keyframe id, to = this id; absent for the first).
-struct OdometryKeyframe {
-  int id = 0;
-  double timestamp = 0;
-  Pose3 T_world_camera;
-  FeatureSet features;
-  FeatureSet depth_features;
-  std::vector<LandmarkCluster> clusters;
-  std::optional<Constraint3> constraint_from_previous;
-  bool constraint_is_fallback = false;
-};
-
-/// What the pipeline extracted from the last processed frame and how it matched the keyframe it was
-/// registered to (for drawing, `cairn landmarks`). The clusters are extracted for it when the frame
-/// had none (see OdometryOptions::clusters_every_frame).
-struct OdometryFrameDetail {
-  FeatureSet features;
-  FeatureSet depth_features;
-  std::vector<LandmarkCluster> clusters;
-  ClusteringReport clustering;
-  int reference_keyframe = -1;        // id of the keyframe matched against (-1: none)
-  ClusterMatchResult cluster_matches;  // a = this frame, b = the reference keyframe
-  // Indices into cluster_matches.AllMatches() that agree with the registration: RANSAC's inliers
-  // when it ran on the cluster matches (register_with_clusters), otherwise the matches whose 3D
-  // points the registered pose brings within ransac.inlier_threshold_m. Empty when the
-  // registration to the keyframe failed.
-  std::vector<int> inlier_matches;
 };
 
 class VisualOdometry {
@@ -214,10 +178,13 @@ class VisualOdometry {
   /// frame; frames without usable data are registered by the fallback and reported.
   OdometryFrameResult Process(const Frame& frame);
 
+  /// Calls `observer` after every later frame (not owned: it must outlive the odometry or be
+  /// removed first). Observers run in the order they were added.
+  void AddObserver(OdometryObserver* observer);
+  void RemoveObserver(OdometryObserver* observer);
+
   const std::vector<OdometryKeyframe>& Keyframes() const;
-  /// Assembled on the first call after each Process() (it may extract the frame's clusters then);
-  /// valid until the next Process(). Not to be called concurrently with Process().
-  const OdometryFrameDetail& LastFrameDetail() const;
+  const KeyframeStore& keyframe_store() const;
   const OdometryOptions& options() const;
 
  private:

@@ -28,6 +28,7 @@
 
 #include "cairn/graph/keyframe_records.h"  // OptimizedPoses
 #include "cairn/frontend/frame.h"
+#include "cairn/frontend/recall_observer.h"
 #include "cairn/frontend/visual_odometry.h"
 #include "cairn/graph/keyframe_records.h"
 #include "cairn/graph/trajectory.h"
@@ -84,6 +85,10 @@ class FrontendNode {
   // shows progress on a terminal (options.progress). Returns the frames processed.
   std::size_t Run(FrameSource& source, const std::atomic<bool>& stop,
                   const FrameObserver& observer = {}, std::size_t max_frames = 0);
+  // Evaluates the recall against the ground truth Run()'s source gives beside each frame: the
+  // observer gets each frame's truth before the frame and observes the odometry (not owned; it
+  // must outlive the node's Run calls). Off unless called.
+  void EvaluateRecall(RecallObserver* recall);
   // Subscribes to rt/cairn/rgbd and processes this robot's frames (others are ignored) until
   // `stop` (checked every 100 ms). A malformed sample is counted and skipped. Returns the frames
   // processed.

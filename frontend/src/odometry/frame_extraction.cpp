@@ -1,0 +1,72 @@
+#include "frame_extraction.h"
+
+#include "stage_clock.h"
+
+namespace cairn::internal {
+namespace {
+
+FeatureOptions DetectorOptions(const OdometryOptions& o) {
+  FeatureOptions f = o.features;
+  f.detector = o.mode == OdometryMode::kOrb ? DetectorKind::kOrb : DetectorKind::kSift;
+  return f;
+}
+
+FeatureOptions DepthDetectorOptions(const OdometryOptions& o) {
+  FeatureOptions f = DetectorOptions(o);
+  f.sift_contrast_threshold = o.depth_sift_contrast_threshold;
+  f.max_features = 0;
+  f.detection_scale = 1.0;  // the depth silhouettes are thin: full resolution
+  return f;
+}
+
+}  // namespace
+
+FrameExtractor::FrameExtractor(const OdometryOptions& options)
+    : options_(options), detector_(DetectorOptions(options)), depth_detector_(DepthDetectorOptions(options)) {}
+
+// The frame's depth foreground (background subtraction, seed 000 Sect. 3.2.1 step 1), computed
+// once for the priority keypoints, the depth keypoints and the clusters.
+const cv::Mat& FrameExtractor::Foreground(ProcessedFrame& d) const {
+  if (d.foreground.empty()) d.foreground = DepthForegroundMask(d.frame, options_.clusters);
+  return d.foreground;
+}
+
+ProcessedFrame FrameExtractor::DetectKeypoints(const Frame& frame, OdometryStageTimes* times) const {
+  ProcessedFrame data;
+  // What the later steps read (headers only; the sensor's raw fringe and amplitude images are not
+  // kept alive).
+  data.frame.timestamp = frame.timestamp;
+  data.frame.image = frame.image;
+  data.frame.depth = frame.depth;
+  data.frame.valid = frame.valid;
+  data.frame.camera = frame.camera;
+  data.frame.source = frame.source;
+  data.valid = frame.ValidMask();
+  if (options_.mode == OdometryMode::kDsig) return data;
+  const auto start = StageClock::now();
+  // The extra keypoint budget goes to the depth foreground, where the landmark clusters form.
+  const bool prioritised = options_.use_clusters && options_.features.priority_features > 0 &&
+                           options_.features.max_features > 0 && detector_.options().detector != DetectorKind::kOrb;
+  const cv::Mat priority = prioritised ? Foreground(data) : cv::Mat();
+  data.features = detector_.Detect(IntensityImage(frame), cv::Mat(), frame.depth, data.valid, frame.camera, priority);
+  times->detect_intensity = MillisecondsSince(start);
+  if (!options_.use_clusters)
+    for (const Keypoint& k : data.features.keypoints)
+      (k.has_depth ? data.clustering.keypoints_kept : data.clustering.keypoints_dropped)++;
+  return data;
+}
+
+void FrameExtractor::ExtractClusters(ProcessedFrame& d, OdometryStageTimes* times) const {
+  if (d.clustered || !options_.use_clusters || options_.mode == OdometryMode::kDsig) return;
+  auto start = StageClock::now();
+  // The seed's depth keypoints: on the foreground's depth grey image (background subtracted).
+  const cv::Mat depth_grey = ForegroundDepthGrey(d.frame, Foreground(d));
+  d.depth_features = depth_detector_.Detect(depth_grey, cv::Mat(), d.frame.depth, d.valid, d.frame.camera);
+  times->detect_depth += MillisecondsSince(start);
+  start = StageClock::now();
+  d.clusters = ClusterLandmarks(d.frame, d.depth_features, d.features, options_.clusters, &d.clustering, Foreground(d));
+  times->cluster += MillisecondsSince(start);
+  d.clustered = true;
+}
+
+}  // namespace cairn::internal

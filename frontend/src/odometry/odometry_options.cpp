@@ -1,0 +1,65 @@
+#include "cairn/frontend/visual_odometry.h"
+
+#include <string>
+
+#include "cairn/graph/error.h"
+
+namespace cairn {
+
+const char* OdometryModeName(OdometryMode mode) {
+  switch (mode) {
+    case OdometryMode::kSift:
+      return "sift";
+    case OdometryMode::kOrb:
+      return "orb";
+    case OdometryMode::kDsig:
+      return "dsig";
+  }
+  return "unknown";
+}
+
+OdometryMode ParseOdometryMode(const std::string& name) {
+  for (OdometryMode m : {OdometryMode::kSift, OdometryMode::kOrb, OdometryMode::kDsig})
+    if (name == OdometryModeName(m)) return m;
+  throw InputError("unknown odometry mode '" + name + "' (expected sift, orb or dsig)");
+}
+
+const char* RegistrationName(Registration r) {
+  switch (r) {
+    case Registration::kFirst:
+      return "first";
+    case Registration::kKeyframe:
+      return "keyframe";
+    case Registration::kPreviousFrame:
+      return "previous_frame";
+    case Registration::kConstantVelocity:
+      return "constant_velocity";
+  }
+  return "unknown";
+}
+
+OdometryOptions OdometryOptions::ForMode(OdometryMode mode) {
+  OdometryOptions options;
+  options.mode = mode;
+  if (mode == OdometryMode::kOrb) {
+    options.features.detection_scale = 0.5;
+    options.icp.translation_tolerance_m = 3e-4;
+    options.icp.rotation_tolerance_rad = 3e-4;
+  }
+  return options;
+}
+
+OdometryStageTimes& OdometryStageTimes::operator+=(const OdometryStageTimes& o) {
+  detect_intensity += o.detect_intensity;
+  detect_depth += o.detect_depth;
+  cluster += o.cluster;
+  match += o.match;
+  ransac += o.ransac;
+  icp += o.icp;
+  total += o.total;
+  evaluation += o.evaluation;
+  return *this;
+}
+
+
+}  // namespace cairn
