@@ -273,10 +273,11 @@ TEST(VisualOdometry, RecallObserverUsesTheTruthGivenBesideTheFrame) {
 // depth images; every keyframe keeps its features, clusters, pose and constraint.
 TEST(VisualOdometry, KeyframeStoreKeepsImagesOfTheLastKeyframesOnly) {
   synthetic::TrajectoryOptions to;
-  to.frames = 12;
-  to.speed = 0.6;  // a keyframe every frame or two
+  to.frames = 6;
+  to.speed = 0.05;
   const Trajectory truth = synthetic::TraverseTrajectory(6, to);
   OdometryOptions options;
+  options.keyframe_min_matches = 1000000;  // every frame becomes a keyframe
   options.keyframe_store.keyframes_with_images = 2;
   VisualOdometry odometry(options);
   for (std::size_t i = 0; i < truth.size(); ++i) {
@@ -302,6 +303,42 @@ TEST(VisualOdometry, KeyframeStoreKeepsImagesOfTheLastKeyframesOnly) {
   }
   EXPECT_GT(images, 0u);
   EXPECT_GT(odometry.keyframe_store().Bytes(), images + descriptors);
+}
+
+// The store's byte budget: beyond max_bytes the oldest keyframes release their keypoints and
+// descriptors, the last one always keeps them, and Bytes() stays within the budget.
+TEST(KeyframeStore, ByteBudgetReleasesTheOldestFeatures) {
+  const auto keyframe = [](int id) {
+    OdometryKeyframe kf;
+    kf.id = id;
+    kf.features.keypoints.resize(1000);
+    kf.features.descriptors = cv::Mat(1000, 128, CV_32F, cv::Scalar(0));  // 512 000 bytes
+    kf.clusters.resize(3);
+    kf.image = cv::Mat(48, 64, CV_8UC3, cv::Scalar::all(0));
+    kf.depth = cv::Mat(48, 64, CV_32FC1, cv::Scalar(1.0F));
+    return kf;
+  };
+  const std::size_t one = keyframe(0).Bytes();
+  KeyframeStoreOptions options;
+  options.keyframes_with_images = 1;
+  options.max_bytes = 3 * one + one / 2;
+  KeyframeStore store(options);
+  for (int id = 0; id < 20; ++id) {
+    store.Add(keyframe(id));
+    EXPECT_LE(store.Bytes(), options.max_bytes) << "after keyframe " << id;
+    std::size_t sum = 0;
+    for (const OdometryKeyframe& kf : store.All()) sum += kf.Bytes();
+    EXPECT_EQ(store.Bytes(), sum);
+  }
+  EXPECT_EQ(store.size(), 20u);
+  EXPECT_GE(store.KeyframesWithFeatures(), 3u);
+  EXPECT_LE(store.KeyframesWithFeatures(), 4u);
+  EXPECT_TRUE(store.back().HasFeatures());
+  EXPECT_TRUE(store.back().HasImages());
+  EXPECT_FALSE(store.All().front().HasFeatures());
+  EXPECT_FALSE(store.All()[18].HasImages());
+  EXPECT_EQ(store.All().front().clusters.size(), 3u) << "clusters stay";
+  EXPECT_THROW(store.Add(keyframe(7)), InputError) << "ids in order";
 }
 
 // The priority keypoints (FeatureOptions::priority_features) are for the clusters: the

@@ -10,10 +10,12 @@
 namespace cairn::internal {
 namespace {
 
-const DsigFeatures& Dsig(ProcessedFrame& frame, const OdometryOptions& options, OdometryStageTimes* times) {
+const DsigFeatures& Dsig(ProcessedFrame& frame, const OdometryOptions& options,
+                         OdometryStageTimes* times) {
   if (!frame.cache.dsig) {
     const auto start = StageClock::now();
-    frame.cache.dsig = ComputeDsig(frame.frame.depth, frame.valid, frame.frame.camera, options.dsig);
+    frame.cache.dsig =
+        ComputeDsig(frame.frame.depth, frame.valid, frame.frame.camera, options.dsig);
     times->detect_depth += MillisecondsSince(start);
   }
   return *frame.cache.dsig;
@@ -21,15 +23,16 @@ const DsigFeatures& Dsig(ProcessedFrame& frame, const OdometryOptions& options, 
 
 }  // namespace
 
-RegistrationResult RegisterDsig(ProcessedFrame& reference, ProcessedFrame& current, const OdometryOptions& options,
-                                OdometryStageTimes* times) {
+RegistrationResult RegisterDsig(ProcessedFrame& reference, ProcessedFrame& current,
+                                const OdometryOptions& options, OdometryStageTimes* times) {
   RegistrationResult result;
   result.method = RegistrationMethod::kDsig;
   const DsigFeatures& a = Dsig(current, options, times);
   const DsigFeatures& b = Dsig(reference, options, times);
   auto start = StageClock::now();
   if (!reference.cache.dsig_index) reference.cache.dsig_index.emplace(b);  // once per reference
-  const std::vector<KeypointMatch> matches = MatchDsig(a, *reference.cache.dsig_index, options.dsig);
+  const std::vector<KeypointMatch> matches =
+      MatchDsig(a, *reference.cache.dsig_index, options.dsig);
   times->match += MillisecondsSince(start);
   result.keypoint_matches = static_cast<int>(matches.size());
   if (result.keypoint_matches < options.dsig_ransac.min_inliers) {
@@ -43,7 +46,8 @@ RegistrationResult RegisterDsig(ProcessedFrame& reference, ProcessedFrame& curre
     points_reference.push_back(b.points[static_cast<std::size_t>(m.b)]);
   }
   start = StageClock::now();
-  const RigidRansacResult ransac = EstimateRigidTransformRansac(points_reference, points_current, options.dsig_ransac);
+  const RigidRansacResult ransac =
+      EstimateRigidTransformRansac(points_reference, points_current, options.dsig_ransac);
   times->ransac += MillisecondsSince(start);
   result.inliers = static_cast<int>(ransac.inliers.size());
   if (!ransac.ok) {
@@ -53,8 +57,10 @@ RegistrationResult RegisterDsig(ProcessedFrame& reference, ProcessedFrame& curre
   }
   start = StageClock::now();
   if (!reference.cache.dsig_target)
-    reference.cache.dsig_target.emplace(b.cloud, options.dsig_icp.normal_neighbours, options.dsig_icp.boundary_ratio);
-  const IcpResult icp = AlignPointToPlane(a.cloud, *reference.cache.dsig_target, ransac.T_a_b, options.dsig_icp);
+    reference.cache.dsig_target.emplace(b.cloud, options.dsig_icp.normal_neighbours,
+                                        options.dsig_icp.boundary_ratio);
+  const IcpResult icp =
+      AlignPointToPlane(a.cloud, *reference.cache.dsig_target, ransac.T_a_b, options.dsig_icp);
   times->icp += MillisecondsSince(start);
   if (!icp.converged) {
     result.termination = RegistrationTermination::kIcpFailed;

@@ -21,7 +21,8 @@ void FrameDetailObserver::OnFrame(const OdometryStep& step) {
       const Keypoint& a = last_.features.keypoints[static_cast<std::size_t>(matches[i].a)];
       const Keypoint& b = reference.keypoints[static_cast<std::size_t>(matches[i].b)];
       if (a.has_depth && b.has_depth &&
-          (registration.T_reference_current * a.point_camera - b.point_camera).norm() <= inlier_threshold_m_)
+          (registration.T_reference_current * a.point_camera - b.point_camera).norm() <=
+              inlier_threshold_m_)
         last_.inlier_matches.push_back(static_cast<int>(i));
     }
   }

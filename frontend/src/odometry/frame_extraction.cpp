@@ -22,7 +22,9 @@ FeatureOptions DepthDetectorOptions(const OdometryOptions& o) {
 }  // namespace
 
 FrameExtractor::FrameExtractor(const OdometryOptions& options)
-    : options_(options), detector_(DetectorOptions(options)), depth_detector_(DepthDetectorOptions(options)) {}
+    : options_(options),
+      detector_(DetectorOptions(options)),
+      depth_detector_(DepthDetectorOptions(options)) {}
 
 // The frame's depth foreground (background subtraction, seed 000 Sect. 3.2.1 step 1), computed
 // once for the priority keypoints, the depth keypoints and the clusters.
@@ -31,7 +33,8 @@ const cv::Mat& FrameExtractor::Foreground(ProcessedFrame& d) const {
   return d.foreground;
 }
 
-ProcessedFrame FrameExtractor::DetectKeypoints(const Frame& frame, OdometryStageTimes* times) const {
+ProcessedFrame FrameExtractor::DetectKeypoints(const Frame& frame,
+                                               OdometryStageTimes* times) const {
   ProcessedFrame data;
   // What the later steps read (headers only; the sensor's raw fringe and amplitude images are not
   // kept alive).
@@ -46,9 +49,11 @@ ProcessedFrame FrameExtractor::DetectKeypoints(const Frame& frame, OdometryStage
   const auto start = StageClock::now();
   // The extra keypoint budget goes to the depth foreground, where the landmark clusters form.
   const bool prioritised = options_.use_clusters && options_.features.priority_features > 0 &&
-                           options_.features.max_features > 0 && detector_.options().detector != DetectorKind::kOrb;
+                           options_.features.max_features > 0 &&
+                           detector_.options().detector != DetectorKind::kOrb;
   const cv::Mat priority = prioritised ? Foreground(data) : cv::Mat();
-  data.features = detector_.Detect(IntensityImage(frame), cv::Mat(), frame.depth, data.valid, frame.camera, priority);
+  data.features = detector_.Detect(IntensityImage(frame), cv::Mat(), frame.depth, data.valid,
+                                   frame.camera, priority);
   times->detect_intensity = MillisecondsSince(start);
   if (!options_.use_clusters)
     for (const Keypoint& k : data.features.keypoints)
@@ -61,10 +66,12 @@ void FrameExtractor::ExtractClusters(ProcessedFrame& d, OdometryStageTimes* time
   auto start = StageClock::now();
   // The seed's depth keypoints: on the foreground's depth grey image (background subtracted).
   const cv::Mat depth_grey = ForegroundDepthGrey(d.frame, Foreground(d));
-  d.depth_features = depth_detector_.Detect(depth_grey, cv::Mat(), d.frame.depth, d.valid, d.frame.camera);
+  d.depth_features =
+      depth_detector_.Detect(depth_grey, cv::Mat(), d.frame.depth, d.valid, d.frame.camera);
   times->detect_depth += MillisecondsSince(start);
   start = StageClock::now();
-  d.clusters = ClusterLandmarks(d.frame, d.depth_features, d.features, options_.clusters, &d.clustering, Foreground(d));
+  d.clusters = ClusterLandmarks(d.frame, d.depth_features, d.features, options_.clusters,
+                                &d.clustering, Foreground(d));
   times->cluster += MillisecondsSince(start);
   d.clustered = true;
 }

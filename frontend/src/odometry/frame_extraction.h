@@ -23,7 +23,8 @@ class FrameExtractor {
 
   const OdometryOptions& options_;
   FeatureDetector detector_;
-  FeatureDetector depth_detector_;  // on the depth grey image: low contrast, no cap (little texture)
+  FeatureDetector
+      depth_detector_;  // on the depth grey image: low contrast, no cap (little texture)
 };
 
 }  // namespace cairn::internal

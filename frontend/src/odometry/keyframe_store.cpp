@@ -17,9 +17,11 @@ std::size_t FeatureBytes(const FeatureSet& f) {
 }  // namespace
 
 std::size_t OdometryKeyframe::Bytes() const {
-  std::size_t bytes = MatBytes(image) + MatBytes(depth) + FeatureBytes(features) + FeatureBytes(depth_features);
+  std::size_t bytes =
+      MatBytes(image) + MatBytes(depth) + FeatureBytes(features) + FeatureBytes(depth_features);
   for (const LandmarkCluster& c : clusters)
-    bytes += sizeof(LandmarkCluster) + c.keypoints.size() * sizeof(int) + c.boundary.size() * sizeof(cv::Point2f);
+    bytes += sizeof(LandmarkCluster) + (c.keypoints.size() + c.depth_members.size()) * sizeof(int) +
+             c.boundary.size() * sizeof(cv::Point2f);
   return bytes;
 }
 
@@ -27,19 +29,25 @@ void KeyframeStore::Add(OdometryKeyframe keyframe) {
   if (keyframe.id != static_cast<int>(keyframes_.size()))
     throw InputError("keyframe store: keyframe id " + std::to_string(keyframe.id) + ", expected " +
                      std::to_string(keyframes_.size()));
+  bytes_ += keyframe.Bytes();
   keyframes_.push_back(std::move(keyframe));
   // Only the last keyframes_with_images keep their images: the one that just fell out of the bound.
   if (keyframes_.size() > options_.keyframes_with_images) {
     OdometryKeyframe& old = keyframes_[keyframes_.size() - 1 - options_.keyframes_with_images];
+    const std::size_t before = old.Bytes();
     old.image.release();
     old.depth.release();
+    bytes_ -= before - old.Bytes();
   }
-}
-
-std::size_t KeyframeStore::Bytes() const {
-  std::size_t bytes = 0;
-  for (const OdometryKeyframe& k : keyframes_) bytes += k.Bytes();
-  return bytes;
+  // The byte budget: the oldest keyframes release their keypoints and descriptors.
+  while (options_.max_bytes > 0 && bytes_ > options_.max_bytes &&
+         first_with_features_ + 1 < keyframes_.size()) {
+    OdometryKeyframe& old = keyframes_[first_with_features_++];
+    const std::size_t before = old.Bytes();
+    old.features = FeatureSet{old.features.kind, {}, cv::Mat()};
+    old.depth_features = FeatureSet{old.depth_features.kind, {}, cv::Mat()};
+    bytes_ -= before - old.Bytes();
+  }
 }
 
 }  // namespace cairn

@@ -9,7 +9,17 @@
 #include "registration_steps.h"
 #include "stage_clock.h"
 
-namespace cairn::internal {
+namespace cairn {
+
+std::vector<int> RegistrationKeypoints(const FeatureSet& f, bool with_depth) {
+  std::vector<int> subset;
+  for (std::size_t i = 0; i < f.size(); ++i)
+    if (!f.keypoints[i].priority && (f.keypoints[i].has_depth || !with_depth))
+      subset.push_back(static_cast<int>(i));
+  return subset;
+}
+
+namespace internal {
 namespace {
 
 // Keypoint matches (index into current, index into reference) with depth on both sides. The
@@ -19,20 +29,23 @@ std::vector<KeypointMatch> Match(ProcessedFrame& reference, const ProcessedFrame
                                  const OdometryOptions& options, RegistrationResult* result) {
   std::vector<KeypointMatch> matches;
   if (options.use_clusters && current.clustered && reference.clustered) {
-    result->matches.clusters =
-        MatchClusters(current.features, current.clusters, reference.features, reference.clusters, options.matching);
+    result->matches.clusters = MatchClusters(current.features, current.clusters, reference.features,
+                                             reference.clusters, options.matching);
     result->matched_clusters = static_cast<int>(result->matches.clusters->clusters.size());
     if (options.register_with_clusters) matches = result->matches.clusters->AllMatches();
   }
   const bool with_clusters = options.use_clusters && options.register_with_clusters;
-  if (!with_clusters ||
-      (options.single_keypoint_fallback && static_cast<int>(matches.size()) < options.min_inliers)) {
+  if (!with_clusters || (options.single_keypoint_fallback &&
+                         static_cast<int>(matches.size()) < options.min_inliers)) {
     result->single_keypoints = with_clusters;
     const std::vector<int> with_depth_current = RegistrationKeypoints(current.features, true);
-    if (!reference.cache.keypoint_index)  // once per reference: every frame registered to it reuses it
-      reference.cache.keypoint_index.emplace(reference.features, RegistrationKeypoints(reference.features, true),
+    if (!reference.cache
+             .keypoint_index)  // once per reference: every frame registered to it reuses it
+      reference.cache.keypoint_index.emplace(reference.features,
+                                             RegistrationKeypoints(reference.features, true),
                                              options.registration_flann_checks);
-    matches = reference.cache.keypoint_index->Match(current.features, with_depth_current, options.matching.ratio);
+    matches = reference.cache.keypoint_index->Match(current.features, with_depth_current,
+                                                    options.matching.ratio);
     result->matches.single = matches;
   }
   result->method = with_clusters && !result->single_keypoints ? RegistrationMethod::kClusterRansac
@@ -40,18 +53,21 @@ std::vector<KeypointMatch> Match(ProcessedFrame& reference, const ProcessedFrame
   return matches;
 }
 
-std::size_t LandmarkPoints(ProcessedFrame& frame, const OdometryOptions& options, OdometryStageTimes* times) {
+std::size_t LandmarkPoints(ProcessedFrame& frame, const OdometryOptions& options,
+                           OdometryStageTimes* times) {
   return frame.cache.landmark_target ? frame.cache.landmark_target->size()
                                      : SourceCloud(frame, true, options, times).size();
 }
 
 // ICP on the depth clouds from the RANSAC pose; the result keeps the RANSAC estimate and its
 // information when ICP does not converge or jumps away from it.
-void RefineWithIcp(ProcessedFrame& reference, ProcessedFrame& current, const OdometryOptions& options,
-                   RegistrationResult* result, OdometryStageTimes* times) {
+void RefineWithIcp(ProcessedFrame& reference, ProcessedFrame& current,
+                   const OdometryOptions& options, RegistrationResult* result,
+                   OdometryStageTimes* times) {
   // On the landmark points (seed 000 Eq. 8) when both frames have enough of them.
   const std::size_t min_points = static_cast<std::size_t>(options.min_landmark_icp_points);
-  const bool landmarks = options.use_clusters && options.register_with_clusters && options.icp_on_landmarks_only &&
+  const bool landmarks = options.use_clusters && options.register_with_clusters &&
+                         options.icp_on_landmarks_only &&
                          LandmarkPoints(current, options, times) >= min_points &&
                          LandmarkPoints(reference, options, times) >= min_points;
   const std::vector<Eigen::Vector3d>& source = SourceCloud(current, landmarks, options, times);
@@ -62,13 +78,15 @@ void RefineWithIcp(ProcessedFrame& reference, ProcessedFrame& current, const Odo
   if (!icp.converged) return;
   // ICP must stay near the keypoint solution: a jump means it locked onto a wrong surface.
   const Pose3 change = result->T_reference_current.inverse() * icp.T_target_source;
-  if (change.translation.norm() > 3.0 * options.ransac.inlier_threshold_m || change.angle() > 0.05) return;
+  if (change.translation.norm() > 3.0 * options.ransac.inlier_threshold_m || change.angle() > 0.05)
+    return;
   result->T_reference_current = icp.T_target_source;
   result->refined_by_icp = true;
   result->degenerate = icp.degenerate;
   // A degenerate ICP constrains only some directions: the keypoints constrain the rest.
-  result->information =
-      icp.degenerate ? Eigen::Matrix<double, 6, 6>(icp.information + result->information) : icp.information;
+  result->information = icp.degenerate
+                            ? Eigen::Matrix<double, 6, 6>(icp.information + result->information)
+                            : icp.information;
 }
 
 }  // namespace
@@ -89,13 +107,17 @@ RegistrationResult RegisterKeypoints(ProcessedFrame& reference, ProcessedFrame& 
   start = StageClock::now();
   std::vector<Eigen::Vector3d> points_reference, points_current;
   for (const KeypointMatch& m : matches) {
-    points_current.push_back(current.features.keypoints[static_cast<std::size_t>(m.a)].point_camera);
-    points_reference.push_back(reference.features.keypoints[static_cast<std::size_t>(m.b)].point_camera);
+    points_current.push_back(
+        current.features.keypoints[static_cast<std::size_t>(m.a)].point_camera);
+    points_reference.push_back(
+        reference.features.keypoints[static_cast<std::size_t>(m.b)].point_camera);
   }
-  const RigidRansacResult ransac = EstimateRigidTransformRansac(points_reference, points_current, options.ransac);
+  const RigidRansacResult ransac =
+      EstimateRigidTransformRansac(points_reference, points_current, options.ransac);
   times->ransac += MillisecondsSince(start);
   result.inliers = static_cast<int>(ransac.inliers.size());
-  if (result.matches.clusters && !result.matches.single) result.matches.cluster_inliers = ransac.inliers;
+  if (result.matches.clusters && !result.matches.single)
+    result.matches.cluster_inliers = ransac.inliers;
   if (!ransac.ok) {
     result.termination = RegistrationTermination::kRansacFailed;
     result.failure = "RANSAC: " + ransac.failure;
@@ -103,7 +125,8 @@ RegistrationResult RegisterKeypoints(ProcessedFrame& reference, ProcessedFrame& 
   }
   if (result.inliers < options.min_inliers) {
     result.termination = RegistrationTermination::kTooFewInliers;
-    result.failure = std::to_string(result.inliers) + " RANSAC inliers, need " + std::to_string(options.min_inliers);
+    result.failure = std::to_string(result.inliers) + " RANSAC inliers, need " +
+                     std::to_string(options.min_inliers);
     return result;
   }
   result.termination = RegistrationTermination::kConverged;
@@ -116,4 +139,5 @@ RegistrationResult RegisterKeypoints(ProcessedFrame& reference, ProcessedFrame& 
   return result;
 }
 
-}  // namespace cairn::internal
+}  // namespace internal
+}  // namespace cairn

@@ -61,5 +61,4 @@ OdometryStageTimes& OdometryStageTimes::operator+=(const OdometryStageTimes& o) 
   return *this;
 }
 
-
 }  // namespace cairn

@@ -8,18 +8,19 @@ namespace cairn::internal {
 
 /// The frame's ICP cloud (every icp_pixel_stride-th valid pixel, or only those inside the
 /// landmark clusters), sampled once into frame.cache.
-const std::vector<Eigen::Vector3d>& SourceCloud(ProcessedFrame& frame, bool landmarks, const OdometryOptions& options,
+const std::vector<Eigen::Vector3d>& SourceCloud(ProcessedFrame& frame, bool landmarks,
+                                                const OdometryOptions& options,
                                                 OdometryStageTimes* times);
 /// The frame's cloud prepared as an ICP target, built once into frame.cache; the sampled cloud
 /// moves into it (a reference is never a source again).
-const PointToPlaneTarget& TargetCloud(ProcessedFrame& frame, bool landmarks, const OdometryOptions& options,
-                                      OdometryStageTimes* times);
+const PointToPlaneTarget& TargetCloud(ProcessedFrame& frame, bool landmarks,
+                                      const OdometryOptions& options, OdometryStageTimes* times);
 
 /// Keypoint (or cluster) matches -> RANSAC -> ICP on the depth clouds.
 RegistrationResult RegisterKeypoints(ProcessedFrame& reference, ProcessedFrame& current,
                                      const OdometryOptions& options, OdometryStageTimes* times);
 /// dSig matches -> RANSAC -> ICP on the downsampled clouds (seed 001).
-RegistrationResult RegisterDsig(ProcessedFrame& reference, ProcessedFrame& current, const OdometryOptions& options,
-                                OdometryStageTimes* times);
+RegistrationResult RegisterDsig(ProcessedFrame& reference, ProcessedFrame& current,
+                                const OdometryOptions& options, OdometryStageTimes* times);
 
 }  // namespace cairn::internal

@@ -59,7 +59,8 @@ struct VisualOdometry::Impl {
     OdometryFrameResult out;
     out.timestamp = frame.timestamp;
     // 1. Keypoints on the intensity image; 2. depth keypoints and landmark clusters where needed.
-    const FramePtr current = std::make_shared<ProcessedFrame>(extractor.DetectKeypoints(frame, &out.times));
+    const FramePtr current =
+        std::make_shared<ProcessedFrame>(extractor.DetectKeypoints(frame, &out.times));
     if (NeedsClusters()) extractor.ExtractClusters(*current, &out.times);
 
     if (!keyframe) {  // the first frame: the origin and the first keyframe
@@ -93,8 +94,10 @@ struct VisualOdometry::Impl {
   }
 
   bool NeedsClusters() const {
-    if (options.use_clusters && (options.clusters_every_frame || options.register_with_clusters)) return true;
-    return std::any_of(observers.begin(), observers.end(), [](const OdometryObserver* o) { return o->WantsClusters(); });
+    if (options.use_clusters && (options.clusters_every_frame || options.register_with_clusters))
+      return true;
+    return std::any_of(observers.begin(), observers.end(),
+                       [](const OdometryObserver* o) { return o->WantsClusters(); });
   }
 
   // The frame is registered to the keyframe: its pose follows; it becomes a keyframe when the
@@ -121,7 +124,8 @@ struct VisualOdometry::Impl {
                                OdometryFrameResult* out) {
     const Pose3 T_keyframe_previous = keyframe->T_world_camera.inverse() * previous->T_world_camera;
     RegistrationResult to_previous;
-    if (frames_since_keyframe > 0) to_previous = Register(*previous, *current, options, &out->times);
+    if (frames_since_keyframe > 0)
+      to_previous = Register(*previous, *current, options, &out->times);
     if (to_previous.converged()) {
       out->registration = Registration::kPreviousFrame;
       out->used_dsig = to_previous.used_dsig();
@@ -129,17 +133,19 @@ struct VisualOdometry::Impl {
       out->degenerate = to_previous.degenerate;
       current->T_world_camera = previous->T_world_camera * to_previous.T_reference_current;
       // Information of the chain: the weaker link dominates (a conservative approximation).
-      AddKeyframe(current, T_keyframe_previous * to_previous.T_reference_current, to_previous.information * 0.5,
-                  false, out);
+      AddKeyframe(current, T_keyframe_previous * to_previous.T_reference_current,
+                  to_previous.information * 0.5, false, out);
       return;
     }
     out->registration = Registration::kConstantVelocity;
-    out->fallback_reason = "keyframe: " + to_keyframe.failure +
-                           (frames_since_keyframe > 0 ? "; previous frame: " + to_previous.failure : "");
+    out->fallback_reason =
+        "keyframe: " + to_keyframe.failure +
+        (frames_since_keyframe > 0 ? "; previous frame: " + to_previous.failure : "");
     const Pose3 velocity = T_previous_current_velocity.value_or(Pose3::Identity());
     current->T_world_camera = previous->T_world_camera * velocity;
     const Pose3 T_keyframe_guess = keyframe->T_world_camera.inverse() * current->T_world_camera;
-    AddKeyframe(current, T_keyframe_guess, Information::Identity() * options.fallback_information, true, out);
+    AddKeyframe(current, T_keyframe_guess, Information::Identity() * options.fallback_information,
+                true, out);
   }
 
   // The frame becomes a keyframe: it gets its landmark clusters, and a copy of what the next
@@ -175,7 +181,8 @@ struct VisualOdometry::Impl {
   }
 
   void Finish(const FramePtr& current, OdometryFrameResult* out, StageClock::time_point start) {
-    if (previous) T_previous_current_velocity = previous->T_world_camera.inverse() * current->T_world_camera;
+    if (previous)
+      T_previous_current_velocity = previous->T_world_camera.inverse() * current->T_world_camera;
     out->T_world_camera = current->T_world_camera;
     out->clustering = current->clustering;
     out->clusters = LandmarkCount(current->clusters);
@@ -195,7 +202,8 @@ struct VisualOdometry::Impl {
   }
 };
 
-VisualOdometry::VisualOdometry(const OdometryOptions& options) : impl_(std::make_unique<Impl>(options)) {}
+VisualOdometry::VisualOdometry(const OdometryOptions& options)
+    : impl_(std::make_unique<Impl>(options)) {}
 VisualOdometry::~VisualOdometry() = default;
 
 OdometryFrameResult VisualOdometry::Process(const Frame& frame) { return impl_->Process(frame); }
@@ -207,7 +215,9 @@ void VisualOdometry::RemoveObserver(OdometryObserver* observer) {
   auto& o = impl_->observers;
   o.erase(std::remove(o.begin(), o.end(), observer), o.end());
 }
-const std::vector<OdometryKeyframe>& VisualOdometry::Keyframes() const { return impl_->keyframes.All(); }
+const std::vector<OdometryKeyframe>& VisualOdometry::Keyframes() const {
+  return impl_->keyframes.All();
+}
 const KeyframeStore& VisualOdometry::keyframe_store() const { return impl_->keyframes; }
 const OdometryOptions& VisualOdometry::options() const { return impl_->options; }
 

@@ -29,7 +29,8 @@ struct OdometryFrameDetail {
 class FrameDetailObserver : public OdometryObserver {
  public:
   /// inlier_threshold_m: OdometryOptions::ransac.inlier_threshold_m of the odometry observed.
-  explicit FrameDetailObserver(double inlier_threshold_m) : inlier_threshold_m_(inlier_threshold_m) {}
+  explicit FrameDetailObserver(double inlier_threshold_m)
+      : inlier_threshold_m_(inlier_threshold_m) {}
 
   bool WantsClusters() const override { return true; }
   void OnFrame(const OdometryStep& step) override;

@@ -11,9 +11,10 @@ struct OdometryFrameResult;  // visual_odometry.h
 
 /// One frame's passage through the pipeline. The references are valid during the call only.
 struct OdometryStep {
-  const ProcessedFrame& current;               // its features, clusters (when clustered), pose
-  const ProcessedFrame* keyframe = nullptr;    // the keyframe it was matched against (nullptr: first frame)
-  int keyframe_id = -1;                        // that keyframe's id (-1: none)
+  const ProcessedFrame& current;  // its features, clusters (when clustered), pose
+  const ProcessedFrame* keyframe =
+      nullptr;           // the keyframe it was matched against (nullptr: first frame)
+  int keyframe_id = -1;  // that keyframe's id (-1: none)
   const RegistrationResult* to_keyframe = nullptr;  // the registration to it (nullptr: first frame)
   const OdometryFrameResult& result;
 };

@@ -39,8 +39,8 @@ struct ProcessedFrame {
   // The sensor data the steps read (cv::Mat headers, shared with the caller's Frame): timestamp,
   // image, depth, validity, camera, source. No raw fringe or amplitude images, no ground truth.
   Frame frame;
-  cv::Mat valid;       // frame.ValidMask()
-  cv::Mat foreground;  // DepthForegroundMask (empty until a step needs it)
+  cv::Mat valid;        // frame.ValidMask()
+  cv::Mat foreground;   // DepthForegroundMask (empty until a step needs it)
   FeatureSet features;  // intensity keypoints
   // Depth keypoints and landmark clusters (seed 000 Sect. 3.2): filled by the cluster step, on
   // keyframes and on every frame when the options or an observer ask for them (`clustered`).

@@ -15,9 +15,10 @@
 namespace cairn {
 
 struct FrameRecall {
-  std::optional<RecallCounts> cluster;             // the association the odometry kept
-  std::optional<RecallCounts> appearance_cluster;  // the appearance-only one, when the guided pass replaced it
-  std::optional<RecallCounts> keypoint;            // single keypoints (the seed's baseline)
+  std::optional<RecallCounts> cluster;  // the association the odometry kept
+  std::optional<RecallCounts>
+      appearance_cluster;  // the appearance-only one, when the guided pass replaced it
+  std::optional<RecallCounts> keypoint;  // single keypoints (the seed's baseline)
 };
 
 struct RecallTotals {

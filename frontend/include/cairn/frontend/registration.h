@@ -20,17 +20,18 @@ struct OdometryStageTimes;  // visual_odometry.h
 
 enum class RegistrationMethod {
   kKeypointRansac,  // every registration keypoint with depth, matched one by one
-  kClusterRansac,   // the landmark clusters' keypoint matches (OdometryOptions::register_with_clusters)
+  kClusterRansac,   // the landmark clusters' keypoint matches
+                    // (OdometryOptions::register_with_clusters)
   kDsig,            // dSig signatures on the depth image (mode dsig, or the keypoints' fallback)
 };
 const char* RegistrationMethodName(RegistrationMethod method);
 
 enum class RegistrationTermination {
-  kConverged,       // RANSAC found a pose with enough inliers (refined by ICP when it agreed)
-  kTooFewMatches,   // fewer matches than RANSAC needs inliers
-  kRansacFailed,    // RANSAC found no model
-  kTooFewInliers,   // RANSAC's best model has fewer inliers than OdometryOptions::min_inliers
-  kIcpFailed,       // dSig: ICP did not converge (dSig's RANSAC pose alone is not trusted)
+  kConverged,      // RANSAC found a pose with enough inliers (refined by ICP when it agreed)
+  kTooFewMatches,  // fewer matches than RANSAC needs inliers
+  kRansacFailed,   // RANSAC found no model
+  kTooFewInliers,  // RANSAC's best model has fewer inliers than OdometryOptions::min_inliers
+  kIcpFailed,      // dSig: ICP did not converge (dSig's RANSAC pose alone is not trusted)
 };
 const char* RegistrationTerminationName(RegistrationTermination termination);
 
@@ -54,13 +55,13 @@ struct RegistrationResult {
   // Information of T_reference_current, 6x6 in graph/'s tangent order [translation (1/m^2),
   // rotation (1/rad^2)], right perturbation (icp.h, IcpResult::information).
   Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();
-  int keypoint_matches = 0;   // correspondences given to RANSAC
-  int inliers = 0;            // RANSAC's inliers
-  int matched_clusters = 0;   // clusters associated (0 when a frame has none)
+  int keypoint_matches = 0;  // correspondences given to RANSAC
+  int inliers = 0;           // RANSAC's inliers
+  int matched_clusters = 0;  // clusters associated (0 when a frame has none)
   bool refined_by_icp = false;
-  bool degenerate = false;       // ICP reported an unconstrained direction
-  bool single_keypoints = false; // cluster registration fell back to every keypoint
-  std::string failure;           // why it did not converge ("" when it did)
+  bool degenerate = false;        // ICP reported an unconstrained direction
+  bool single_keypoints = false;  // cluster registration fell back to every keypoint
+  std::string failure;            // why it did not converge ("" when it did)
   // When dSig registered the frame after the keypoints failed: why the keypoints failed.
   std::string keypoint_failure;
   RegistrationMatches matches;
@@ -72,13 +73,14 @@ struct RegistrationResult {
 /// Registers `current` to `reference` as options.mode says (dSig for kDsig; the keypoints
 /// otherwise, dSig when they fail and options.dsig_fallback). Builds what it needs of either
 /// frame's RegistrationCache once. Adds its stage times to *times.
-RegistrationResult Register(ProcessedFrame& reference, ProcessedFrame& current, const OdometryOptions& options,
-                            OdometryStageTimes* times);
+RegistrationResult Register(ProcessedFrame& reference, ProcessedFrame& current,
+                            const OdometryOptions& options, OdometryStageTimes* times);
 
 /// The guided second pass of the cluster association with the registered motion
 /// (MatchClustersWithMotion): replaces result->matches.clusters (the appearance-only one moves to
 /// appearance_clusters), updates matched_clusters; RANSAC's cluster inlier indices no longer apply.
-/// Nothing when the registration failed, there is no cluster association or the options turn it off.
+/// Nothing when the registration failed, there is no cluster association or the options turn it
+/// off.
 void AssociateClustersWithMotion(const ProcessedFrame& reference, const ProcessedFrame& current,
                                  const OdometryOptions& options, RegistrationResult* result,
                                  OdometryStageTimes* times);

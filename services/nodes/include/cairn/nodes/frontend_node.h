@@ -5,9 +5,12 @@
 // rt/cairn/constraints, with this robot's sequence numbers (graph/keyframe_records.h). It reads
 // rt/cairn/status to know what the backend has acknowledged.
 //
-// It also keeps, for the run's outputs, every frame's pose relative to its keyframe, so that the
-// per-frame trajectory can be rebuilt on the backend's optimised keyframe poses
-// (FrameTrajectoryOn), and each keyframe's sampled, coloured depth for the map (keyframe_map.h).
+// Memory: the odometry's keyframes live in its KeyframeStore, bounded by odometry.keyframe_store
+// (default: the images of the last 8 keyframes, 256 MiB in all; older keyframes keep their pose,
+// constraint and clusters). It also keeps, for the run's outputs, every frame's pose relative to
+// its keyframe, so that the per-frame trajectory can be rebuilt on the backend's optimised
+// keyframe poses (FrameTrajectoryOn), and each keyframe's sampled, coloured depth for the map
+// (keyframe_map.h).
 //
 // Publishing: keyframe k goes out before its constraint (from the previous keyframe to k); the
 // first keyframe has none. Sequence numbers count from 1 per stream (the keyframes of this robot,
