@@ -9,6 +9,7 @@
 #include <opencv2/core.hpp>
 
 #include "cairn/frontend/frame.h"
+#include "cairn/frontend/frame_detail_observer.h"
 #include "cairn/frontend/visual_odometry.h"
 
 namespace cairn::evaluation {
