@@ -31,6 +31,7 @@ add_subdirectory(graph)
 add_subdirectory(backend)
 add_subdirectory(store)
 add_subdirectory(frontend)
+add_subdirectory(datasets)
 add_subdirectory(evaluation)
 add_subdirectory(idl)
 add_subdirectory(services)
@@ -46,7 +47,8 @@ if(CAIRN_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
 
-# ---- exported CMake package: find_package(cairn) gives cairn::graph, cairn::backend, cairn::store ----
+# ---- exported CMake package: find_package(cairn) gives every module: cairn::graph, cairn::backend,
+# cairn::store, cairn::frontend, cairn::datasets, cairn::dds, cairn::nodes ----
 include(CMakePackageConfigHelpers)
 install(EXPORT cairnTargets NAMESPACE cairn:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cairn)
 configure_package_config_file(cmake/cairnConfig.cmake.in

@@ -3,7 +3,7 @@ file(GLOB CAIRN_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_be
 foreach(source ${CAIRN_BENCH_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(cairn_${name} ${source})
-  target_link_libraries(cairn_${name} PRIVATE cairn::frontend cairn::store cairn::backend cairn::graph
+  target_link_libraries(cairn_${name} PRIVATE cairn::datasets cairn::frontend cairn::store cairn::backend cairn::graph
                         benchmark::benchmark)
   target_compile_definitions(cairn_${name} PRIVATE CAIRN_SHARED_DATASETS_DIR="${CAIRN_SHARED_DATASETS}")
   cairn_target_options(cairn_${name})

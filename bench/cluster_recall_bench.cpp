@@ -39,19 +39,22 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "cairn/datasets/synthetic/scene.h"
+#include "cairn/datasets/synthetic/sensor_models.h"
+#include "cairn/datasets/synthetic/sequence.h"
+#include "cairn/datasets/synthetic/trajectories.h"
 #include "cairn/frontend/cluster_matching.h"
 #include "cairn/frontend/depth_clusters.h"
 #include "cairn/frontend/features.h"
 #include "cairn/frontend/frame_detail_observer.h"
 #include "cairn/frontend/landmark_recall.h"
 #include "cairn/frontend/recall_observer.h"
-#include "cairn/frontend/synthetic/scene.h"
-#include "cairn/frontend/synthetic/sensor_models.h"
-#include "cairn/frontend/synthetic/sequence.h"
-#include "cairn/frontend/synthetic/trajectories.h"
+#include "cairn/datasets/synthetic/scene.h"
+#include "cairn/datasets/synthetic/sensor_models.h"
+#include "cairn/datasets/synthetic/sequence.h"
+#include "cairn/datasets/synthetic/trajectories.h"
 #include "cairn/frontend/visual_odometry.h"
 #include "synthetic_bench_source.h"
-#include "truth_beside.h"
 
 namespace {
 
@@ -109,10 +112,10 @@ std::vector<int> ClusterOf(const std::vector<cairn::LandmarkCluster>& clusters, 
   return of;
 }
 
-void Fragmentation(const cairn::Frame& frame, const cairn::FeatureSet& f, const std::vector<cairn::LandmarkCluster>& c,
-                   const cv::Mat& foreground, Breakdown* out) {
+void Fragmentation(const cairn::FrameTruth& truth, const cairn::FeatureSet& f,
+                   const std::vector<cairn::LandmarkCluster>& c, const cv::Mat& foreground, Breakdown* out) {
   std::map<int, int> per_object;
-  for (const auto& cluster : c) ++per_object[cairn::MajorityObject(frame, f, cluster)];
+  for (const auto& cluster : c) ++per_object[cairn::MajorityObject(truth, f, cluster)];
   // Coverage: objects with >= 3 foreground keypoints with depth, and how many of those are clustered.
   const std::vector<int> cluster_of = ClusterOf(c, f.size());
   std::map<int, std::pair<int, int>> keypoints_on;  // object -> (keypoints, clustered)
@@ -120,7 +123,7 @@ void Fragmentation(const cairn::Frame& frame, const cairn::FeatureSet& f, const 
     const cairn::Keypoint& kp = f.keypoints[k];
     const int u = static_cast<int>(std::lround(kp.pixel.x())), v = static_cast<int>(std::lround(kp.pixel.y()));
     if (!kp.has_depth || foreground.at<unsigned char>(v, u) == 0) continue;
-    auto& [all, clustered] = keypoints_on[cairn::ObjectAt(frame, kp.pixel)];
+    auto& [all, clustered] = keypoints_on[cairn::ObjectAt(truth, kp.pixel)];
     ++all;
     clustered += cluster_of[k] >= 0 ? 1 : 0;
   }
@@ -138,12 +141,13 @@ void Fragmentation(const cairn::Frame& frame, const cairn::FeatureSet& f, const 
 }
 
 // Classifies the clusters of view a (the current frame) in the overlap with b (its keyframe).
-void Classify(const cairn::Frame& fa, const cairn::FeatureSet& a, const std::vector<cairn::LandmarkCluster>& ca,
-              const cairn::Frame& fb, const cairn::FeatureSet& b, const std::vector<cairn::LandmarkCluster>& cb,
+void Classify(const cairn::Frame& fa, const cairn::FrameTruth& ta, const cairn::FeatureSet& a,
+              const std::vector<cairn::LandmarkCluster>& ca, const cairn::Frame& fb, const cairn::FrameTruth& tb,
+              const cairn::FeatureSet& b, const std::vector<cairn::LandmarkCluster>& cb,
               const cairn::ClusterMatchResult& matches, const cairn::ClusterMatchOptions& options, Breakdown* out) {
   const std::vector<int> cluster_of_b = ClusterOf(cb, b.size());
   std::vector<int> object_of_b(cb.size());
-  for (std::size_t c = 0; c < cb.size(); ++c) object_of_b[c] = cairn::MajorityObject(fb, b, cb[c]);
+  for (std::size_t c = 0; c < cb.size(); ++c) object_of_b[c] = cairn::MajorityObject(tb, b, cb[c]);
   std::vector<int> subset_a, subset_b;
   for (const auto& c : ca) subset_a.insert(subset_a.end(), c.keypoints.begin(), c.keypoints.end());
   for (const auto& c : cb) subset_b.insert(subset_b.end(), c.keypoints.begin(), c.keypoints.end());
@@ -155,10 +159,10 @@ void Classify(const cairn::Frame& fa, const cairn::FeatureSet& a, const std::vec
   for (const auto& m : matches.clusters) partner[m.cluster_a] = m.cluster_b;
   for (std::size_t c = 0; c < ca.size(); ++c) {
     if (ca[c].weak) continue;  // no landmark: the recall counts landmarks only
-    const int object = cairn::MajorityObject(fa, a, ca[c]);
+    const int object = cairn::MajorityObject(ta, a, ca[c]);
     int visible = 0, true_pairs = 0, ratio_right = 0;
     for (int k : ca[c].keypoints) {
-      const auto uv = cairn::TrueProjection(fa, a.keypoints[static_cast<std::size_t>(k)], fb);
+      const auto uv = cairn::TrueProjection(ta, a.keypoints[static_cast<std::size_t>(k)], fb, tb);
       if (!uv) continue;
       ++visible;
       bool has_pair = false;
@@ -194,7 +198,7 @@ void Classify(const cairn::Frame& fa, const cairn::FeatureSet& a, const std::vec
       ++out->no_cluster_in_b, ++bin[2];
       int on_object = 0, in_other = 0;
       for (std::size_t kb = 0; kb < b.size(); ++kb) {
-        if (cairn::ObjectAt(fb, b.keypoints[kb].pixel) != object) continue;
+        if (cairn::ObjectAt(tb, b.keypoints[kb].pixel) != object) continue;
         ++on_object;
         in_other += cluster_of_b[kb] >= 0 ? 1 : 0;
       }
@@ -221,12 +225,13 @@ void Classify(const cairn::Frame& fa, const cairn::FeatureSet& a, const std::vec
 
 // --dump-frame K --dump-prefix P: P_objects.png (object ids in false colour) and P_clusters.png (the
 // intensity image with each cluster's keypoints and boundary in its colour) of frame K.
-void Dump(const cairn::Frame& frame, const cairn::OdometryFrameDetail& d, const std::string& prefix) {
+void Dump(const cairn::Frame& frame, const cairn::FrameTruth& truth, const cairn::OdometryFrameDetail& d,
+          const std::string& prefix) {
   // Object ids in false colour: the hue from the id (neighbouring ids far apart), 0 black.
-  cv::Mat objects(frame.object_ids.size(), CV_8UC3, cv::Scalar(0, 0, 0));
+  cv::Mat objects(truth.object_ids.size(), CV_8UC3, cv::Scalar(0, 0, 0));
   for (int r = 0; r < objects.rows; ++r)
     for (int c = 0; c < objects.cols; ++c) {
-      const int id = frame.object_ids.at<int>(r, c);
+      const int id = truth.object_ids.at<int>(r, c);
       if (id != 0)
         objects.at<cv::Vec3b>(r, c) = cv::Vec3b(static_cast<unsigned char>((id * 47) % 180),
                                                 static_cast<unsigned char>(150 + (id * 29) % 106), 255);
@@ -271,8 +276,9 @@ void Purity(const cairn::DepthClusterOptions& options, cairn::synthetic::SensorM
   for (std::size_t i = 0; i < loop.size(); i += 30) {
     SensorConfig sensor;
     sensor.model = model;
-    const cairn::Frame frame =
+    const SimulatedFrame simulated =
         SimulateFrame(scene, SyntheticCamera(640, 480, model), loop[i].T_world_body, 0.0, sensor, 7);
+    const cairn::Frame& frame = simulated.frame;
     const cv::Mat valid = frame.ValidMask();
     const cairn::FeatureSet depth = depth_detector.Detect(cairn::ForegroundDepthGrey(frame, options), {}, frame.depth,
                                                           valid, frame.camera);
@@ -280,7 +286,8 @@ void Purity(const cairn::DepthClusterOptions& options, cairn::synthetic::SensorM
         intensity_detector.Detect(cairn::IntensityImage(frame), {}, frame.depth, valid, frame.camera);
     for (const auto& c : cairn::ClusterLandmarks(frame, depth, intensity, options)) {
       std::map<int, int> count;
-      for (int k : c.keypoints) ++count[cairn::ObjectAt(frame, intensity.keypoints[static_cast<std::size_t>(k)].pixel)];
+      for (int k : c.keypoints)
+        ++count[cairn::ObjectAt(simulated.truth, intensity.keypoints[static_cast<std::size_t>(k)].pixel)];
       int most = 0;
       for (const auto& [id, n] : count) most = std::max(most, n);
       ++clusters;
@@ -307,14 +314,15 @@ void Run(std::size_t frames, std::size_t limit, const std::string& trajectory_na
   cairn::FrameDetailObserver detail(options.ransac.inlier_threshold_m);
   odometry.AddObserver(&recall);
   odometry.AddObserver(&detail);
-  std::map<int, cairn::Frame> keyframe_frames;
+  std::map<int, SimulatedFrame> keyframe_frames;
   cairn::RecallCounts cluster_recall, keypoint_recall, appearance_recall;
   Breakdown breakdown;
   double cluster_ms = 0, clustered_frames = 0, clusters = 0, match_ms = 0;
   const std::size_t n = std::min(limit, truth.size());
   for (std::size_t i = 0; i < n; ++i) {
-    const cairn::Frame frame = source.FrameAt(i);
-    recall.Expect(cairn::bench::TruthBeside(frame));
+    const SimulatedFrame simulated = source.FrameAt(i);
+    const cairn::Frame& frame = simulated.frame;
+    recall.Expect(simulated.truth);
     const cairn::OdometryFrameResult r = odometry.Process(frame);
     const cairn::FrameRecall& frame_recall = recall.Last();
     if (frame_recall.cluster) cluster_recall += *frame_recall.cluster;
@@ -325,14 +333,16 @@ void Run(std::size_t frames, std::size_t limit, const std::string& trajectory_na
     match_ms += r.times.match;
     const cairn::OdometryFrameDetail& d = detail.Last();
     clusters += static_cast<double>(d.clusters.size());
-    if (static_cast<long>(i) == dump_frame) Dump(frame, d, dump_prefix);
-    Fragmentation(frame, d.features, d.clusters, cairn::DepthForegroundMask(frame, options.clusters), &breakdown);
+    if (static_cast<long>(i) == dump_frame) Dump(frame, simulated.truth, d, dump_prefix);
+    Fragmentation(simulated.truth, d.features, d.clusters, cairn::DepthForegroundMask(frame, options.clusters),
+                  &breakdown);
     if (d.reference_keyframe >= 0 && keyframe_frames.count(d.reference_keyframe) != 0) {
       const cairn::OdometryKeyframe& kf = odometry.Keyframes()[static_cast<std::size_t>(d.reference_keyframe)];
-      Classify(frame, d.features, d.clusters, keyframe_frames.at(d.reference_keyframe), kf.features, kf.clusters,
-               d.cluster_matches, options.matching, &breakdown);
+      const SimulatedFrame& reference = keyframe_frames.at(d.reference_keyframe);
+      Classify(frame, simulated.truth, d.features, d.clusters, reference.frame, reference.truth, kf.features,
+               kf.clusters, d.cluster_matches, options.matching, &breakdown);
     }
-    if (r.is_keyframe) keyframe_frames[odometry.Keyframes().back().id] = frame;
+    if (r.is_keyframe) keyframe_frames[odometry.Keyframes().back().id] = simulated;
     if (!g_explain) std::cerr << "\r" << trajectory_name << " " << ToString(model) << " " << i + 1 << "/" << n << std::flush;
   }
   std::cerr << "\n";

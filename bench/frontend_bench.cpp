@@ -4,13 +4,13 @@
 
 #include <benchmark/benchmark.h>
 
+#include "cairn/datasets/synthetic/image_files.h"
+#include "cairn/datasets/synthetic/renderer.h"
+#include "cairn/datasets/synthetic/scene.h"
+#include "cairn/datasets/synthetic/sensor_models.h"
+#include "cairn/datasets/synthetic/sequence.h"
+#include "cairn/datasets/synthetic/trajectories.h"
 #include "cairn/frontend/structured_light.h"
-#include "cairn/frontend/synthetic/image_files.h"
-#include "cairn/frontend/synthetic/renderer.h"
-#include "cairn/frontend/synthetic/scene.h"
-#include "cairn/frontend/synthetic/sensor_models.h"
-#include "cairn/frontend/synthetic/sequence.h"
-#include "cairn/frontend/synthetic/trajectories.h"
 
 namespace {
 
@@ -64,7 +64,7 @@ void BM_DecodeFringes(benchmark::State& state) {
   SensorConfig sensor;
   sensor.model = SensorModel::kStructuredLight;
   const Frame frame = SimulateFrame(d.scene, sensor.rig.camera, d.trajectory[0].T_world_body, 0.0,
-                                    sensor, 1);
+                                    sensor, 1).frame;
   const FringeDecoder decoder(sensor.rig);
   for (auto _ : state) benchmark::DoNotOptimize(decoder.Decode(frame.fringe));
   state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()),
@@ -79,8 +79,9 @@ void BM_EncodeFrameFiles(benchmark::State& state) {
   SensorConfig sensor;
   sensor.model = SensorModel::kStructuredLight;
   cv::Mat visible;
-  const Frame frame = SimulateFrame(d.scene, sensor.rig.camera, d.trajectory[0].T_world_body, 0.0, sensor, 1,
-                                    &visible);
+  const SimulatedFrame simulated =
+      SimulateFrame(d.scene, sensor.rig.camera, d.trajectory[0].T_world_body, 0.0, sensor, 1, &visible);
+  const Frame& frame = simulated.frame;
   cv::Mat depth16;
   frame.depth.convertTo(depth16, CV_16U, 5000.0);
   std::size_t bytes = 0;
@@ -90,9 +91,9 @@ void BM_EncodeFrameFiles(benchmark::State& state) {
     bytes += EncodePng(frame.image, PngFilter::kAverage).size();
     bytes += EncodePng(depth16, PngFilter::kSub).size();
     bytes += EncodePng(visible, PngFilter::kUp).size();
-    bytes += EncodeTiff(frame.depth_truth).size();
-    bytes += EncodeTiff(frame.object_ids).size();
-    bytes += EncodeTiff(frame.face_ids).size();
+    bytes += EncodeTiff(simulated.truth.depth).size();
+    bytes += EncodeTiff(simulated.truth.object_ids).size();
+    bytes += EncodeTiff(simulated.truth.face_ids).size();
   }
   state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()),
                                              benchmark::Counter::kIsRate);

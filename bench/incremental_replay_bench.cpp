@@ -34,8 +34,8 @@
 
 #include "cairn/backend/incremental_optimizer.h"
 #include "cairn/backend/optimizer.h"
+#include "cairn/datasets/synthetic_graph.h"
 #include "cairn/graph/g2o_io.h"
-#include "cairn/graph/synthetic_graph.h"
 
 namespace {
 

@@ -46,14 +46,13 @@
 
 #include "cairn/evaluation/trajectory_metrics.h"
 #include "cairn/frontend/recall_observer.h"
-#include "cairn/frontend/synthetic/scene.h"
-#include "cairn/frontend/synthetic/sensor_models.h"
-#include "cairn/frontend/synthetic/sequence.h"
-#include "cairn/frontend/synthetic/trajectories.h"
+#include "cairn/datasets/synthetic/scene.h"
+#include "cairn/datasets/synthetic/sensor_models.h"
+#include "cairn/datasets/synthetic/sequence.h"
+#include "cairn/datasets/synthetic/trajectories.h"
 #include "cairn/frontend/tum_rgbd_source.h"
 #include "cairn/frontend/visual_odometry.h"
 #include "synthetic_bench_source.h"
-#include "truth_beside.h"
 #include "cairn/graph/trajectory.h"
 
 namespace {
@@ -189,29 +188,33 @@ cv::Mat ReadMat(std::ifstream& in) {
   return m;
 }
 
-// The frame from the cache file when it exists, else simulated (and cached when a path is given).
-cairn::Frame CachedFrame(const std::string& path, const std::function<cairn::Frame()>& simulate,
-                         const cairn::PinholeCamera& camera) {
+// The frame from the cache file when it exists (its truth: the pose only), else simulated (and
+// cached when a path is given).
+cairn::synthetic::SimulatedFrame CachedFrame(const std::string& path,
+                                             const std::function<cairn::synthetic::SimulatedFrame()>& simulate,
+                                             const cairn::PinholeCamera& camera) {
   if (!path.empty()) {
     std::ifstream in(path, std::ios::binary);
     if (in) {
-      cairn::Frame f;
+      cairn::synthetic::SimulatedFrame cached;
+      cairn::Frame& f = cached.frame;
       double pose[8];
       in.read(reinterpret_cast<char*>(pose), sizeof(pose));
       f.timestamp = pose[0];
-      f.T_world_camera_truth = cairn::Pose3(Eigen::Quaterniond(pose[7], pose[4], pose[5], pose[6]),
-                                            Eigen::Vector3d(pose[1], pose[2], pose[3]));
+      cached.truth.T_world_camera = cairn::Pose3(Eigen::Quaterniond(pose[7], pose[4], pose[5], pose[6]),
+                                                 Eigen::Vector3d(pose[1], pose[2], pose[3]));
       f.image = ReadMat(in);
       f.depth = ReadMat(in);
       f.valid = ReadMat(in);
       f.camera = camera;
-      if (in) return f;
+      if (in) return cached;
     }
   }
-  cairn::Frame f = simulate();
+  cairn::synthetic::SimulatedFrame simulated = simulate();
+  const cairn::Frame& f = simulated.frame;
   if (!path.empty()) {
     std::ofstream out(path, std::ios::binary);
-    const cairn::Pose3& T = *f.T_world_camera_truth;
+    const cairn::Pose3& T = *simulated.truth.T_world_camera;
     const double pose[8] = {f.timestamp,    T.translation.x(), T.translation.y(), T.translation.z(),
                             T.rotation.x(), T.rotation.y(),    T.rotation.z(),    T.rotation.w()};
     out.write(reinterpret_cast<const char*>(pose), sizeof(pose));
@@ -219,7 +222,7 @@ cairn::Frame CachedFrame(const std::string& path, const std::function<cairn::Fra
     WriteMat(out, f.depth);
     WriteMat(out, f.valid);
   }
-  return f;
+  return simulated;
 }
 
 // Error of the estimated T_keyframe_frame against the true one, in the keyframe's camera frame.
@@ -272,8 +275,9 @@ void RunSynthetic(std::size_t frames, const std::string& only_trajectory,
           std::filesystem::create_directories(folder);
           cache_path = folder + "/" + std::to_string(i) + ".bin";
         }
-        const cairn::Frame frame = CachedFrame(cache_path, [&] { return source.FrameAt(i); }, source.Camera());
-        recall.Expect(cairn::bench::TruthBeside(frame));
+        const SimulatedFrame simulated = CachedFrame(cache_path, [&] { return source.FrameAt(i); }, source.Camera());
+        const cairn::Frame& frame = simulated.frame;
+        recall.Expect(simulated.truth);
         const cairn::OdometryFrameResult r = odometry.Process(frame);
         const cairn::FrameRecall& frame_recall = recall.Last();
         odometry_ms += r.times.total;
@@ -416,10 +420,12 @@ int main(int argc, char** argv) {
   try {
     cairn::TumRgbdSource source(folder);
     std::vector<cairn::Frame> frames;
-    for (std::size_t i = 0; i < source.Size(); ++i) frames.push_back(source.Load(i));
     cairn::Trajectory truth;
-    for (const cairn::Frame& f : frames)
-      if (f.T_world_camera_truth) truth.push_back({f.timestamp, *f.T_world_camera_truth});
+    for (std::size_t i = 0; i < source.Size(); ++i) {
+      cairn::FrameTruth frame_truth;
+      frames.push_back(source.Load(i, &frame_truth));
+      if (frame_truth.T_world_camera) truth.push_back({frames.back().timestamp, *frame_truth.T_world_camera});
+    }
     const cairn::PinholeCamera& c = source.Camera();
     const cv::Mat K = (cv::Mat_<float>(3, 3) << c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1);
 

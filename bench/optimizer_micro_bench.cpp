@@ -16,8 +16,8 @@
 #include "cairn/backend/initialization.h"
 #include "cairn/backend/objective.h"
 #include "cairn/backend/optimizer.h"
+#include "cairn/datasets/synthetic_graph.h"
 #include "cairn/graph/g2o_io.h"
-#include "cairn/graph/synthetic_graph.h"
 
 namespace {
 

@@ -6,9 +6,9 @@
 #include <cstddef>
 #include <string>
 
-#include "cairn/frontend/synthetic/scene.h"
-#include "cairn/frontend/synthetic/sequence.h"
-#include "cairn/frontend/synthetic/trajectories.h"
+#include "cairn/datasets/synthetic/scene.h"
+#include "cairn/datasets/synthetic/sequence.h"
+#include "cairn/datasets/synthetic/trajectories.h"
 
 inline cairn::synthetic::SyntheticSource RubbleBenchSequence(const cairn::synthetic::Scene& scene,
                                                              const std::string& trajectory_name,

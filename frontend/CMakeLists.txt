@@ -1,5 +1,6 @@
-# frontend: frames and frame sources (TUM RGB-D, fringe sequences, synthetic scenes), sensor models
-# (three-step phase shift, time-of-flight accuracy), keypoints, landmark clusters, registration, odometry.
+# frontend: frames and frame sources (TUM RGB-D, fringe sequences), sensor decoding (three-step
+# phase shift, time-of-flight accuracy), keypoints, landmark clusters, registration, odometry. The
+# simulator is in datasets/ (which depends on frontend, never the other way round).
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs features2d calib3d ximgproc)
 find_package(opengv REQUIRED)     # three-point rigid transform inside RANSAC
 find_package(nanoflann REQUIRED)  # kd-tree for ICP associations and normals

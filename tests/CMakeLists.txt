@@ -21,15 +21,18 @@ function(cairn_add_test_suite name)
 endfunction()
 
 cairn_add_test_suite(graph LIBS cairn::graph)
-cairn_add_test_suite(backend LIBS cairn::backend cairn::graph)
+cairn_add_test_suite(backend LIBS cairn::backend cairn::datasets cairn::graph)
 cairn_add_test_suite(store LIBS cairn::store cairn::backend cairn::graph)
-cairn_add_test_suite(frontend LIBS cairn::frontend cairn::graph nlohmann_json::nlohmann_json)
-cairn_add_test_suite(evaluation LIBS cairn::evaluation cairn::graph)
+# The frontend's tests run it on synthetic frames (cairn::datasets); the library itself never
+# depends on datasets.
+cairn_add_test_suite(frontend LIBS cairn::frontend cairn::datasets cairn::graph nlohmann_json::nlohmann_json)
+cairn_add_test_suite(datasets LIBS cairn::datasets cairn::frontend cairn::graph nlohmann_json::nlohmann_json)
+cairn_add_test_suite(evaluation LIBS cairn::evaluation cairn::datasets cairn::graph)
 cairn_add_test_suite(dds LIBS cairn::dds cairn::graph)
-cairn_add_test_suite(cli LIBS cairn::evaluation cairn::backend cairn::graph nlohmann_json::nlohmann_json)
-cairn_add_test_suite(nodes LIBS cairn::nodes cairn::dds cairn::store cairn::backend cairn::graph
+cairn_add_test_suite(cli LIBS cairn::evaluation cairn::backend cairn::datasets cairn::graph nlohmann_json::nlohmann_json)
+cairn_add_test_suite(nodes LIBS cairn::nodes cairn::datasets cairn::dds cairn::store cairn::backend cairn::graph
                      nlohmann_json::nlohmann_json)
-foreach(suite cairn_cli_tests cairn_frontend_tests cairn_nodes_tests)  # they run the built programs
+foreach(suite cairn_cli_tests cairn_datasets_tests cairn_frontend_tests cairn_nodes_tests)  # they run the built programs
   if(TARGET ${suite})
     add_dependencies(${suite} cairn cairn-sensor)
   endif()

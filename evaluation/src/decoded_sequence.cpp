@@ -41,12 +41,13 @@ DecodedSequence DecodeSequence(const DecodeSequenceOptions& options) {
     const FringeFrameEntry& entry = source.Entries()[result.frames];
     ++result.frames;
     writer.Add(entry.stamp, frame->image, frame->depth, frame->valid);
-    if (!frame->depth_truth.empty()) {
+    const FrameTruth* truth = source.LastTruth();
+    if (truth != nullptr && !truth->depth.empty()) {
       ++result.frames_with_ground_truth;
       bool from_generator = false;
-      const cv::Mat visible = BothVisibleMask(options.input, entry.stamp, frame->depth_truth,
+      const cv::Mat visible = BothVisibleMask(options.input, entry.stamp, truth->depth,
                                               calibration, &from_generator);
-      result.depth_error.AddFrame(frame->depth, frame->valid, frame->depth_truth, visible,
+      result.depth_error.AddFrame(frame->depth, frame->valid, truth->depth, visible,
                                   from_generator);
     }
     if (total && options.progress) options.progress(result.frames, total);

@@ -306,11 +306,16 @@ TumRgbdSource::TumRgbdSource(const std::string& folder, const TumRgbdOptions& op
 }
 
 std::optional<Frame> TumRgbdSource::Next() {
+  last_truth_.reset();
   if (next_ >= entries_.size()) return std::nullopt;
-  return Load(next_++);
+  FrameTruth truth;
+  Frame frame = Load(next_++, &truth);
+  if (truth.T_world_camera || !truth.depth.empty() || !truth.object_ids.empty() || !truth.face_ids.empty())
+    last_truth_ = std::move(truth);
+  return frame;
 }
 
-Frame TumRgbdSource::Load(std::size_t index) const {
+Frame TumRgbdSource::Load(std::size_t index, FrameTruth* truth) const {
   if (index >= entries_.size())
     throw InputError(folder_ + ": frame index " + std::to_string(index) + " out of range (" +
                      std::to_string(entries_.size()) + " pairs)");
@@ -323,7 +328,8 @@ Frame TumRgbdSource::Load(std::size_t index) const {
   f.timestamp = e.rgb_timestamp;
   f.camera = camera_;
   f.source = rgb_path.string();
-  f.T_world_camera_truth = e.T_world_camera_truth;
+  FrameTruth loaded_truth;
+  loaded_truth.T_world_camera = e.T_world_camera_truth;
 
   cv::Mat rgb = ReadImage(rgb_path, cv::IMREAD_UNCHANGED, "colour");
   if (rgb.depth() != CV_8U) {
@@ -377,7 +383,7 @@ Frame TumRgbdSource::Load(std::size_t index) const {
         throw InputError((dir / "depth_gt" / (stem + ".tiff")).string() +
                          ": ground-truth depth must be 32-bit float metres (got " +
                          TypeName(m.type()) + ")");
-      f.depth_truth = m;
+      loaded_truth.depth = m;
     }
     auto ids = [&](const char* sub, const char* what) -> cv::Mat {
       cv::Mat m = extra(sub, what);
@@ -388,10 +394,11 @@ Frame TumRgbdSource::Load(std::size_t index) const {
       if (m.type() != CV_32SC1) m.convertTo(m, CV_32S);
       return m;
     };
-    f.object_ids = ids("ids", "object id");
-    f.face_ids = ids("faces", "face id");
+    loaded_truth.object_ids = ids("ids", "object id");
+    loaded_truth.face_ids = ids("faces", "face id");
     if (cv::Mat m = extra("amplitude", "amplitude"); !m.empty()) m.convertTo(f.amplitude, CV_32F);
   }
+  if (truth) *truth = std::move(loaded_truth);
   return f;
 }
 

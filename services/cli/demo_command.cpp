@@ -18,11 +18,11 @@
 #include <nlohmann/json.hpp>
 
 #include "cairn/backend/optimizer.h"
+#include "cairn/datasets/synthetic_graph.h"
 #include "cairn/evaluation/trajectory_metrics.h"
 #include "cairn/evaluation/trajectory_plots.h"
 #include "cairn/graph/error.h"
 #include "cairn/graph/g2o_io.h"
-#include "cairn/graph/synthetic_graph.h"
 #include "cairn/graph/trajectory.h"
 #include "cli/commands.h"
 #include "cli/terminal.h"

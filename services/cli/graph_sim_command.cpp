@@ -11,9 +11,9 @@
 #include <string>
 #include <variant>
 
+#include "cairn/datasets/synthetic_graph.h"
 #include "cairn/graph/error.h"
 #include "cairn/graph/g2o_io.h"
-#include "cairn/graph/synthetic_graph.h"
 #include "cli/commands.h"
 
 namespace cairn::cli {

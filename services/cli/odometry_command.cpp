@@ -29,16 +29,6 @@ namespace {
 
 using nlohmann::json;
 
-// The ground truth the source gives beside a frame.
-FrameTruth TruthBeside(const Frame& frame) {
-  FrameTruth truth;
-  truth.T_world_camera = frame.T_world_camera_truth;
-  truth.depth = frame.depth_truth;
-  truth.object_ids = frame.object_ids;
-  truth.face_ids = frame.face_ids;
-  return truth;
-}
-
 struct OdometryArgs {
   std::string tum;
   std::string out;
@@ -76,8 +66,9 @@ void RunOdometry(const OdometryArgs& args) {
   evaluation::OdometryStats stats;
   const auto start = std::chrono::steady_clock::now();
   for (std::size_t i = 0; i < total; ++i) {
-    const Frame frame = source.Load(i);
-    recall.Expect(TruthBeside(frame));
+    FrameTruth truth;
+    const Frame frame = source.Load(i, &truth);
+    recall.Expect(truth);
     const OdometryFrameResult r = odometry.Process(frame);
     trajectory.push_back({r.timestamp, r.T_world_camera});
     stats.Add(i, r);

@@ -1,6 +1,6 @@
 // cairn synth --out DIR [--scene FILE | --seed N] [--trajectory loop|traverse|FILE] [--frames N]
 //             [--sensor none|kinect|tof|structured-light] [--width W --height H]:
-// renders a synthetic rubble sequence into a TUM-layout folder (frontend synthetic/sequence.h).
+// renders a synthetic rubble sequence into a TUM-layout folder (cairn/datasets/synthetic/sequence.h).
 
 #include <chrono>
 #include <cmath>
@@ -13,9 +13,9 @@
 #include <malloc.h>
 #endif
 
-#include "cairn/frontend/synthetic/scene.h"
-#include "cairn/frontend/synthetic/sequence.h"
-#include "cairn/frontend/synthetic/trajectories.h"
+#include "cairn/datasets/synthetic/scene.h"
+#include "cairn/datasets/synthetic/sequence.h"
+#include "cairn/datasets/synthetic/trajectories.h"
 #include "cairn/graph/error.h"
 #include "cli/commands.h"
 #include "cli/synth.h"

@@ -6,8 +6,8 @@
 #include <gtest/gtest.h>
 
 #include "cairn/backend/incremental_optimizer.h"
+#include "cairn/datasets/synthetic_graph.h"
 #include "cairn/graph/error.h"
-#include "cairn/graph/synthetic_graph.h"
 
 namespace cairn {
 namespace {

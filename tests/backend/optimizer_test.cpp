@@ -4,8 +4,8 @@
 
 #include "cairn/backend/initialization.h"
 #include "cairn/backend/optimizer.h"
+#include "cairn/datasets/synthetic_graph.h"
 #include "cairn/graph/error.h"
-#include "cairn/graph/synthetic_graph.h"
 
 namespace cairn {
 namespace {

@@ -12,9 +12,9 @@
 
 #include "backend/src/sparse_lm_2d.h"
 #include "cairn/backend/optimizer.h"
+#include "cairn/datasets/synthetic_graph.h"
 #include "cairn/graph/error.h"
 #include "cairn/graph/g2o_io.h"
-#include "cairn/graph/synthetic_graph.h"
 #include "common/test_data.h"
 
 namespace cairn {

@@ -8,8 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cairn/backend/objective.h"
+#include "cairn/datasets/synthetic_graph.h"
 #include "cairn/graph/g2o_io.h"
-#include "cairn/graph/synthetic_graph.h"
 #include "common/cli_runner.h"
 #include "common/test_data.h"
 

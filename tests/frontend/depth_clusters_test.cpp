@@ -18,12 +18,12 @@
 #include "../../frontend/src/clusters/depth_regions.h"
 #include "../../frontend/src/clusters/link_graph.h"
 #include "../../frontend/src/clusters/segment_check.h"
+#include "cairn/datasets/synthetic/scene.h"
+#include "cairn/datasets/synthetic/sensor_models.h"
+#include "cairn/datasets/synthetic/sequence.h"
+#include "cairn/datasets/synthetic/trajectories.h"
 #include "cairn/frontend/depth_clusters.h"
 #include "cairn/frontend/features.h"
-#include "cairn/frontend/synthetic/scene.h"
-#include "cairn/frontend/synthetic/sensor_models.h"
-#include "cairn/frontend/synthetic/sequence.h"
-#include "cairn/frontend/synthetic/trajectories.h"
 #include "cairn/graph/error.h"
 
 namespace cairn {
@@ -68,15 +68,15 @@ const synthetic::Scene& BoxesOnFloorScene() {
   return scene;
 }
 
-Frame RenderFrame(const synthetic::Scene& scene, const Pose3& T_world_camera,
-                  synthetic::SensorModel model = synthetic::SensorModel::kNone) {
+synthetic::SimulatedFrame RenderFrame(const synthetic::Scene& scene, const Pose3& T_world_camera,
+                                      synthetic::SensorModel model = synthetic::SensorModel::kNone) {
   synthetic::SensorConfig sensor;
   sensor.model = model;
   return synthetic::SimulateFrame(scene, synthetic::SyntheticCamera(640, 480, model), T_world_camera, 0.0, sensor,
                                   /*seed=*/7);
 }
 
-Frame TwoBoxFrame() { return RenderFrame(TwoBoxScene(), synthetic::LookPose({0.0, 0.0, 1.0}, 0.0, 0.0)); }
+synthetic::SimulatedFrame TwoBoxFrame() { return RenderFrame(TwoBoxScene(), synthetic::LookPose({0.0, 0.0, 1.0}, 0.0, 0.0)); }
 
 const synthetic::Scene& RubbleScene() {
   static const synthetic::Scene scene = synthetic::GenerateRubbleScene(synthetic::SceneOptions{});
@@ -108,18 +108,18 @@ Detected DetectFeatures(const Frame& frame, const DepthClusterOptions& options =
   return d;
 }
 
-int ObjectAt(const Frame& frame, const Eigen::Vector2f& pixel) {
+int ObjectAt(const FrameTruth& truth, const Eigen::Vector2f& pixel) {
   const int u = static_cast<int>(std::lround(pixel.x())), v = static_cast<int>(std::lround(pixel.y()));
-  return frame.object_ids.at<int>(v, u);
+  return truth.object_ids.at<int>(v, u);
 }
 
 // The object ids within `radius` pixels of a keypoint.
-std::set<int> ObjectsNear(const Frame& frame, const Eigen::Vector2f& pixel, int radius) {
+std::set<int> ObjectsNear(const FrameTruth& truth, const Eigen::Vector2f& pixel, int radius) {
   std::set<int> ids;
   const int u0 = static_cast<int>(std::lround(pixel.x())), v0 = static_cast<int>(std::lround(pixel.y()));
-  for (int v = std::max(0, v0 - radius); v <= std::min(frame.object_ids.rows - 1, v0 + radius); ++v)
-    for (int u = std::max(0, u0 - radius); u <= std::min(frame.object_ids.cols - 1, u0 + radius); ++u)
-      ids.insert(frame.object_ids.at<int>(v, u));
+  for (int v = std::max(0, v0 - radius); v <= std::min(truth.object_ids.rows - 1, v0 + radius); ++v)
+    for (int u = std::max(0, u0 - radius); u <= std::min(truth.object_ids.cols - 1, u0 + radius); ++u)
+      ids.insert(truth.object_ids.at<int>(v, u));
   return ids;
 }
 
@@ -138,14 +138,14 @@ DepthView ViewOf(const Frame& frame, const DepthClusterOptions& options = {}) {
   return view;
 }
 
-std::set<int> MemberObjects(const Frame& frame, const LandmarkCluster& c, const FeatureSet& depth) {
+std::set<int> MemberObjects(const FrameTruth& truth, const LandmarkCluster& c, const FeatureSet& depth) {
   std::set<int> ids;
-  for (int m : c.depth_members) ids.insert(ObjectAt(frame, depth.keypoints[m].pixel));
+  for (int m : c.depth_members) ids.insert(ObjectAt(truth, depth.keypoints[m].pixel));
   return ids;
 }
-std::set<int> KeypointObjects(const Frame& frame, const LandmarkCluster& c, const FeatureSet& intensity) {
+std::set<int> KeypointObjects(const FrameTruth& truth, const LandmarkCluster& c, const FeatureSet& intensity) {
   std::set<int> ids;
-  for (int k : c.keypoints) ids.insert(ObjectAt(frame, intensity.keypoints[k].pixel));
+  for (int k : c.keypoints) ids.insert(ObjectAt(truth, intensity.keypoints[k].pixel));
   return ids;
 }
 
@@ -431,7 +431,9 @@ TEST(DepthClusterRegions, SilhouetteKeypointTakesTheNearerRegion) {
 // ---- clustering on synthetic frames ------------------------------------------------------------
 
 TEST(DepthClusters, NeverSpanTwoObjectsSeparatedByADepthStep) {
-  const Frame frame = TwoBoxFrame();
+  const synthetic::SimulatedFrame simulated = TwoBoxFrame();
+  const Frame& frame = simulated.frame;
+  const FrameTruth& truth = simulated.truth;
   DepthClusterOptions options;
   const Detected d = DetectFeatures(frame, options);
   ClusteringReport report;
@@ -442,8 +444,8 @@ TEST(DepthClusters, NeverSpanTwoObjectsSeparatedByADepthStep) {
               report.clusters, report.keypoints_kept, report.keypoints_dropped);
   std::set<int> objects_with_landmarks;
   for (const LandmarkCluster& c : clusters) {
-    const std::set<int> members = MemberObjects(frame, c, d.depth);
-    const std::set<int> keypoints = KeypointObjects(frame, c, d.intensity);
+    const std::set<int> members = MemberObjects(truth, c, d.depth);
+    const std::set<int> keypoints = KeypointObjects(truth, c, d.intensity);
     // Zero tolerance: the objects are bounded by depth steps of 0.5 m and more. A cluster may have
     // no depth keypoint of its own (a face, or a part of one split off at a neck, whose depth
     // keypoints sit on the silhouette: region_requires_depth_members is off).
@@ -472,8 +474,9 @@ TEST(DepthClusters, NeverSpanTwoObjectsSeparatedByADepthStep) {
 TEST(DepthClusters, RegionsWithFewKeypointsAreWeakClustersNotLandmarks) {
   synthetic::TrajectoryOptions to;
   to.frames = 300;
-  const Frame frame = RenderFrame(RubbleScene(), synthetic::LoopTrajectory(6.0, to)[40].T_world_body,
+  const synthetic::SimulatedFrame simulated = RenderFrame(RubbleScene(), synthetic::LoopTrajectory(6.0, to)[40].T_world_body,
                                   synthetic::SensorModel::kKinect);
+  const Frame& frame = simulated.frame;
   const DepthClusterOptions options;
   const Detected d = DetectFeatures(frame, options);
   ClusteringReport report;
@@ -509,7 +512,8 @@ TEST(DepthClusters, RegionsWithFewKeypointsAreWeakClustersNotLandmarks) {
 }
 
 TEST(DepthClusters, LandmarkGeometryMatchesItsKeypoints) {
-  const Frame frame = TwoBoxFrame();
+  const synthetic::SimulatedFrame simulated = TwoBoxFrame();
+  const Frame& frame = simulated.frame;
   const Detected d = DetectFeatures(frame);
   const std::vector<LandmarkCluster> clusters = ClusterLandmarks(frame, d.depth, d.intensity);
   ASSERT_FALSE(clusters.empty());
@@ -533,7 +537,8 @@ TEST(DepthClusters, LandmarkGeometryMatchesItsKeypoints) {
 }
 
 TEST(DepthClusters, MembersHaveMinConnectionsAndReportAddsUp) {
-  const Frame frame = TwoBoxFrame();
+  const synthetic::SimulatedFrame simulated = TwoBoxFrame();
+  const Frame& frame = simulated.frame;
   const Detected d = DetectFeatures(frame);
   const DepthView view = ViewOf(frame);
   for (int min_connections : {2, 3}) {
@@ -585,7 +590,9 @@ TEST(DepthClusters, MembersHaveMinConnectionsAndReportAddsUp) {
 TEST(DepthClusters, BackgroundSubtractionRemovesKeypointsBeyondMaxDepth) {
   // The wall at 3 m is background once the working range ends at 2.5 m (the support plane is left
   // out here, to see the range rule alone).
-  const Frame frame = TwoBoxFrame();
+  const synthetic::SimulatedFrame simulated = TwoBoxFrame();
+  const Frame& frame = simulated.frame;
+  const FrameTruth& truth = simulated.truth;
   DepthClusterOptions detection;
   detection.remove_support_plane = false;
   const Detected d = DetectFeatures(frame, detection);  // over 0.3-4 m: the wall has keypoints
@@ -606,23 +613,25 @@ TEST(DepthClusters, BackgroundSubtractionRemovesKeypointsBeyondMaxDepth) {
   ASSERT_FALSE(clusters.empty());
   for (const LandmarkCluster& c : clusters) {
     for (int m : c.depth_members) EXPECT_LE(clusters::DepthUnder(all, d.depth.keypoints[m].pixel), 2.5F);
-    for (int k : c.keypoints) EXPECT_NE(ObjectAt(frame, d.intensity.keypoints[k].pixel), 1) << "wall keypoint kept";
+    for (int k : c.keypoints) EXPECT_NE(ObjectAt(truth, d.intensity.keypoints[k].pixel), 1) << "wall keypoint kept";
   }
   // The mask: nothing of the wall, all of the boxes; the grey image paints the wall far (white)
   // and the nearer box darker than the farther one.
   const cv::Mat foreground = DepthForegroundMask(frame, options);
-  EXPECT_EQ(cv::countNonZero(foreground & (frame.object_ids == 1)), 0);
-  EXPECT_EQ(cv::countNonZero(foreground & (frame.object_ids > 1)), cv::countNonZero(frame.object_ids > 1));
+  EXPECT_EQ(cv::countNonZero(foreground & (truth.object_ids == 1)), 0);
+  EXPECT_EQ(cv::countNonZero(foreground & (truth.object_ids > 1)), cv::countNonZero(truth.object_ids > 1));
   const cv::Mat grey = ForegroundDepthGrey(frame, options);
-  EXPECT_EQ(cv::countNonZero((grey == 255) & (frame.object_ids == 1)), cv::countNonZero(frame.object_ids == 1));
-  EXPECT_LT(cv::mean(grey, frame.object_ids == 2)[0], cv::mean(grey, frame.object_ids == 3)[0]);
+  EXPECT_EQ(cv::countNonZero((grey == 255) & (truth.object_ids == 1)), cv::countNonZero(truth.object_ids == 1));
+  EXPECT_LT(cv::mean(grey, truth.object_ids == 2)[0], cv::mean(grey, truth.object_ids == 3)[0]);
 }
 
 TEST(DepthClusters, SupportPlaneIsBackground) {
   // Boxes standing on a floor, seen from above: the floor is in the working range and touches every
   // box; removed as the support plane, it leaves the boxes bounded by background.
-  const Frame frame = RenderFrame(BoxesOnFloorScene(), synthetic::LookPose({0.0, 0.0, 1.0}, 0.0, 50.0 * M_PI / 180.0));
-  const cv::Mat floor = frame.object_ids == 1, boxes = frame.object_ids > 1;
+  const synthetic::SimulatedFrame simulated = RenderFrame(BoxesOnFloorScene(), synthetic::LookPose({0.0, 0.0, 1.0}, 0.0, 50.0 * M_PI / 180.0));
+  const Frame& frame = simulated.frame;
+  const FrameTruth& truth = simulated.truth;
+  const cv::Mat floor = truth.object_ids == 1, boxes = truth.object_ids > 1;
   ASSERT_GT(cv::countNonZero(floor), 100000);
   const cv::Mat foreground = DepthForegroundMask(frame);
   EXPECT_LT(cv::countNonZero(foreground & floor), cv::countNonZero(floor) / 100) << "floor left in the foreground";
@@ -636,7 +645,7 @@ TEST(DepthClusters, SupportPlaneIsBackground) {
               report.keypoints_dropped);
   ASSERT_GE(clusters.size(), 2U);
   for (const LandmarkCluster& c : clusters) {
-    const std::set<int> ids = KeypointObjects(frame, c, d.intensity);
+    const std::set<int> ids = KeypointObjects(truth, c, d.intensity);
     EXPECT_EQ(ids.size(), 1U) << "cluster " << c.id;
     EXPECT_EQ(ids.count(1), 0U) << "floor keypoints in cluster " << c.id;
   }
@@ -657,8 +666,10 @@ TEST(DepthClusters, SupportPlaneIsTheFloorNotALargerSlabFace) {
        "size": [0.05, 1.0, 1.0]}
     ]})",
                                                            "slab_on_floor");
-  const Frame frame = RenderFrame(scene, synthetic::LookPose({0.0, 0.0, 1.0}, 0.0, 30.0 * M_PI / 180.0));
-  const cv::Mat floor = frame.object_ids == 1, slab = frame.object_ids == 2;
+  const synthetic::SimulatedFrame simulated = RenderFrame(scene, synthetic::LookPose({0.0, 0.0, 1.0}, 0.0, 30.0 * M_PI / 180.0));
+  const Frame& frame = simulated.frame;
+  const FrameTruth& truth = simulated.truth;
+  const cv::Mat floor = truth.object_ids == 1, slab = truth.object_ids == 2;
   ASSERT_GT(cv::countNonZero(slab), cv::countNonZero(floor)) << "the slab must be the largest plane";
   ASSERT_GT(cv::countNonZero(floor), 20000);
   const cv::Mat foreground = DepthForegroundMask(frame);
@@ -681,15 +692,17 @@ TEST(DepthClusters, ABoxIsOneClusterAcrossItsConvexEdges) {
   // the object ids. Each box is one cluster, pure; cut at every crease, the faces are separate
   // regions and the faces without depth keypoints of their own lose their keypoints.
   for (synthetic::SensorModel model : {synthetic::SensorModel::kNone, synthetic::SensorModel::kKinect}) {
-    const Frame frame =
+    const synthetic::SimulatedFrame simulated =
         RenderFrame(BoxesOnFloorScene(), synthetic::LookPose({0.0, 0.0, 1.0}, 0.0, 50.0 * M_PI / 180.0), model);
+    const Frame& frame = simulated.frame;
+    const FrameTruth& truth = simulated.truth;
     const Detected d = DetectFeatures(frame);
     // box -> (clusters whose keypoints are mostly on it, keypoints in them)
     auto per_box = [&](const DepthClusterOptions& options) {
       std::map<int, std::pair<int, int>> count;
       for (const LandmarkCluster& c : ClusterLandmarks(frame, d.depth, d.intensity, options)) {
         std::map<int, int> on;
-        for (int k : c.keypoints) ++on[ObjectAt(frame, d.intensity.keypoints[static_cast<std::size_t>(k)].pixel)];
+        for (int k : c.keypoints) ++on[ObjectAt(truth, d.intensity.keypoints[static_cast<std::size_t>(k)].pixel)];
         EXPECT_EQ(on.size(), 1U) << "cluster " << c.id << " spans " << on.size() << " objects";
         const int box = std::max_element(on.begin(), on.end(), [](auto& a, auto& b) { return a.second < b.second; })->first;
         ++count[box].first;
@@ -839,7 +852,7 @@ struct RubbleStats {
   int on_majority = 0;    // landmark keypoints on their cluster's most frequent object
   std::vector<double> ms;  // ClusterLandmarks per frame
 
-  void Add(const Frame& frame, const Detected& d, const std::vector<LandmarkCluster>& landmarks,
+  void Add(const FrameTruth& truth, const Detected& d, const std::vector<LandmarkCluster>& landmarks,
            const ClusteringReport& report, double milliseconds) {
     ++frames;
     intensity += static_cast<int>(d.intensity.size());
@@ -850,8 +863,8 @@ struct RubbleStats {
     for (const LandmarkCluster& c : landmarks) {
       std::map<int, int> count, near;
       for (int k : c.keypoints) {
-        ++count[ObjectAt(frame, d.intensity.keypoints[k].pixel)];
-        for (int id : ObjectsNear(frame, d.intensity.keypoints[k].pixel, 2)) ++near[id];
+        ++count[ObjectAt(truth, d.intensity.keypoints[k].pixel)];
+        for (int id : ObjectsNear(truth, d.intensity.keypoints[k].pixel, 2)) ++near[id];
       }
       pure += count.size() == 1 ? 1 : 0;
       int most = 0;
@@ -882,14 +895,16 @@ struct RubbleStats {
 RubbleStats RunRubble(const Trajectory& poses, synthetic::SensorModel model, const DepthClusterOptions& options = {}) {
   RubbleStats stats;
   for (const StampedPose& pose : poses) {
-    const Frame frame = RenderFrame(RubbleScene(), pose.T_world_body, model);
+    const synthetic::SimulatedFrame simulated = RenderFrame(RubbleScene(), pose.T_world_body, model);
+    const Frame& frame = simulated.frame;
+    const FrameTruth& truth = simulated.truth;
     const Detected d = DetectFeatures(frame);
     ClusteringReport report;
     const auto start = std::chrono::steady_clock::now();
     const std::vector<LandmarkCluster> landmarks = ClusterLandmarks(frame, d.depth, d.intensity, options, &report);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     ExpectReportAddsUp(report, landmarks, d);
-    stats.Add(frame, d, landmarks, report, ms);
+    stats.Add(truth, d, landmarks, report, ms);
   }
   return stats;
 }
@@ -944,7 +959,8 @@ TEST(DepthClusters, RubbleTraverseFrameAndTiming) {
   synthetic::TrajectoryOptions options;
   options.frames = 1;
   RubbleStats stats = RunRubble(synthetic::TraverseTrajectory(6.0, options), synthetic::SensorModel::kNone);
-  const Frame frame = RenderFrame(RubbleScene(), synthetic::TraverseTrajectory(6.0, options).front().T_world_body);
+  const synthetic::SimulatedFrame simulated = RenderFrame(RubbleScene(), synthetic::TraverseTrajectory(6.0, options).front().T_world_body);
+  const Frame& frame = simulated.frame;
   const Detected d = DetectFeatures(frame);
   for (int run = 0; run < 4; ++run) {
     ClusteringReport report;

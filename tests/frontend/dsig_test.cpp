@@ -7,10 +7,10 @@
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
 
+#include "cairn/datasets/synthetic/sensor_models.h"
+#include "cairn/datasets/synthetic/trajectories.h"
 #include "cairn/frontend/dsig.h"
 #include "cairn/frontend/rigid_ransac.h"
-#include "cairn/frontend/synthetic/sensor_models.h"
-#include "cairn/frontend/synthetic/trajectories.h"
 #include "cairn/graph/error.h"
 
 namespace cairn {
@@ -44,7 +44,8 @@ Frame RubbleDepthFrame() {
   synthetic::SensorConfig sensor;
   sensor.model = synthetic::SensorModel::kNone;
   return synthetic::SimulateFrame(scene, PinholeCamera{}, synthetic::TraverseTrajectory(6, to)[0].T_world_body,
-                                  0.0, sensor, 1);
+                                  0.0, sensor, 1)
+      .frame;
 }
 
 TEST(Dsig, ViewRolledBy180DegreesHasTheSameSignaturesAndIsRegistered) {

@@ -11,11 +11,11 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include "cairn/datasets/synthetic/sensor_models.h"
+#include "cairn/datasets/synthetic/trajectories.h"
 #include "cairn/frontend/cluster_matching.h"
 #include "cairn/frontend/features.h"
 #include "cairn/frontend/landmark_recall.h"
-#include "cairn/frontend/synthetic/sensor_models.h"
-#include "cairn/frontend/synthetic/trajectories.h"
 #include "cairn/graph/error.h"
 
 namespace cairn {
@@ -26,7 +26,7 @@ const synthetic::Scene& DefaultScene() {
   return scene;
 }
 
-Frame RubbleFrame(std::size_t index) {
+synthetic::SimulatedFrame RubbleView(std::size_t index) {
   synthetic::TrajectoryOptions to;
   to.frames = 40;
   static const Trajectory trajectory = synthetic::TraverseTrajectory(6, to);
@@ -35,6 +35,8 @@ Frame RubbleFrame(std::size_t index) {
   return synthetic::SimulateFrame(DefaultScene(), PinholeCamera{}, trajectory[index].T_world_body,
                                   trajectory[index].timestamp, sensor, 1);
 }
+
+Frame RubbleFrame(std::size_t index) { return RubbleView(index).frame; }
 
 // Strong random texture on the left half of a 640x480 image, the same texture at a third of the
 // contrast on the right.
@@ -207,20 +209,23 @@ TEST(FeatureDetector, PriorityKeypointsComeFromTheMask) {
 TEST(KeypointRecall, CountsOnlyTheGivenSubset) {
   // Two frames of the rubble traverse: the recall of single-keypoint matching over all keypoints,
   // and over the first half only (the keypoints that were matched), whose overlap is smaller.
-  const Frame a = RubbleFrame(0), b = RubbleFrame(1);
+  const synthetic::SimulatedFrame view_a = RubbleView(0), view_b = RubbleView(1);
+  const Frame& a = view_a.frame;
+  const Frame& b = view_b.frame;
   const FeatureDetector detector;
   const FeatureSet fa = detector.Detect(IntensityImage(a), cv::Mat(), a.depth, cv::Mat(), a.camera);
   const FeatureSet fb = detector.Detect(IntensityImage(b), cv::Mat(), b.depth, cv::Mat(), b.camera);
   std::vector<int> half(fa.size() / 2);
   std::iota(half.begin(), half.end(), 0);
   const std::vector<KeypointMatch> matches = MatchKeypoints(fa, half, fb, {});
-  const RecallCounts all = EvaluateKeypointRecall(a, fa, b, fb, matches);
-  const RecallCounts subset = EvaluateKeypointRecall(a, fa, b, fb, matches, half);
+  const RecallCounts all = EvaluateKeypointRecall(a, view_a.truth, fa, b, view_b.truth, fb, matches);
+  const RecallCounts subset = EvaluateKeypointRecall(a, view_a.truth, fa, b, view_b.truth, fb, matches, half);
   EXPECT_GT(subset.in_overlap, 0);
   EXPECT_LT(subset.in_overlap, all.in_overlap);
   EXPECT_EQ(subset.matched_correctly, all.matched_correctly) << "the matches are all in the subset";
   EXPECT_GT(subset.Recall(), all.Recall());
-  EXPECT_THROW(EvaluateKeypointRecall(a, fa, b, fb, matches, {static_cast<int>(fa.size())}), InputError);
+  EXPECT_THROW(EvaluateKeypointRecall(a, view_a.truth, fa, b, view_b.truth, fb, matches, {static_cast<int>(fa.size())}),
+               InputError);
 }
 
 TEST(FeatureDetector, BadImagesAreClearErrors) {

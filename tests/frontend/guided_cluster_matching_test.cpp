@@ -7,11 +7,11 @@
 
 #include <gtest/gtest.h>
 
+#include "cairn/datasets/synthetic/sensor_models.h"
+#include "cairn/datasets/synthetic/trajectories.h"
 #include "cairn/frontend/cluster_matching.h"
 #include "cairn/frontend/features.h"
 #include "cairn/frontend/landmark_recall.h"
-#include "cairn/frontend/synthetic/sensor_models.h"
-#include "cairn/frontend/synthetic/trajectories.h"
 #include "cairn/graph/error.h"
 
 namespace cairn {
@@ -22,7 +22,7 @@ const synthetic::Scene& DefaultScene() {
   return scene;
 }
 
-Frame LoopFrame(std::size_t index) {
+synthetic::SimulatedFrame LoopFrame(std::size_t index) {
   synthetic::TrajectoryOptions to;
   to.frames = 300;
   static const Trajectory trajectory = synthetic::LoopTrajectory(DefaultScene().room_size, to);
@@ -50,16 +50,18 @@ std::vector<LandmarkCluster> GridClusters(const FeatureSet& f, const PinholeCame
 
 struct TwoViews {
   Frame a, b;
+  FrameTruth truth_a, truth_b;
   FeatureSet fa, fb;
   Pose3 T_b_a;
 };
 
 TwoViews LoopViews(std::size_t ia, std::size_t ib) {
-  TwoViews v{LoopFrame(ia), LoopFrame(ib), {}, {}, {}};
+  synthetic::SimulatedFrame a = LoopFrame(ia), b = LoopFrame(ib);
+  TwoViews v{std::move(a.frame), std::move(b.frame), std::move(a.truth), std::move(b.truth), {}, {}, {}};
   const FeatureDetector detector;
   v.fa = detector.Detect(IntensityImage(v.a), cv::Mat(), v.a.depth, cv::Mat(), v.a.camera);
   v.fb = detector.Detect(IntensityImage(v.b), cv::Mat(), v.b.depth, cv::Mat(), v.b.camera);
-  v.T_b_a = v.b.T_world_camera_truth->inverse() * *v.a.T_world_camera_truth;
+  v.T_b_a = v.truth_b.T_world_camera->inverse() * *v.truth_a.T_world_camera;
   return v;
 }
 
@@ -219,11 +221,11 @@ TEST(GuidedClusterMatching, WeakClustersArePartnersOfLandmarksNeverOfEachOther) 
   EXPECT_TRUE(none.clusters.empty());
   EXPECT_TRUE(MatchClustersWithMotion(v.fa, ca, v.fb, cb, v.T_b_a, v.b.camera, none).clusters.empty());
   // The recall counts the landmarks of a only.
-  const RecallCounts recall = EvaluateClusterRecall(v.a, v.fa, ca, v.b, v.fb, cb, landmarks);
+  const RecallCounts recall = EvaluateClusterRecall(v.a, v.truth_a, v.fa, ca, v.b, v.truth_b, v.fb, cb, landmarks);
   EXPECT_EQ(recall.in_overlap, 0);
   EXPECT_EQ(recall.matched_correctly + recall.matched_wrongly, 0);
   ca[4].weak = false;
-  EXPECT_EQ(EvaluateClusterRecall(v.a, v.fa, ca, v.b, v.fb, cb, landmarks).in_overlap, 1);
+  EXPECT_EQ(EvaluateClusterRecall(v.a, v.truth_a, v.fa, ca, v.b, v.truth_b, v.fb, cb, landmarks).in_overlap, 1);
   EXPECT_EQ(LandmarkCount(ca), 1);
 }
 

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "../../frontend/src/structured_light/phase_math.h"
+#include "cairn/frontend/phase_math.h"
 
 namespace cairn::internal {
 namespace {

@@ -60,7 +60,8 @@ TEST(TumRgbdSource, Fr1XyzIntrinsicsGuessAndFrames) {
     ASSERT_EQ(f->image.type(), CV_8UC3);
     ASSERT_EQ(f->depth.type(), CV_32FC1);
     ASSERT_EQ(f->image.size(), cv::Size(640, 480));
-    ASSERT_TRUE(f->T_world_camera_truth.has_value()) << f->source;
+    ASSERT_NE(source.LastTruth(), nullptr) << f->source;
+    ASSERT_TRUE(source.LastTruth()->T_world_camera.has_value()) << f->source;
     if (n == 1) {
       double lo = 1e9, hi = 0.0;
       std::size_t valid = 0;
@@ -151,11 +152,12 @@ TEST(TumRgbdSource, Fr1XyzDepthScaleAgreesWithGroundTruthMotion) {
   const Trajectory gt = ReadTumTrajectory(gt_path.string());
 
   for (auto [ia, ib] : {std::pair<std::size_t, std::size_t>{0, 5}, {10, 16}, {0, 16}, {20, 31}}) {
-    const Frame a = source.Load(ia);
-    const Frame b = source.Load(ib);
-    ASSERT_TRUE(a.T_world_camera_truth && b.T_world_camera_truth);
+    FrameTruth truth_a, truth_b;
+    const Frame a = source.Load(ia, &truth_a);
+    const Frame b = source.Load(ib, &truth_b);
+    ASSERT_TRUE(truth_a.T_world_camera && truth_b.T_world_camera);
     // The poses attached by the source (nearest GT to the colour stamp).
-    const DepthCheck attached = CompareDepth(a, b, *a.T_world_camera_truth, *b.T_world_camera_truth);
+    const DepthCheck attached = CompareDepth(a, b, *truth_a.T_world_camera, *truth_b.T_world_camera);
     // GT interpolated at the depth stamps (the depth image's own time).
     const DepthCheck at_depth =
         CompareDepth(a, b, Interpolate(gt, source.Entries()[ia].depth_timestamp),
@@ -163,7 +165,7 @@ TEST(TumRgbdSource, Fr1XyzDepthScaleAgreesWithGroundTruthMotion) {
     // Wrong scale (fr2's 5208) or no motion must be clearly worse.
     const DepthCheck identity = CompareDepth(a, b, Pose3::Identity(), Pose3::Identity());
     const double baseline =
-        (b.T_world_camera_truth->translation - a.T_world_camera_truth->translation).norm();
+        (truth_b.T_world_camera->translation - truth_a.T_world_camera->translation).norm();
     std::cout << "[ fr1/xyz ] pair " << ia << "->" << ib << " baseline " << baseline * 1000.0
               << " mm: median |dz| " << attached.median_mm << " mm (" << attached.within_gate * 100
               << " % of " << attached.compared << " within 5 cm; GT at depth stamps "
@@ -250,8 +252,7 @@ TEST_F(TumBadInput, GoodFolderLoads) {
   EXPECT_FLOAT_EQ(f.depth.at<float>(1, 1), 1.0f);   // 5000 / 5000 per metre
   EXPECT_FLOAT_EQ(f.depth.at<float>(0, 1), 2.0f);
   EXPECT_FLOAT_EQ(f.depth.at<float>(0, 0), 0.0f);   // 0 stays "no data"
-  EXPECT_FALSE(f.T_world_camera_truth.has_value());
-  EXPECT_TRUE(f.depth_truth.empty());
+  EXPECT_EQ(source.LastTruth(), nullptr) << "no groundtruth.txt, no synthetic extras";
   TumRgbdOptions scale;
   scale.depth_scale = 1000.0;
   EXPECT_FLOAT_EQ(TumRgbdSource(dir_.string(), scale).Load(0).depth.at<float>(1, 1), 5.0f);
@@ -266,18 +267,28 @@ TEST_F(TumBadInput, SyntheticExtrasAndGroundTruthAreAttached) {
   const bool ids_written = cv::imwrite(Path("ids/1.005000.tiff"), ids);
   WriteText("groundtruth.txt", "# gt\n0.99 1 2 3 0 0 0 1\n2.5 4 5 6 0 0 0 1\n");
   TumRgbdSource source(dir_.string());
-  const Frame f = source.Load(0);
-  ASSERT_EQ(f.depth_truth.type(), CV_32FC1);
-  EXPECT_FLOAT_EQ(f.depth_truth.at<float>(2, 3), 1.25f);
+  FrameTruth truth;
+  source.Load(0, &truth);
+  ASSERT_EQ(truth.depth.type(), CV_32FC1);
+  EXPECT_FLOAT_EQ(truth.depth.at<float>(2, 3), 1.25f);
   if (ids_written) {
-    ASSERT_EQ(f.object_ids.type(), CV_32SC1);
-    EXPECT_EQ(f.object_ids.at<int>(2, 3), 7);
+    ASSERT_EQ(truth.object_ids.type(), CV_32SC1);
+    EXPECT_EQ(truth.object_ids.at<int>(2, 3), 7);
   }
-  ASSERT_TRUE(f.T_world_camera_truth.has_value());
-  EXPECT_DOUBLE_EQ(f.T_world_camera_truth->translation.x(), 1.0);
-  // Frame 2 (t = 2.0) has no ground truth within 0.02 s.
-  EXPECT_FALSE(source.Load(1).T_world_camera_truth.has_value());
-  EXPECT_TRUE(source.Load(1).depth_truth.empty());
+  ASSERT_TRUE(truth.T_world_camera.has_value());
+  EXPECT_DOUBLE_EQ(truth.T_world_camera->translation.x(), 1.0);
+  // Next() hands out the same truth beside the frame.
+  ASSERT_TRUE(source.Next().has_value());
+  ASSERT_NE(source.LastTruth(), nullptr);
+  EXPECT_DOUBLE_EQ(source.LastTruth()->T_world_camera->translation.x(), 1.0);
+  EXPECT_FLOAT_EQ(source.LastTruth()->depth.at<float>(2, 3), 1.25f);
+  // Frame 2 (t = 2.0) has no ground truth within 0.02 s and no extras.
+  FrameTruth none;
+  source.Load(1, &none);
+  EXPECT_FALSE(none.T_world_camera.has_value());
+  EXPECT_TRUE(none.depth.empty());
+  ASSERT_TRUE(source.Next().has_value());
+  EXPECT_EQ(source.LastTruth(), nullptr);
 }
 
 TEST_F(TumBadInput, MissingImage) {

@@ -9,11 +9,13 @@
 
 #include <gtest/gtest.h>
 
+#include "cairn/datasets/synthetic/sensor_models.h"
+#include "cairn/datasets/synthetic/trajectories.h"
 #include "cairn/frontend/depth_clusters.h"
 #include "cairn/frontend/frame_detail_observer.h"
 #include "cairn/frontend/recall_observer.h"
-#include "cairn/frontend/synthetic/sensor_models.h"
-#include "cairn/frontend/synthetic/trajectories.h"
+#include "cairn/datasets/synthetic/sensor_models.h"
+#include "cairn/datasets/synthetic/trajectories.h"
 #include "cairn/frontend/visual_odometry.h"
 #include "cairn/graph/error.h"
 
@@ -25,10 +27,15 @@ const synthetic::Scene& DefaultScene() {
   return scene;
 }
 
-Frame SyntheticFrame(const StampedPose& pose, synthetic::SensorModel model, std::uint64_t seed) {
+synthetic::SimulatedFrame SyntheticFrame(const StampedPose& pose, synthetic::SensorModel model, std::uint64_t seed) {
   synthetic::SensorConfig sensor;
   sensor.model = model;
   return synthetic::SimulateFrame(DefaultScene(), PinholeCamera{}, pose.T_world_body, pose.timestamp, sensor, seed);
+}
+
+// The simulated frame's sensor data through the odometry (its truth stays beside it).
+OdometryFrameResult Process(VisualOdometry& odometry, const synthetic::SimulatedFrame& simulated) {
+  return odometry.Process(simulated.frame);
 }
 
 double PathLength(const Trajectory& t) {
@@ -45,7 +52,7 @@ double FinalPositionError(const Trajectory& truth, synthetic::SensorModel model,
   Pose3 T_world_camera;
   *fallbacks = 0;
   for (std::size_t i = 0; i < truth.size(); ++i) {
-    const OdometryFrameResult r = odometry.Process(SyntheticFrame(truth[i], model, 100 + i));
+    const OdometryFrameResult r = Process(odometry, SyntheticFrame(truth[i], model, 100 + i));
     T_world_camera = r.T_world_camera;
     if (!r.fallback_reason.empty()) ++*fallbacks;
   }
@@ -86,9 +93,9 @@ TEST(VisualOdometry, SidewaysBaselineIsRegisteredWithoutBias) {
   const StampedPose& keyframe = loop[209];
   const StampedPose& frame = loop[217];
   VisualOdometry odometry;
-  odometry.Process(SyntheticFrame(keyframe, synthetic::SensorModel::kKinect, 309));
+  Process(odometry, SyntheticFrame(keyframe, synthetic::SensorModel::kKinect, 309));
   const OdometryFrameResult r =
-      odometry.Process(SyntheticFrame(frame, synthetic::SensorModel::kKinect, 317));
+      Process(odometry, SyntheticFrame(frame, synthetic::SensorModel::kKinect, 317));
   ASSERT_EQ(r.registration, Registration::kKeyframe);
   const Pose3 T_truth = keyframe.T_world_body.inverse() * frame.T_world_body;
   const Pose3 error = T_truth.inverse() * r.T_world_camera;
@@ -105,7 +112,7 @@ TEST(VisualOdometry, StaticCameraStaysOnOneKeyframe) {
   for (int i = 0; i < 5; ++i) {
     StampedPose p = pose;
     p.timestamp = i / 30.0;
-    const OdometryFrameResult r = odometry.Process(SyntheticFrame(p, synthetic::SensorModel::kNone, 1));
+    const OdometryFrameResult r = Process(odometry, SyntheticFrame(p, synthetic::SensorModel::kNone, 1));
     EXPECT_EQ(r.keyframe_id, 0);
     EXPECT_LT(r.T_world_camera.translation.norm(), 1e-3);
     EXPECT_TRUE(r.fallback_reason.empty()) << r.fallback_reason;
@@ -122,7 +129,7 @@ TEST(VisualOdometry, FewMatchesStartANewKeyframeWithAConstraintFromThePreviousOn
   options.keyframe_min_matches = 100000;  // every registered frame falls below: always a new keyframe
   VisualOdometry odometry(options);
   for (std::size_t i = 0; i < truth.size(); ++i) {
-    const OdometryFrameResult r = odometry.Process(SyntheticFrame(truth[i], synthetic::SensorModel::kNone, 1));
+    const OdometryFrameResult r = Process(odometry, SyntheticFrame(truth[i], synthetic::SensorModel::kNone, 1));
     EXPECT_TRUE(r.is_keyframe);
     EXPECT_EQ(r.keyframe_id, static_cast<int>(i));
   }
@@ -147,12 +154,12 @@ TEST(VisualOdometry, DepthlessFrameFallsBackToConstantVelocityAndIsMarked) {
   to.speed = 0.1;
   const Trajectory truth = synthetic::TraverseTrajectory(6, to);
   VisualOdometry odometry;
-  odometry.Process(SyntheticFrame(truth[0], synthetic::SensorModel::kNone, 1));
-  odometry.Process(SyntheticFrame(truth[1], synthetic::SensorModel::kNone, 1));
-  Frame dark = SyntheticFrame(truth[2], synthetic::SensorModel::kNone, 1);
-  dark.image.setTo(cv::Scalar::all(0));
-  dark.depth.setTo(cv::Scalar(0));
-  const OdometryFrameResult r = odometry.Process(dark);
+  Process(odometry, SyntheticFrame(truth[0], synthetic::SensorModel::kNone, 1));
+  Process(odometry, SyntheticFrame(truth[1], synthetic::SensorModel::kNone, 1));
+  synthetic::SimulatedFrame dark = SyntheticFrame(truth[2], synthetic::SensorModel::kNone, 1);
+  dark.frame.image.setTo(cv::Scalar::all(0));
+  dark.frame.depth.setTo(cv::Scalar(0));
+  const OdometryFrameResult r = Process(odometry, dark);
   EXPECT_EQ(r.registration, Registration::kConstantVelocity);
   EXPECT_FALSE(r.fallback_reason.empty());
   EXPECT_TRUE(r.is_keyframe);
@@ -170,9 +177,9 @@ TEST(VisualOdometry, DarkTraverseIsTrackedByDsig) {
   VisualOdometry odometry;  // SIFT mode, dSig fallback on
   Pose3 T_world_camera;
   for (std::size_t i = 0; i < truth.size(); ++i) {
-    Frame dark = SyntheticFrame(truth[i], synthetic::SensorModel::kKinect, 7 + i);
-    dark.image.setTo(cv::Scalar::all(0));  // no light: only the range image is left
-    const OdometryFrameResult r = odometry.Process(dark);
+    synthetic::SimulatedFrame dark = SyntheticFrame(truth[i], synthetic::SensorModel::kKinect, 7 + i);
+    dark.frame.image.setTo(cv::Scalar::all(0));  // no light: only the range image is left
+    const OdometryFrameResult r = Process(odometry, dark);
     if (i > 0) {
       EXPECT_TRUE(r.used_dsig) << "frame " << i;
       EXPECT_NE(r.registration, Registration::kConstantVelocity) << r.fallback_reason;
@@ -200,10 +207,10 @@ TEST(VisualOdometry, ClustersOnKeyframesAndForObservers) {
   options.clusters_every_frame = true;
   VisualOdometry eager(options);
   for (std::size_t i = 0; i < truth.size(); ++i) {
-    const Frame frame = SyntheticFrame(truth[i], synthetic::SensorModel::kNone, 1);
-    const OdometryFrameResult a = lazy.Process(frame);
-    const OdometryFrameResult b = eager.Process(frame);
-    const OdometryFrameResult c = detailed.Process(frame);
+    const synthetic::SimulatedFrame frame = SyntheticFrame(truth[i], synthetic::SensorModel::kNone, 1);
+    const OdometryFrameResult a = lazy.Process(frame.frame);
+    const OdometryFrameResult b = eager.Process(frame.frame);
+    const OdometryFrameResult c = detailed.Process(frame.frame);
     EXPECT_GT(b.clusters, 0) << "frame " << i;
     EXPECT_EQ(c.clusters, b.clusters) << "frame " << i;
     if (a.is_keyframe) {
@@ -250,11 +257,10 @@ TEST(VisualOdometry, RecallObserverUsesTheTruthGivenBesideTheFrame) {
   RecallObserver recall(options);
   evaluated.AddObserver(&recall);
   for (std::size_t i = 0; i < truth.size(); ++i) {
-    const Frame frame = SyntheticFrame(truth[i], synthetic::SensorModel::kKinect, 3 + i);
-    FrameTruth frame_truth;
-    frame_truth.T_world_camera = frame.T_world_camera_truth;
-    frame_truth.depth = frame.depth_truth;
-    frame_truth.object_ids = frame.object_ids;
+    const synthetic::SimulatedFrame simulated =
+        SyntheticFrame(truth[i], synthetic::SensorModel::kKinect, 3 + i);
+    const Frame& frame = simulated.frame;
+    const FrameTruth& frame_truth = simulated.truth;
     ASSERT_TRUE(frame_truth.HasLabels());
     recall.Expect(frame_truth);
     const OdometryFrameResult a = plain.Process(frame);
@@ -281,7 +287,7 @@ TEST(VisualOdometry, KeyframeStoreKeepsImagesOfTheLastKeyframesOnly) {
   options.keyframe_store.keyframes_with_images = 2;
   VisualOdometry odometry(options);
   for (std::size_t i = 0; i < truth.size(); ++i) {
-    odometry.Process(SyntheticFrame(truth[i], synthetic::SensorModel::kNone, 5 + i));
+    Process(odometry, SyntheticFrame(truth[i], synthetic::SensorModel::kNone, 5 + i));
     const std::vector<OdometryKeyframe>& kfs = odometry.Keyframes();
     std::size_t with_images = 0;
     for (std::size_t k = 0; k < kfs.size(); ++k) {
@@ -362,9 +368,9 @@ TEST(VisualOdometry, PriorityKeypointsFeedTheClustersNotTheRegistration) {
   b.AddObserver(&detail_b);
   int more_kept = 0;
   for (std::size_t i = 0; i < truth.size(); ++i) {
-    const Frame frame = SyntheticFrame(truth[i], synthetic::SensorModel::kKinect, 7 + i);
-    const OdometryFrameResult ra = a.Process(frame);
-    const OdometryFrameResult rb = b.Process(frame);
+    const synthetic::SimulatedFrame frame = SyntheticFrame(truth[i], synthetic::SensorModel::kKinect, 7 + i);
+    const OdometryFrameResult ra = Process(a, frame);
+    const OdometryFrameResult rb = Process(b, frame);
     EXPECT_NEAR(ra.keypoint_matches, rb.keypoint_matches, 0.02 * rb.keypoint_matches) << "frame " << i;
     EXPECT_NEAR(ra.inliers, rb.inliers, 0.02 * rb.inliers) << "frame " << i;
     EXPECT_LT((ra.T_world_camera.translation - rb.T_world_camera.translation).norm(), 2e-4) << "frame " << i;
@@ -376,7 +382,7 @@ TEST(VisualOdometry, PriorityKeypointsFeedTheClustersNotTheRegistration) {
     for (const Keypoint& k : detail_b.Last().features.keypoints)
       registered_without.insert({k.pixel.x(), k.pixel.y()});
     EXPECT_EQ(registered_with, registered_without) << "frame " << i;
-    const cv::Mat foreground = DepthForegroundMask(frame, with.clusters);
+    const cv::Mat foreground = DepthForegroundMask(frame.frame, with.clusters);
     int priority = 0;
     for (const Keypoint& k : detail.features.keypoints) {
       if (!k.priority) continue;

@@ -9,13 +9,13 @@
 
 #include <gtest/gtest.h>
 
+#include "cairn/datasets/synthetic/sensor_models.h"
+#include "cairn/datasets/synthetic/trajectories.h"
 #include "cairn/dds/conversions.h"
 #include "cairn/dds/participant.h"
 #include "cairn/dds/topics.h"
 #include "cairn/dds/wait.h"
 #include "cairn/dds/writer.h"
-#include "cairn/frontend/synthetic/sensor_models.h"
-#include "cairn/frontend/synthetic/trajectories.h"
 #include "cairn/nodes/frontend_node.h"
 #include "nodes/backend_process.h"
 
@@ -58,10 +58,10 @@ TEST(FrontendTopic, FramesFromTheRgbdTopicAreProcessedLikeFramesFromASource) {
     synthetic::SensorConfig sensor;
     sensor.model = synthetic::SensorModel::kKinect;
     frames.push_back(synthetic::SimulateFrame(scene, PinholeCamera{}, p.T_world_body, p.timestamp,
-                                              sensor, 11));
+                                              sensor, 11).frame);
   }
   // The reference sees what a topic frame carries: image, depth, camera and the stamp as sent
-  // (no validity mask, no synthetic truth).
+  // (no validity mask).
   VisualOdometry reference;
   std::vector<Pose3> expected;
   for (const Frame& f : frames) {

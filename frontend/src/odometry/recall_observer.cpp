@@ -4,20 +4,6 @@
 #include <vector>
 
 namespace cairn {
-namespace {
-
-// The frame as landmark_recall.h reads it: the pipeline's sensor data with the caller's truth.
-Frame WithTruth(const Frame& frame, const FrameTruth& truth) {
-  Frame view = frame;
-  view.T_world_camera_truth = truth.T_world_camera;
-  view.depth_truth = truth.depth;
-  view.object_ids = truth.object_ids;
-  view.face_ids = truth.face_ids;
-  return view;
-}
-
-}  // namespace
-
 RecallObserver::RecallObserver(const OdometryOptions& options)
     : matching_(options.matching), dsig_(options.mode == OdometryMode::kDsig) {}
 
@@ -37,17 +23,18 @@ void RecallObserver::OnFrame(const OdometryStep& step) {
       Evaluable(truth)) {
     const ProcessedFrame& current = step.current;
     const ProcessedFrame& reference = *step.keyframe;
-    const Frame frame_current = WithTruth(current.frame, truth);
-    const Frame frame_reference = WithTruth(reference.frame, *keyframe_truth_);
+    const Frame& frame_current = current.frame;
+    const Frame& frame_reference = reference.frame;
+    const FrameTruth& truth_reference = *keyframe_truth_;
     const RegistrationMatches& matches = step.to_keyframe->matches;
     if (matches.clusters)
       last_.cluster =
-          EvaluateClusterRecall(frame_current, current.features, current.clusters, frame_reference,
-                                reference.features, reference.clusters, *matches.clusters);
+          EvaluateClusterRecall(frame_current, truth, current.features, current.clusters, frame_reference,
+                                truth_reference, reference.features, reference.clusters, *matches.clusters);
     if (matches.appearance_clusters)
       last_.appearance_cluster = EvaluateClusterRecall(
-          frame_current, current.features, current.clusters, frame_reference, reference.features,
-          reference.clusters, *matches.appearance_clusters);
+          frame_current, truth, current.features, current.clusters, frame_reference, truth_reference,
+          reference.features, reference.clusters, *matches.appearance_clusters);
     // The single-keypoint baseline: the detector's budget, as the registration matches it (the
     // foreground's extra keypoints are for the clusters); matched here when the registration did
     // not.
@@ -58,7 +45,8 @@ void RecallObserver::OnFrame(const OdometryStep& step) {
                               RegistrationKeypoints(reference.features, false), matching_.ratio,
                               matching_.flann_checks);
     last_.keypoint =
-        EvaluateKeypointRecall(frame_current, current.features, frame_reference, reference.features,
+        EvaluateKeypointRecall(frame_current, truth, current.features, frame_reference, truth_reference,
+                               reference.features,
                                matches.single ? *matches.single : single, baseline_current);
     if (last_.cluster) totals_.cluster += *last_.cluster, totals_.has_cluster = true;
     if (last_.appearance_cluster)

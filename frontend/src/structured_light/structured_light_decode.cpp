@@ -9,9 +9,9 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "cairn/frontend/phase_math.h"
 #include "cairn/frontend/structured_light.h"
 #include "cairn/graph/error.h"
-#include "phase_math.h"
 #include "structured_light_internal.h"
 
 namespace cairn {

@@ -139,6 +139,7 @@ FringeSequenceSource::FringeSequenceSource(const std::string& dir, const DecodeO
 }
 
 std::optional<Frame> FringeSequenceSource::Next() {
+  last_truth_.reset();
   if (next_ >= entries_.size()) return std::nullopt;
   const FringeFrameEntry& e = entries_[next_++];
   std::vector<cv::Mat> images;
@@ -157,6 +158,7 @@ std::optional<Frame> FringeSequenceSource::Next() {
   frame.camera = decoder_->calibration().camera;
   frame.fringe = std::move(images);
   frame.source = e.paths.front();
+  FrameTruth truth;
   if (!truth_.empty()) {
     auto it = std::lower_bound(truth_.begin(), truth_.end(), e.timestamp,
                                [](const auto& a, double t) { return a.first < t; });
@@ -169,7 +171,7 @@ std::optional<Frame> FringeSequenceSource::Next() {
         pose = &c->second;
       }
     }
-    if (pose && best <= 1e-3) frame.T_world_camera_truth = *pose;
+    if (pose && best <= 1e-3) truth.T_world_camera = *pose;
   }
   const fs::path gt = fs::path(dir_) / "depth_gt" / (e.stamp + ".tiff");
   if (fs::exists(gt)) {
@@ -178,8 +180,9 @@ std::optional<Frame> FringeSequenceSource::Next() {
     if (d.type() != CV_32FC1) throw InputError(gt.string() + ": expected CV_32FC1 depth in metres");
     if (d.size() != frame.depth.size())
       throw InputError(gt.string() + ": size does not match the fringe images");
-    frame.depth_truth = d;
+    truth.depth = d;
   }
+  if (truth.T_world_camera || !truth.depth.empty()) last_truth_ = std::move(truth);
   return frame;
 }
 

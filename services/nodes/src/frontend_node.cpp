@@ -49,16 +49,6 @@ class Progress {
   bool drawn_ = false;
 };
 
-// The ground truth the source gives beside a frame.
-FrameTruth TruthBeside(const Frame& frame) {
-  FrameTruth truth;
-  truth.T_world_camera = frame.T_world_camera_truth;
-  truth.depth = frame.depth_truth;
-  truth.object_ids = frame.object_ids;
-  truth.face_ids = frame.face_ids;
-  return truth;
-}
-
 }  // namespace
 
 struct FrontendNode::Impl {
@@ -159,8 +149,9 @@ FrontendNode::FrontendNode(const FrontendNodeOptions& options)
 
 FrontendNode::~FrontendNode() = default;
 
-OdometryFrameResult FrontendNode::Process(const Frame& frame) {
+OdometryFrameResult FrontendNode::Process(const Frame& frame, const FrameTruth* truth) {
   Impl& m = *impl_;
+  if (m.recall != nullptr) m.recall->Expect(truth != nullptr ? *truth : FrameTruth{});
   OdometryFrameResult r = m.odometry.Process(frame);
   if (r.is_keyframe) {
     const OdometryKeyframe& kf = m.odometry.Keyframes().back();
@@ -178,7 +169,7 @@ OdometryFrameResult FrontendNode::Process(const Frame& frame) {
   record.keyframe = kf->first;
   record.T_keyframe_camera = kf->second.inverse() * r.T_world_camera;
   record.T_world_camera = r.T_world_camera;
-  record.T_world_camera_truth = frame.T_world_camera_truth;
+  if (truth) record.T_world_camera_truth = truth->T_world_camera;
   m.frames.push_back(record);
   return r;
 }
@@ -193,8 +184,7 @@ std::size_t FrontendNode::Run(FrameSource& source, const std::atomic<bool>& stop
   while (!stop.load() && (max_frames == 0 || done < max_frames)) {
     std::optional<Frame> frame = source.Next();
     if (!frame) break;
-    if (impl_->recall != nullptr) impl_->recall->Expect(TruthBeside(*frame));
-    const OdometryFrameResult r = Process(*frame);
+    const OdometryFrameResult r = Process(*frame, source.LastTruth());
     if (observer) observer(done, r);
     ++done;
     std::ostringstream line;

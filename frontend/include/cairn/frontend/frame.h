@@ -9,7 +9,7 @@
 #include <opencv2/core.hpp>
 
 #include "cairn/frontend/camera.h"
-#include "cairn/graph/pose.h"
+#include "cairn/frontend/frame_truth.h"
 
 namespace cairn {
 
@@ -29,13 +29,6 @@ struct Frame {
   // Optional: the phase-shifted fringe images the depth came from (CV_8UC1 or CV_32FC1), in groups
   // of three (seed 000 Eqs. 1-3: shifts -2pi/3, 0, +2pi/3), one group per fringe frequency.
   std::vector<cv::Mat> fringe;
-  // Optional ground truth (synthetic sources, datasets with ground truth): T_world_camera.
-  std::optional<Pose3> T_world_camera_truth;
-  // Optional (synthetic): noise-free depth CV_32FC1 and per-pixel object / face ids CV_32SC1
-  // (0 = background / nothing).
-  cv::Mat depth_truth;
-  cv::Mat object_ids;
-  cv::Mat face_ids;
 
   // Where the frame came from, for messages ("rgbd_dataset/rgb/1305031102.175304.png").
   std::string source;
@@ -45,11 +38,15 @@ struct Frame {
 };
 
 // A sequence of frames. Next() returns std::nullopt at the end; bad data throws InputError naming
-// the file and what is wrong.
+// the file and what is wrong. Ground truth, where the source has it, comes beside the frame from
+// LastTruth(), never inside it.
 class FrameSource {
  public:
   virtual ~FrameSource() = default;
   virtual std::optional<Frame> Next() = 0;
+  // The truth of the frame the last Next() returned; null when the source has none for it (or
+  // Next() has not been called). Valid until the next call of Next().
+  virtual const FrameTruth* LastTruth() const { return nullptr; }
   // Number of frames if known in advance (0 if not).
   virtual std::size_t Size() const { return 0; }
   virtual const PinholeCamera& Camera() const = 0;

@@ -1,5 +1,6 @@
 #pragma once
-// Recall of landmark matching against synthetic ground truth (object ids and true poses), as seed 000
+// Recall of landmark matching against synthetic ground truth (FrameTruth: object ids and true poses,
+// beside each Frame), as seed 000
 // defines it: matched clusters / clusters in the overlap of two views, and the same for single
 // keypoints (the seed: 85 % for clusters, 42 % for single SIFT keypoints).
 #include <optional>
@@ -10,6 +11,7 @@
 #include "cairn/frontend/cluster_matching.h"
 #include "cairn/frontend/features.h"
 #include "cairn/frontend/frame.h"
+#include "cairn/frontend/frame_truth.h"
 #include "cairn/frontend/landmark_cluster.h"
 
 namespace cairn {
@@ -26,33 +28,38 @@ struct RecallCounts {
   RecallCounts& operator+=(const RecallCounts& o);
 };
 
-/// True when both frames carry what the evaluation needs: object ids and true poses.
-bool HasRecallTruth(const Frame& frame);
+/// True when the truth has what the evaluation needs: object ids and the true pose.
+bool HasRecallTruth(const FrameTruth& truth);
 
 /// The object id under a pixel (0 = nothing, or outside the image).
-int ObjectAt(const Frame& frame, const Eigen::Vector2f& pixel);
+int ObjectAt(const FrameTruth& truth, const Eigen::Vector2f& pixel);
 
-/// Where keypoint k of view a appears in view b (true poses and depth), if it is visible there: in
-/// the image, on the same object, not hidden behind a nearer surface. Needs HasRecallTruth.
-std::optional<Eigen::Vector2f> TrueProjection(const Frame& frame_a, const Keypoint& k, const Frame& frame_b);
+/// Where keypoint k of view a appears in view b (true poses and depth: the true depth of b, or its
+/// measured depth when the truth has none), if it is visible there: in the image, on the same
+/// object, not hidden behind a nearer surface. Needs HasRecallTruth of both truths.
+std::optional<Eigen::Vector2f> TrueProjection(const FrameTruth& truth_a, const Keypoint& k, const Frame& frame_b,
+                                              const FrameTruth& truth_b);
 
 /// The object most of a cluster's keypoints lie on (ties: the smaller id).
-int MajorityObject(const Frame& frame, const FeatureSet& features, const LandmarkCluster& cluster);
+int MajorityObject(const FrameTruth& truth, const FeatureSet& features, const LandmarkCluster& cluster);
 
 /// A landmark cluster of view a (weak clusters are not counted) is in the overlap when most of its
 /// keypoints are visible in view b (project inside the image onto the same object, unoccluded); a
-/// match is right when both clusters' majority object ids agree (the partner may be weak).
-RecallCounts EvaluateClusterRecall(const Frame& frame_a, const FeatureSet& features_a,
+/// match is right when both clusters' majority object ids agree (the partner may be weak). All
+/// counts are 0 unless both truths have HasRecallTruth.
+RecallCounts EvaluateClusterRecall(const Frame& frame_a, const FrameTruth& truth_a, const FeatureSet& features_a,
                                    const std::vector<LandmarkCluster>& clusters_a, const Frame& frame_b,
-                                   const FeatureSet& features_b,
+                                   const FrameTruth& truth_b, const FeatureSet& features_b,
                                    const std::vector<LandmarkCluster>& clusters_b,
                                    const ClusterMatchResult& matches);
 
 /// A keypoint of view a (with depth; of `subset_a`, indices, when it is not empty: the keypoints
 /// that were matched) is in the overlap when it is visible in view b; a match is right when the
-/// matched keypoint lies within `pixel_tolerance` of its true projection.
-RecallCounts EvaluateKeypointRecall(const Frame& frame_a, const FeatureSet& features_a, const Frame& frame_b,
-                                    const FeatureSet& features_b, const std::vector<KeypointMatch>& matches,
-                                    const std::vector<int>& subset_a = {}, double pixel_tolerance = 4.0);
+/// matched keypoint lies within `pixel_tolerance` of its true projection. All counts are 0 unless
+/// both truths have HasRecallTruth.
+RecallCounts EvaluateKeypointRecall(const Frame& frame_a, const FrameTruth& truth_a, const FeatureSet& features_a,
+                                    const Frame& frame_b, const FrameTruth& truth_b, const FeatureSet& features_b,
+                                    const std::vector<KeypointMatch>& matches, const std::vector<int>& subset_a = {},
+                                    double pixel_tolerance = 4.0);
 
 }  // namespace cairn

@@ -56,7 +56,6 @@
 //    "T_camera_projector": {"translation":[x, y, z], "quaternion_xyzw":[qx, qy, qz, qw]},
 //    "periods":   [1200, 343, 98, 28, 8]}
 
-#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -65,13 +64,10 @@
 
 #include "cairn/frontend/camera.h"
 #include "cairn/frontend/frame.h"
+#include "cairn/frontend/frame_truth.h"
 #include "cairn/graph/pose.h"
 
 namespace cairn {
-
-namespace synthetic {
-struct Scene;
-}
 
 struct ProjectorCalibration {
   PinholeCamera camera;            // the camera taking the fringe images
@@ -160,48 +156,18 @@ class FringeDecoder {
 // `period`, image k in 1..3: 0.5 + 0.5 cos(2 pi u_p / period + (k - 2) 2 pi / 3).
 cv::Mat ProjectorFringePattern(const PinholeCamera& projector, double period, int k);
 
-// ---- Simulation ----------------------------------------------------------------------------
+// ---- Projector visibility ------------------------------------------------------------------
 
-struct StructuredLightNoise {
-  double grey_noise_std = 1.0;    // additive Gaussian noise per image, grey levels
-  double ambient = 20.0;          // ambient light, grey levels at albedo 1
-  double projector_gain = 200.0;  // projector brightness, grey levels at albedo 1, normal incidence
-  // Auto exposure (per frame, like the camera's): ambient and projector_gain are scaled by one
-  // factor so that the `exposure_percentile` of the noise-free peak intensity over the lit pixels
-  // is `exposure_target` grey levels (factor clamped to [0.1, 10]). Without it a fixed exposure
-  // either saturates bright scenes or starves dark faces of modulation (the rubble scenes' albedo
-  // spans 0.02-1). false: ambient and projector_gain are used as given.
-  bool auto_exposure = true;
-  double exposure_percentile = 0.98;  // measured best on the rubble scenes (1-2 % clip)
-  double exposure_target = 250.0;
-  bool quantize_8bit = true;      // round to 8-bit (CV_8UC1 images); else CV_32FC1
-};
+// Shadow-map tolerance (metres) at depth z (metres): a surface point is shadowed when the
+// projector sees another surface in front of it by more than 2 mm + 1 % of z.
+inline double ProjectorShadowTolerance(double z) { return 0.002 + 0.01 * z; }
 
-// Simulates the rig at T_world_camera: renders the camera view and the projector view (a shadow
-// map), for each camera pixel with a surface point P projects P into the projector -> (u_p, v_p);
-// lit if inside the projector image, facing it and not shadowed (the projector depth at the
-// nearest projector pixel is not in front of P by more than 2 mm + 1 %). Intensity
-//   I_k = ambient a + gain a cos(incidence) (0.5 + 0.5 cos(2 pi u_p / P + (k - 2) 2 pi / 3)) + noise
-// (a: the grey albedo, mean of the linear RGB albedo; ambient and gain after auto exposure),
-// clamped to [0, 255], optionally quantised.
-// The returned Frame has: fringe (3 per period), image = the rendered colour (for keypoints),
-// depth / valid = DecodeFringes(fringe) with `decode` options, depth_truth, object_ids, face_ids,
-// camera, T_world_camera_truth. `both_visible` (optional) gets the CV_8UC1 mask (255) of pixels
-// seen by the camera and lit by the projector (the denominator of valid_fraction).
-// Deterministic in `seed`. Throws InputError on an invalid calibration or a camera with
-// distortion (the renderer is distortion-free).
-Frame SimulateStructuredLight(const synthetic::Scene& scene, const ProjectorCalibration& calibration,
-                              const Pose3& T_world_camera, const StructuredLightNoise& noise,
-                              std::uint64_t seed, cv::Mat* both_visible = nullptr,
-                              const DecodeOptions& decode = {});
-
-// Pixels seen by both camera and projector, from the scene (exact shadow map, as in the simulation).
-cv::Mat ProjectorVisibility(const synthetic::Scene& scene, const ProjectorCalibration& calibration,
-                            const Pose3& T_world_camera);
-// The same from a camera depth map alone (CV_32FC1 metres, 0 = nothing), e.g. depth_gt on disk:
-// the depth map is meshed (neighbouring pixels closer than 2 % in depth) and rasterised into a
-// projector z-buffer; a pixel is visible if it projects inside the projector, faces it (by the
-// mesh normal) and is not behind the z-buffer by more than 2 mm + 1 %.
+// The camera pixels lit by the projector, from a camera depth map alone (CV_32FC1 metres, 0 =
+// nothing), e.g. depth_gt on disk: the depth map is meshed (neighbouring pixels closer than 2 % in
+// depth) and rasterised into a projector z-buffer; a pixel is visible (255 in the CV_8UC1 result)
+// if it projects inside the projector, faces it (by the mesh normal) and is not behind the
+// z-buffer by more than ProjectorShadowTolerance. The fringe simulation (cairn::datasets) computes
+// the same mask exactly from the scene.
 cv::Mat ProjectorVisibilityFromDepth(const cv::Mat& depth, const ProjectorCalibration& calibration);
 
 // ---- Calibration JSON -----------------------------------------------------------------------
@@ -233,12 +199,13 @@ std::vector<FringeFrameEntry> ListFringeFrames(const std::string& dir, std::size
 cv::Mat ReadFringeImage(const std::string& path);
 
 // A FrameSource over a fringe folder: decodes every frame; image = texture as 8-bit grey, depth /
-// valid = decoded, fringe = the images, T_world_camera_truth from groundtruth.txt (matched by
-// timestamp within 1 ms) and depth_truth from depth_gt/<stamp>.tiff when present.
+// valid = decoded, fringe = the images. Its truth (LastTruth): T_world_camera from groundtruth.txt
+// (matched by timestamp within 1 ms) and depth from depth_gt/<stamp>.tiff when present.
 class FringeSequenceSource : public FrameSource {
  public:
   explicit FringeSequenceSource(const std::string& dir, const DecodeOptions& options = {});
   std::optional<Frame> Next() override;
+  const FrameTruth* LastTruth() const override { return last_truth_ ? &*last_truth_ : nullptr; }
   std::size_t Size() const override { return entries_.size(); }
   const PinholeCamera& Camera() const override { return decoder_->calibration().camera; }
   const ProjectorCalibration& Calibration() const { return decoder_->calibration(); }
@@ -249,6 +216,7 @@ class FringeSequenceSource : public FrameSource {
   std::optional<FringeDecoder> decoder_;
   std::vector<FringeFrameEntry> entries_;
   std::vector<std::pair<double, Pose3>> truth_;
+  std::optional<FrameTruth> last_truth_;  // of the frame Next() returned last, if it has any
   std::size_t next_ = 0;
 };
 

@@ -15,8 +15,8 @@
 // Pairs: associations.txt if present (and options.use_associations_file), otherwise TUM's
 // associate.py rule on rgb.txt / depth.txt (AssociateByTimestamp: all pairs with
 // |t_rgb - t_depth| < max_difference, greedy by increasing |dt|, one-to-one, sorted by time).
-// Frame::timestamp is the colour stamp, and the attached ground truth is the groundtruth.txt pose
-// nearest to it (not interpolated, not at the depth stamp: fr1 depth lags colour by up to 17 ms,
+// Frame::timestamp is the colour stamp, and the truth's pose (LastTruth, Load) is the groundtruth.txt
+// pose nearest to it (not interpolated, not at the depth stamp: fr1 depth lags colour by up to 17 ms,
 // i.e. a few mm of camera motion). All bad data throws InputError / ParseError naming the file.
 
 #include <cstddef>
@@ -26,6 +26,7 @@
 
 #include "cairn/frontend/camera_io.h"
 #include "cairn/frontend/frame.h"
+#include "cairn/frontend/frame_truth.h"
 #include "cairn/graph/trajectory.h"
 
 namespace cairn {
@@ -40,9 +41,10 @@ struct TumRgbdOptions {
   double depth_scale = 0.0;
   double max_difference = 0.02;        // s, rgb-depth association window
   bool use_associations_file = true;   // false: ignore associations.txt, associate the lists
-  bool attach_ground_truth = true;     // nearest groundtruth.txt pose -> T_world_camera_truth
+  bool attach_ground_truth = true;     // nearest groundtruth.txt pose -> FrameTruth::T_world_camera
   double ground_truth_max_difference = 0.02;  // s
-  bool load_synthetic_extras = true;   // depth_gt/, ids/, faces/, amplitude/ when present
+  // depth_gt/, ids/, faces/ (into FrameTruth) and amplitude/ (into Frame) when present.
+  bool load_synthetic_extras = true;
 };
 
 struct TumRgbdEntry {
@@ -65,11 +67,13 @@ class TumRgbdSource : public FrameSource {
   explicit TumRgbdSource(const std::string& folder, const TumRgbdOptions& options = {});
 
   std::optional<Frame> Next() override;
+  const FrameTruth* LastTruth() const override { return last_truth_ ? &*last_truth_ : nullptr; }
   std::size_t Size() const override { return entries_.size(); }
   const PinholeCamera& Camera() const override { return camera_; }
 
-  // Loads pair `index` (< Size()) regardless of the read position.
-  Frame Load(std::size_t index) const;
+  // Loads pair `index` (< Size()) regardless of the read position; `truth` (optional) receives
+  // what the folder knows of it (the pose and the synthetic extras; empty fields where it has none).
+  Frame Load(std::size_t index, FrameTruth* truth = nullptr) const;
   void Rewind() { next_ = 0; }
 
   const std::vector<TumRgbdEntry>& Entries() const { return entries_; }
@@ -94,6 +98,7 @@ class TumRgbdSource : public FrameSource {
   std::vector<TumRgbdEntry> entries_;
   bool used_associations_file_ = false;
   bool has_ground_truth_ = false;
+  std::optional<FrameTruth> last_truth_;  // of the frame Next() returned last, if it has any
   std::size_t next_ = 0;
 };
 

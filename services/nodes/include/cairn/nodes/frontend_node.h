@@ -80,7 +80,9 @@ class FrontendNode {
   FrontendNode& operator=(const FrontendNode&) = delete;
 
   // Processes one frame; publishes a keyframe and its constraint when the frame becomes one.
-  OdometryFrameResult Process(const Frame& frame);
+  // `truth` (optional): the frame's ground truth, kept in its record and given to the recall
+  // observer (EvaluateRecall) beside the frame; the odometry never sees it.
+  OdometryFrameResult Process(const Frame& frame, const FrameTruth* truth = nullptr);
   // Called after each processed frame with its index (0-based) and result.
   using FrameObserver = std::function<void(std::size_t, const OdometryFrameResult&)>;
 

@@ -9,30 +9,37 @@
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
 
+#include "cairn/datasets/synthetic/renderer.h"
+#include "cairn/datasets/synthetic/scene.h"
+#include "cairn/datasets/synthetic/structured_light.h"
+#include "cairn/datasets/synthetic/trajectories.h"
 #include "cairn/frontend/structured_light.h"
-#include "cairn/frontend/synthetic/renderer.h"
-#include "cairn/frontend/synthetic/scene.h"
-#include "cairn/frontend/synthetic/trajectories.h"
 #include "cairn/graph/error.h"
 
 namespace cairn {
 namespace {
+
+using synthetic::ProjectorVisibility;
+using synthetic::SimulatedFrame;
+using synthetic::SimulateStructuredLight;
+using synthetic::StructuredLightNoise;
 
 struct Accuracy {
   double rms_mm = 0, p95_mm = 0, max_mm = 0, valid_fraction = 0, depth_min = 1e9, depth_max = 0;
   std::size_t valid = 0, visible = 0, valid_outside = 0;
 };
 
-Accuracy Measure(const std::vector<Frame>& frames, const std::vector<cv::Mat>& visible) {
+Accuracy Measure(const std::vector<SimulatedFrame>& frames, const std::vector<cv::Mat>& visible) {
   Accuracy a;
   std::vector<double> errors;
   std::size_t valid_visible = 0;
   for (std::size_t f = 0; f < frames.size(); ++f) {
-    const Frame& fr = frames[f];
+    const Frame& fr = frames[f].frame;
+    const cv::Mat& depth_truth = frames[f].truth.depth;
     for (int v = 0; v < fr.depth.rows; ++v)
       for (int u = 0; u < fr.depth.cols; ++u) {
         const bool vis = visible[f].at<unsigned char>(v, u) != 0;
-        const float gt = fr.depth_truth.at<float>(v, u);
+        const float gt = depth_truth.at<float>(v, u);
         if (vis) {
           ++a.visible;
           a.depth_min = std::min<double>(a.depth_min, gt);
@@ -77,15 +84,15 @@ std::vector<Pose3> StructuredLightRender::poses_;
 
 TEST_F(StructuredLightRender, DefaultRigMeetsTheAccuracyTargetOnRubble) {
   const ProjectorCalibration cal = DefaultStructuredLightRig();
-  std::vector<Frame> frames;
+  std::vector<SimulatedFrame> frames;
   std::vector<cv::Mat> visible;
   for (std::size_t i = 0; i < poses_.size(); ++i) {
     cv::Mat vis;
     frames.push_back(SimulateStructuredLight(scene_, cal, poses_[i], StructuredLightNoise{}, 17 + i, &vis));
     visible.push_back(vis);
-    ASSERT_EQ(frames.back().fringe.size(), 15u);
-    ASSERT_EQ(frames.back().fringe[0].type(), CV_8UC1);
-    ASSERT_EQ(frames.back().image.type(), CV_8UC3);
+    ASSERT_EQ(frames.back().frame.fringe.size(), 15u);
+    ASSERT_EQ(frames.back().frame.fringe[0].type(), CV_8UC1);
+    ASSERT_EQ(frames.back().frame.image.type(), CV_8UC3);
   }
   const Accuracy a = Measure(frames, visible);
   std::printf("rubble, default rig, 8-bit, 1 grey level: rms %.3f mm, p95 %.3f mm, max %.2f mm, valid %.2f %% "
@@ -116,9 +123,9 @@ TEST_F(StructuredLightRender, DepthOnlyVisibilityAgreesWithTheShadowMap) {
 
 TEST_F(StructuredLightRender, DeterministicInTheSeedAndNoiseFreeIsExact) {
   const ProjectorCalibration cal = DefaultStructuredLightRig();
-  const Frame a = SimulateStructuredLight(scene_, cal, poses_[1], StructuredLightNoise{}, 5);
-  const Frame b = SimulateStructuredLight(scene_, cal, poses_[1], StructuredLightNoise{}, 5);
-  const Frame c = SimulateStructuredLight(scene_, cal, poses_[1], StructuredLightNoise{}, 6);
+  const Frame a = SimulateStructuredLight(scene_, cal, poses_[1], StructuredLightNoise{}, 5).frame;
+  const Frame b = SimulateStructuredLight(scene_, cal, poses_[1], StructuredLightNoise{}, 5).frame;
+  const Frame c = SimulateStructuredLight(scene_, cal, poses_[1], StructuredLightNoise{}, 6).frame;
   for (std::size_t i = 0; i < a.fringe.size(); ++i) EXPECT_EQ(cv::norm(a.fringe[i], b.fringe[i], cv::NORM_INF), 0.0);
   EXPECT_GT(cv::norm(a.fringe[0], c.fringe[0], cv::NORM_L1), 0.0);
   // No noise, no quantisation: the decoded depth equals the rendered depth.
@@ -126,7 +133,7 @@ TEST_F(StructuredLightRender, DeterministicInTheSeedAndNoiseFreeIsExact) {
   exact.grey_noise_std = 0.0;
   exact.quantize_8bit = false;
   cv::Mat vis;
-  const Frame e = SimulateStructuredLight(scene_, cal, poses_[1], exact, 1, &vis);
+  const SimulatedFrame e = SimulateStructuredLight(scene_, cal, poses_[1], exact, 1, &vis);
   const Accuracy acc = Measure({e}, {vis});
   std::printf("noise-free float fringes on rubble: rms %.2e mm, max %.2e mm, valid %.2f %%\n", acc.rms_mm,
               acc.max_mm, 100 * acc.valid_fraction);
@@ -145,7 +152,7 @@ TEST_F(StructuredLightRender, RejectsADistortedCameraAndBadNoise) {
 
 TEST_F(StructuredLightRender, DecodeSpeed) {
   const ProjectorCalibration cal = DefaultStructuredLightRig();
-  const Frame f = SimulateStructuredLight(scene_, cal, poses_[0], {}, 1);
+  const Frame f = SimulateStructuredLight(scene_, cal, poses_[0], {}, 1).frame;
   const FringeDecoder decoder(cal);
   const int n = 20;
   const auto t0 = std::chrono::steady_clock::now();

@@ -1,6 +1,6 @@
 // Z-buffer rasteriser for synthetic scenes (synthetic/renderer.h).
 
-#include "cairn/frontend/synthetic/renderer.h"
+#include "cairn/datasets/synthetic/renderer.h"
 
 #include <algorithm>
 #include <array>

@@ -13,10 +13,10 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
+#include "cairn/datasets/synthetic/sensor_models.h"
+#include "cairn/datasets/synthetic/sequence.h"
+#include "cairn/datasets/synthetic/trajectories.h"
 #include "cairn/frontend/camera_io.h"
-#include "cairn/frontend/synthetic/sensor_models.h"
-#include "cairn/frontend/synthetic/sequence.h"
-#include "cairn/frontend/synthetic/trajectories.h"
 #include "cairn/graph/error.h"
 
 namespace cairn::synthetic {
@@ -57,11 +57,11 @@ TEST(SyntheticSensor, NoneIsExact) {
   to.frames = 1;
   SensorConfig sensor;
   sensor.model = SensorModel::kNone;
-  const Frame f = SimulateFrame(DefaultScene(), cam, TraverseTrajectory(6, to)[0].T_world_body, 0.0, sensor, 1);
-  ASSERT_EQ(f.depth.type(), CV_32FC1);
-  EXPECT_EQ(cv::norm(f.depth, f.depth_truth, cv::NORM_INF), 0.0);
-  ASSERT_TRUE(f.T_world_camera_truth.has_value());
-  EXPECT_FALSE(f.object_ids.empty());
+  const SimulatedFrame s = SimulateFrame(DefaultScene(), cam, TraverseTrajectory(6, to)[0].T_world_body, 0.0, sensor, 1);
+  ASSERT_EQ(s.frame.depth.type(), CV_32FC1);
+  EXPECT_EQ(cv::norm(s.frame.depth, s.truth.depth, cv::NORM_INF), 0.0);
+  ASSERT_TRUE(s.truth.T_world_camera.has_value());
+  EXPECT_FALSE(s.truth.object_ids.empty());
 }
 
 TEST(SyntheticSensor, KinectNoiseGrowsWithZSquared) {
@@ -78,11 +78,12 @@ TEST(SyntheticSensor, KinectNoiseGrowsWithZSquared) {
   std::size_t missing_grazing = 0, grazing = 0;
   for (std::size_t k = 0; k < poses.size(); ++k) {
     for (int rep = 0; rep < 2; ++rep) {
-      const Frame f = SimulateFrame(scene, cam, poses[k], 0.0, sensor, 100 * k + rep);
+      const SimulatedFrame s = SimulateFrame(scene, cam, poses[k], 0.0, sensor, 100 * k + rep);
+      const Frame& f = s.frame;
       const RenderedView v = RenderView(scene, cam, poses[k]);
       for (int y = 0; y < cam.height; ++y)
         for (int x = 0; x < cam.width; ++x) {
-          const double z = f.depth_truth.at<float>(y, x), zm = f.depth.at<float>(y, x);
+          const double z = s.truth.depth.at<float>(y, x), zm = f.depth.at<float>(y, x);
           const cv::Vec3f n = v.normal_camera.at<cv::Vec3f>(y, x);
           const Eigen::Vector3d ray = Eigen::Vector3d((x - cam.cx) / cam.fx, (y - cam.cy) / cam.fy, 1).normalized();
           const double cos_inc = std::abs(n[0] * ray.x() + n[1] * ray.y() + n[2] * ray.z());
@@ -117,15 +118,16 @@ TEST(SyntheticSensor, KinectDropsDepthEdges) {
   to.frames = 1;
   SensorConfig sensor;
   sensor.model = SensorModel::kKinect;
-  const Frame f = SimulateFrame(DefaultScene(), cam, TraverseTrajectory(6, to)[0].T_world_body, 0.0, sensor, 3);
+  const SimulatedFrame s = SimulateFrame(DefaultScene(), cam, TraverseTrajectory(6, to)[0].T_world_body, 0.0, sensor, 3);
+  const Frame& f = s.frame;
   std::size_t edges = 0, kept = 0;
   for (int y = 1; y + 1 < cam.height; ++y)
     for (int x = 1; x + 1 < cam.width; ++x) {
       float lo = 1e9f, hi = 0;
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
-          lo = std::min(lo, f.depth_truth.at<float>(y + dy, x + dx));
-          hi = std::max(hi, f.depth_truth.at<float>(y + dy, x + dx));
+          lo = std::min(lo, s.truth.depth.at<float>(y + dy, x + dx));
+          hi = std::max(hi, s.truth.depth.at<float>(y + dy, x + dx));
         }
       if (hi - lo > sensor.kinect.edge_threshold) {
         ++edges;
@@ -151,7 +153,7 @@ TEST(SyntheticSensor, TofNoiseInverselyProportionalToAmplitude) {
   double worst_amplitude_error = 0;
   const Trajectory traj = TraverseTrajectory(6, to);
   for (std::size_t i = 0; i < traj.size(); ++i) {
-    const Frame f = SimulateFrame(DefaultScene(), cam, traj[i].T_world_body, 0.0, sensor, 40 + i);
+    const Frame f = SimulateFrame(DefaultScene(), cam, traj[i].T_world_body, 0.0, sensor, 40 + i).frame;
     const RenderedView v = RenderView(DefaultScene(), cam, traj[i].T_world_body);
     ASSERT_EQ(f.amplitude.type(), CV_32FC1);
     for (int y = 0; y < cam.height; ++y)
@@ -251,6 +253,10 @@ TEST(SyntheticSequence, SameSeedGivesIdenticalFilesAndSourceMatchesFiles) {
     ASSERT_EQ(source.Size(), 4u);
     std::size_t i = 0;
     while (auto f = source.Next()) {
+      ASSERT_NE(source.LastTruth(), nullptr);
+      const FrameTruth& truth = *source.LastTruth();
+      ASSERT_TRUE(truth.T_world_camera.has_value());
+      EXPECT_EQ((truth.T_world_camera->translation - traj[i].T_world_body.translation).norm(), 0.0);
       const std::string stamp = StampName(traj[i].timestamp);
       const cv::Mat rgb = cv::imread((base / "a" / "rgb" / (stamp + ".png")).string(), cv::IMREAD_UNCHANGED);
       EXPECT_EQ(cv::norm(rgb, f->image, cv::NORM_INF), 0.0);
@@ -261,12 +267,12 @@ TEST(SyntheticSequence, SameSeedGivesIdenticalFilesAndSourceMatchesFiles) {
       EXPECT_LE(cv::norm(d, f->depth, cv::NORM_INF), 0.5 / 5000 + 1e-6);
       const cv::Mat gt = cv::imread((base / "a" / "depth_gt" / (stamp + ".tiff")).string(), cv::IMREAD_UNCHANGED);
       ASSERT_EQ(gt.type(), CV_32FC1);
-      EXPECT_EQ(cv::norm(gt, f->depth_truth, cv::NORM_INF), 0.0);
+      EXPECT_EQ(cv::norm(gt, truth.depth, cv::NORM_INF), 0.0);
       const cv::Mat ids = cv::imread((base / "a" / "ids" / (stamp + ".tiff")).string(), cv::IMREAD_UNCHANGED);
       ASSERT_EQ(ids.type(), CV_32SC1);
-      EXPECT_EQ(cv::norm(ids, f->object_ids, cv::NORM_INF), 0.0);
+      EXPECT_EQ(cv::norm(ids, truth.object_ids, cv::NORM_INF), 0.0);
       const cv::Mat faces = cv::imread((base / "a" / "faces" / (stamp + ".tiff")).string(), cv::IMREAD_UNCHANGED);
-      EXPECT_EQ(cv::norm(faces, f->face_ids, cv::NORM_INF), 0.0);
+      EXPECT_EQ(cv::norm(faces, truth.face_ids, cv::NORM_INF), 0.0);
       if (model == SensorModel::kTof) {
         const cv::Mat amp = cv::imread((base / "a" / "amplitude" / (stamp + ".tiff")).string(), cv::IMREAD_UNCHANGED);
         EXPECT_EQ(cv::norm(amp, f->amplitude, cv::NORM_INF), 0.0);

@@ -14,9 +14,9 @@
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "cairn/frontend/synthetic/renderer.h"
-#include "cairn/frontend/synthetic/scene.h"
-#include "cairn/frontend/synthetic/trajectories.h"
+#include "cairn/datasets/synthetic/renderer.h"
+#include "cairn/datasets/synthetic/scene.h"
+#include "cairn/datasets/synthetic/trajectories.h"
 #include "cairn/graph/error.h"
 
 namespace cairn::synthetic {

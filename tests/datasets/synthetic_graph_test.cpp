@@ -1,4 +1,4 @@
-#include "cairn/graph/synthetic_graph.h"
+#include "cairn/datasets/synthetic_graph.h"
 
 #include <chrono>
 #include <cmath>

@@ -1,4 +1,7 @@
-// Fringe simulation on a synthetic scene and the camera/projector visibility masks.
+// Fringe simulation on a synthetic scene and the camera/projector visibility mask.
+
+#include "cairn/datasets/synthetic/structured_light.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -6,13 +9,12 @@
 #include <type_traits>
 #include <vector>
 
-#include "cairn/frontend/structured_light.h"
-#include "cairn/frontend/synthetic/noise.h"
-#include "cairn/frontend/synthetic/renderer.h"
+#include "cairn/datasets/synthetic/noise.h"
+#include "cairn/datasets/synthetic/renderer.h"
+#include "cairn/frontend/phase_math.h"
 #include "cairn/graph/error.h"
-#include "phase_math.h"
 
-namespace cairn {
+namespace cairn::synthetic {
 namespace {
 
 void CheckCalibration(const ProjectorCalibration& calibration, const char* what) {
@@ -23,9 +25,6 @@ void CheckCalibration(const ProjectorCalibration& calibration, const char* what)
                      ": structured-light calibration: camera.distortion: the renderer is distortion-free");
 }
 
-// Shadow-map tolerance: projector depth in front of the point by more than this -> shadowed.
-inline double ShadowTolerance(double z) { return 0.002 + 0.01 * z; }
-
 // Per camera pixel: lit by the projector (255), and where lit the projector column and the cosine
 // of the incidence angle.
 struct Illumination {
@@ -35,17 +34,17 @@ struct Illumination {
 };
 
 // The projector's view is used only as a shadow map: depth, no shading.
-synthetic::RenderedView ProjectorDepthView(const synthetic::Scene& scene,
+RenderedView ProjectorDepthView(const Scene& scene,
                                            const ProjectorCalibration& calibration,
                                            const Pose3& T_world_camera) {
-  synthetic::RenderOptions options;
+  RenderOptions options;
   options.shade = false;
   options.range_and_ids = false;
-  return synthetic::RenderView(scene, calibration.projector,
+  return RenderView(scene, calibration.projector,
                                T_world_camera * calibration.T_camera_projector, options);
 }
 
-Illumination Illuminate(const synthetic::RenderedView& cam, const synthetic::RenderedView& proj,
+Illumination Illuminate(const RenderedView& cam, const RenderedView& proj,
                         const ProjectorCalibration& cal) {
   const int W = cal.camera.width, H = cal.camera.height;
   Illumination out;
@@ -93,7 +92,7 @@ Illumination Illuminate(const synthetic::RenderedView& cam, const synthetic::Ren
       const int iu = std::min(static_cast<int>(up + 0.5), pc.width - 1);
       const int iv = std::min(static_cast<int>(vp + 0.5), pc.height - 1);
       const double zp = zbuf[static_cast<std::size_t>(iv) * zbuf_stride + static_cast<std::size_t>(iu)];
-      if (zp > 0.0 && zp < Pp.z() - ShadowTolerance(Pp.z())) continue;  // shadowed
+      if (zp > 0.0 && zp < Pp.z() - ProjectorShadowTolerance(Pp.z())) continue;  // shadowed
       lit[u] = 255;
       up_row[u] = up;
       cos_row[u] = cos_inc;
@@ -161,18 +160,18 @@ void FringeGroupRows(int W, const double* base, const double* half, const double
 
 }  // namespace
 
-cv::Mat ProjectorVisibility(const synthetic::Scene& scene, const ProjectorCalibration& calibration,
+cv::Mat ProjectorVisibility(const Scene& scene, const ProjectorCalibration& calibration,
                             const Pose3& T_world_camera) {
   CheckCalibration(calibration, "ProjectorVisibility");
-  const auto cam = synthetic::RenderView(scene, calibration.camera, T_world_camera);
+  const auto cam = RenderView(scene, calibration.camera, T_world_camera);
   const auto proj =
       ProjectorDepthView(scene, calibration, T_world_camera);
   return Illuminate(cam, proj, calibration).lit;
 }
 
-Frame SimulateStructuredLight(const synthetic::Scene& scene, const ProjectorCalibration& calibration,
-                              const Pose3& T_world_camera, const StructuredLightNoise& noise,
-                              std::uint64_t seed, cv::Mat* both_visible, const DecodeOptions& decode) {
+SimulatedFrame SimulateStructuredLight(const Scene& scene, const ProjectorCalibration& calibration,
+                                       const Pose3& T_world_camera, const StructuredLightNoise& noise,
+                                       std::uint64_t seed, cv::Mat* both_visible, const DecodeOptions& decode) {
   CheckCalibration(calibration, "SimulateStructuredLight");
   if (!(noise.grey_noise_std >= 0.0) || !std::isfinite(noise.grey_noise_std) || !std::isfinite(noise.ambient) ||
       !std::isfinite(noise.projector_gain) || noise.ambient < 0.0 || noise.projector_gain < 0.0 ||
@@ -181,7 +180,7 @@ Frame SimulateStructuredLight(const synthetic::Scene& scene, const ProjectorCali
     throw InputError("SimulateStructuredLight: noise: grey_noise_std, ambient and projector_gain must be "
                      "finite and non-negative, exposure_percentile in [0, 1], exposure_target in (0, 255]");
   const FringeDecoder decoder(calibration, decode);  // validates the options before the work
-  const auto cam = synthetic::RenderView(scene, calibration.camera, T_world_camera);
+  const auto cam = RenderView(scene, calibration.camera, T_world_camera);
   const auto proj =
       ProjectorDepthView(scene, calibration, T_world_camera);
   const Illumination light = Illuminate(cam, proj, calibration);
@@ -213,7 +212,7 @@ Frame SimulateStructuredLight(const synthetic::Scene& scene, const ProjectorCali
   for (auto& m : images) m.create(H, W, noise.quantize_8bit ? CV_8UC1 : CV_32FC1);
   // Row by row: the per-pixel terms once, then per group one sincos per pixel and 3 W deviates.
   // Noise is drawn for every pixel, surface or not, so a pixel's noise does not depend on the scene.
-  synthetic::NormalSampler gauss(seed);
+  NormalSampler gauss(seed);
   const double sigma = noise.grey_noise_std;
   const std::size_t w = static_cast<std::size_t>(W);
   std::vector<double> base(w), half(w), cos_phi(w), sin_phi(w), deviates(3 * w, 0.0);
@@ -246,114 +245,20 @@ Frame SimulateStructuredLight(const synthetic::Scene& scene, const ProjectorCali
   }
 
   const DecodedFringes decoded = decoder.Decode(images);
-  Frame frame;
+  SimulatedFrame out;
+  Frame& frame = out.frame;
   frame.image = cam.color;
   frame.depth = decoded.depth;
   frame.valid = decoded.valid;
   frame.camera = calibration.camera;
   frame.fringe = std::move(images);
-  frame.T_world_camera_truth = T_world_camera;
-  frame.depth_truth = cam.depth;
-  frame.object_ids = cam.object_ids;
-  frame.face_ids = cam.face_ids;
   frame.source = "synthetic structured light";
+  out.truth.T_world_camera = T_world_camera;
+  out.truth.depth = cam.depth;
+  out.truth.object_ids = cam.object_ids;
+  out.truth.face_ids = cam.face_ids;
   if (both_visible) *both_visible = light.lit;
-  return frame;
+  return out;
 }
 
-cv::Mat ProjectorVisibilityFromDepth(const cv::Mat& depth_in, const ProjectorCalibration& cal) {
-  std::string why;
-  if (!cal.IsValid(&why)) throw InputError("ProjectorVisibilityFromDepth: structured-light calibration: " + why);
-  if (depth_in.empty() || depth_in.channels() != 1)
-    throw InputError("ProjectorVisibilityFromDepth: depth must be a single-channel image");
-  cv::Mat depth;
-  depth_in.convertTo(depth, CV_64F);
-  const int W = depth.cols, H = depth.rows;
-  if (W != cal.camera.width || H != cal.camera.height)
-    throw InputError("ProjectorVisibilityFromDepth: depth size " + std::to_string(W) + "x" + std::to_string(H) +
-                     " does not match the calibrated camera " + std::to_string(cal.camera.width) + "x" +
-                     std::to_string(cal.camera.height));
-  const PinholeCamera& pc = cal.projector;
-  const Pose3 T_pc = cal.T_camera_projector.inverse();
-  const Eigen::Matrix3d R = T_pc.rotationMatrix();
-  const Eigen::Vector3d& t = T_pc.translation;
-
-  // Camera points and their projector coordinates.
-  std::vector<Eigen::Vector3d> P(static_cast<std::size_t>(W) * H), Q(P.size());  // Q = (u_p, v_p, z_p)
-  std::vector<char> has(P.size(), 0);
-  for (int v = 0; v < H; ++v)
-    for (int u = 0; u < W; ++u) {
-      const double z = depth.at<double>(v, u);
-      if (!(z > 0.0) || !std::isfinite(z)) continue;
-      const std::size_t i = static_cast<std::size_t>(v) * W + u;
-      P[i] = cal.camera.Backproject(u, v, z);
-      const Eigen::Vector3d Pp = R * P[i] + t;
-      if (Pp.z() <= 0.0) continue;
-      Q[i] = Eigen::Vector3d(pc.fx * Pp.x() / Pp.z() + pc.cx, pc.fy * Pp.y() / Pp.z() + pc.cy, Pp.z());
-      has[i] = 1;
-    }
-  auto continuous = [&](std::size_t a, std::size_t b) {
-    if (!has[a] || !has[b]) return false;
-    const double za = P[a].z(), zb = P[b].z();
-    return std::abs(za - zb) < 0.02 * std::min(za, zb);
-  };
-
-  // Rasterise the depth mesh into the projector z-buffer.
-  cv::Mat zbuf(pc.height, pc.width, CV_64FC1, cv::Scalar(std::numeric_limits<double>::infinity()));
-  auto raster = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
-    const double area = (b.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (b.y() - a.y());
-    if (std::abs(area) < 1e-12) return;
-    const int u0 = std::max(0, static_cast<int>(std::ceil(std::min({a.x(), b.x(), c.x()}))));
-    const int u1 = std::min(pc.width - 1, static_cast<int>(std::floor(std::max({a.x(), b.x(), c.x()}))));
-    const int v0 = std::max(0, static_cast<int>(std::ceil(std::min({a.y(), b.y(), c.y()}))));
-    const int v1 = std::min(pc.height - 1, static_cast<int>(std::floor(std::max({a.y(), b.y(), c.y()}))));
-    for (int y = v0; y <= v1; ++y)
-      for (int x = u0; x <= u1; ++x) {
-        const double w0 = ((b.x() - x) * (c.y() - y) - (c.x() - x) * (b.y() - y)) / area;
-        const double w1 = ((c.x() - x) * (a.y() - y) - (a.x() - x) * (c.y() - y)) / area;
-        const double w2 = 1.0 - w0 - w1;
-        if (w0 < -1e-9 || w1 < -1e-9 || w2 < -1e-9) continue;
-        const double z = w0 * a.z() + w1 * b.z() + w2 * c.z();
-        double& cell = zbuf.at<double>(y, x);
-        if (z < cell) cell = z;
-      }
-  };
-  for (int v = 0; v + 1 < H; ++v)
-    for (int u = 0; u + 1 < W; ++u) {
-      const std::size_t i00 = static_cast<std::size_t>(v) * W + u, i10 = i00 + 1, i01 = i00 + W, i11 = i01 + 1;
-      if (continuous(i00, i10) && continuous(i00, i01) && continuous(i10, i01)) raster(Q[i00], Q[i10], Q[i01]);
-      if (continuous(i11, i10) && continuous(i11, i01) && continuous(i10, i01)) raster(Q[i10], Q[i11], Q[i01]);
-    }
-
-  const Eigen::Vector3d projector_centre = cal.T_camera_projector.translation;
-  cv::Mat visible = cv::Mat::zeros(H, W, CV_8UC1);
-  for (int v = 0; v < H; ++v)
-    for (int u = 0; u < W; ++u) {
-      const std::size_t i = static_cast<std::size_t>(v) * W + u;
-      if (!has[i]) continue;
-      const Eigen::Vector3d& q = Q[i];
-      if (!(q.x() >= -0.5 && q.x() < pc.width - 0.5 && q.y() >= -0.5 && q.y() < pc.height - 0.5)) continue;
-      // Normal from the continuous neighbours (one-sided differences).
-      const std::size_t left = u > 0 ? i - 1 : i, right = u + 1 < W ? i + 1 : i;
-      const std::size_t up = v > 0 ? i - W : i, down = v + 1 < H ? i + W : i;
-      Eigen::Vector3d du = Eigen::Vector3d::Zero(), dv = Eigen::Vector3d::Zero();
-      if (right != i && continuous(i, right)) du = P[right] - P[i];
-      else if (left != i && continuous(i, left)) du = P[i] - P[left];
-      if (down != i && continuous(i, down)) dv = P[down] - P[i];
-      else if (up != i && continuous(i, up)) dv = P[i] - P[up];
-      const Eigen::Vector3d n = du.cross(dv);
-      if (n.norm() > 0.0) {
-        Eigen::Vector3d nn = n.normalized();
-        if (nn.dot(-P[i]) < 0.0) nn = -nn;  // face the camera
-        if (!(nn.dot(projector_centre - P[i]) > 0.0)) continue;
-      }
-      const int iu = std::clamp(static_cast<int>(std::lround(q.x())), 0, pc.width - 1);
-      const int iv = std::clamp(static_cast<int>(std::lround(q.y())), 0, pc.height - 1);
-      const double zb = zbuf.at<double>(iv, iu);
-      if (std::isfinite(zb) && zb < q.z() - ShadowTolerance(q.z())) continue;
-      visible.at<unsigned char>(v, u) = 255;
-    }
-  return visible;
-}
-
-}  // namespace cairn
+}  // namespace cairn::synthetic

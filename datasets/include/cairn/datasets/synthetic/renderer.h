@@ -18,8 +18,8 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
+#include "cairn/datasets/synthetic/scene.h"
 #include "cairn/frontend/camera.h"
-#include "cairn/frontend/synthetic/scene.h"
 
 namespace cairn::synthetic {
 

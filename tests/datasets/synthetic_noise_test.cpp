@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "cairn/frontend/synthetic/noise.h"
+#include "cairn/datasets/synthetic/noise.h"
 
 namespace cairn::synthetic {
 namespace {

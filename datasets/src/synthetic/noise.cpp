@@ -1,6 +1,6 @@
 // Ziggurat normal sampler (synthetic/noise.h).
 
-#include "cairn/frontend/synthetic/noise.h"
+#include "cairn/datasets/synthetic/noise.h"
 
 #include <cmath>
 

@@ -25,7 +25,7 @@
 #include <optional>
 #include <string>
 
-#include "cairn/frontend/synthetic/scene.h"
+#include "cairn/datasets/synthetic/scene.h"
 #include "cairn/graph/pose.h"
 #include "cairn/graph/trajectory.h"
 

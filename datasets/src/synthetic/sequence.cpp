@@ -1,6 +1,6 @@
 // Synthetic sequences on the fly and on disk (synthetic/sequence.h).
 
-#include "cairn/frontend/synthetic/sequence.h"
+#include "cairn/datasets/synthetic/sequence.h"
 
 #include <chrono>
 #include <cmath>
@@ -11,8 +11,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cairn/datasets/synthetic/image_files.h"
 #include "cairn/frontend/camera_io.h"
-#include "cairn/frontend/synthetic/image_files.h"
+#include "cairn/datasets/synthetic/image_files.h"
 #include "cairn/frontend/tum_rgbd_writer.h"
 #include "cairn/graph/error.h"
 
@@ -122,14 +123,16 @@ SequenceStats WriteSequence(const std::string& dir, const Scene& scene, const Tr
   for (std::size_t i = 0; i < trajectory.size(); ++i) {
     const auto t0 = Clock::now();
     cv::Mat visible;
-    const Frame frame = SimulateFrame(scene, options.camera, trajectory[i].T_world_body, trajectory[i].timestamp,
-                                      options.sensor, MixSeed(options.noise_seed, i), sl ? &visible : nullptr);
+    const SimulatedFrame simulated =
+        SimulateFrame(scene, options.camera, trajectory[i].T_world_body, trajectory[i].timestamp, options.sensor,
+                      MixSeed(options.noise_seed, i), sl ? &visible : nullptr);
+    const Frame& frame = simulated.frame;
     const auto t1 = Clock::now();
     const std::string stamp = StampName(trajectory[i].timestamp);
     tum.Add(stamp, frame.image, frame.depth);
-    WriteTiff(root + "depth_gt/" + stamp + ".tiff", frame.depth_truth);
-    WriteTiff(root + "ids/" + stamp + ".tiff", frame.object_ids);
-    WriteTiff(root + "faces/" + stamp + ".tiff", frame.face_ids);
+    WriteTiff(root + "depth_gt/" + stamp + ".tiff", simulated.truth.depth);
+    WriteTiff(root + "ids/" + stamp + ".tiff", simulated.truth.object_ids);
+    WriteTiff(root + "faces/" + stamp + ".tiff", simulated.truth.face_ids);
     if (tof) WriteTiff(root + "amplitude/" + stamp + ".tiff", frame.amplitude);
     if (sl) {
       fringe_txt->stream() << stamp;
@@ -163,17 +166,20 @@ SyntheticSource::SyntheticSource(Scene scene, Trajectory trajectory, SequenceOpt
   if (!options_.camera.IsValid(&error)) throw InputError("SyntheticSource: camera: " + error);
 }
 
-Frame SyntheticSource::FrameAt(std::size_t i) const {
+SimulatedFrame SyntheticSource::FrameAt(std::size_t i) const {
   if (i >= trajectory_.size()) throw InputError("SyntheticSource: frame " + std::to_string(i) + " out of range");
-  Frame f = SimulateFrame(scene_, options_.camera, trajectory_[i].T_world_body, trajectory_[i].timestamp,
-                          options_.sensor, MixSeed(options_.noise_seed, i));
-  f.source = "synthetic/" + StampName(trajectory_[i].timestamp);
+  SimulatedFrame f = SimulateFrame(scene_, options_.camera, trajectory_[i].T_world_body, trajectory_[i].timestamp,
+                                   options_.sensor, MixSeed(options_.noise_seed, i));
+  f.frame.source = "synthetic/" + StampName(trajectory_[i].timestamp);
   return f;
 }
 
 std::optional<Frame> SyntheticSource::Next() {
+  last_truth_.reset();
   if (next_ >= trajectory_.size()) return std::nullopt;
-  return FrameAt(next_++);
+  SimulatedFrame f = FrameAt(next_++);
+  last_truth_ = std::move(f.truth);
+  return std::move(f.frame);
 }
 
 }  // namespace cairn::synthetic

@@ -1,5 +1,6 @@
 #pragma once
-// Branch-free cos/sin and atan2 for the fringe simulation and decoding (not installed). libm's
+// Branch-free cos/sin and atan2 for fringe decoding (structured_light.h) and the fringe simulation
+// (cairn::datasets, which must render with the same cos/sin to give the same images). libm's
 // versions were a third of a structured-light frame (15 cos per pixel to render the patterns, 5
 // atan2 per pixel to decode them); these are inline polynomials, accurate to 1e-13 (sincos, double)
 // and 2e-7 rad (atan2, float: the images are 8-bit or float, the phases are stored as float).

@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
-#include "cairn/frontend/synthetic/image_files.h"
+#include "cairn/datasets/synthetic/image_files.h"
 #include "cairn/graph/error.h"
 
 namespace cairn::synthetic {

@@ -1,12 +1,12 @@
 // Depth-sensor models for synthetic views (synthetic/sensor_models.h).
 
-#include "cairn/frontend/synthetic/sensor_models.h"
+#include "cairn/datasets/synthetic/sensor_models.h"
 
 #include <algorithm>
 #include <cmath>
 #include <vector>
 
-#include "cairn/frontend/synthetic/noise.h"
+#include "cairn/datasets/synthetic/noise.h"
 #include "cairn/graph/error.h"
 
 namespace cairn::synthetic {
@@ -209,25 +209,27 @@ cv::Mat NoisyColor(const cv::Mat& color, double sigma, std::uint64_t seed) {
   return out;
 }
 
-Frame SimulateFrame(const Scene& scene, const PinholeCamera& camera, const Pose3& T_world_camera,
-                    double timestamp, const SensorConfig& sensor, std::uint64_t seed, cv::Mat* visible) {
-  Frame frame;
+SimulatedFrame SimulateFrame(const Scene& scene, const PinholeCamera& camera, const Pose3& T_world_camera,
+                             double timestamp, const SensorConfig& sensor, std::uint64_t seed, cv::Mat* visible) {
   if (sensor.model == SensorModel::kStructuredLight) {
     ProjectorCalibration rig = sensor.rig;
     rig.camera = camera;
-    frame = SimulateStructuredLight(scene, rig, T_world_camera, sensor.structured_light_noise,
-                                    MixSeed(seed, 0x5117), visible, sensor.decode);
+    SimulatedFrame out = SimulateStructuredLight(scene, rig, T_world_camera, sensor.structured_light_noise,
+                                                 MixSeed(seed, 0x5117), visible, sensor.decode);
+    Frame& frame = out.frame;
     frame.timestamp = timestamp;
     if (frame.image.channels() == 3) frame.image = NoisyColor(frame.image, sensor.color_noise_sigma, MixSeed(seed, 2));
-    return frame;
+    return out;
   }
   const RenderedView view = RenderView(scene, camera, T_world_camera);
+  SimulatedFrame out;
+  out.truth.T_world_camera = T_world_camera;
+  out.truth.depth = view.depth;
+  out.truth.object_ids = view.object_ids;
+  out.truth.face_ids = view.face_ids;
+  Frame& frame = out.frame;
   frame.timestamp = timestamp;
   frame.camera = camera;
-  frame.T_world_camera_truth = T_world_camera;
-  frame.depth_truth = view.depth;
-  frame.object_ids = view.object_ids;
-  frame.face_ids = view.face_ids;
   frame.image = NoisyColor(view.color, sensor.color_noise_sigma, MixSeed(seed, 2));
   switch (sensor.model) {
     case SensorModel::kNone: frame.depth = view.depth.clone(); break;
@@ -241,7 +243,7 @@ Frame SimulateFrame(const Scene& scene, const PinholeCamera& camera, const Pose3
     case SensorModel::kStructuredLight: break;
   }
   frame.valid = frame.depth > 0.0f;
-  return frame;
+  return out;
 }
 
 }  // namespace cairn::synthetic

@@ -1,7 +1,7 @@
 // Fast PNG and TIFF encoders (synthetic/image_files.h): PNG (ISO/IEC 15948), TIFF 6.0 with Adobe
 // deflate, zlib streams (RFC 1950) of deflate blocks with dynamic Huffman codes (RFC 1951).
 
-#include "cairn/frontend/synthetic/image_files.h"
+#include "cairn/datasets/synthetic/image_files.h"
 
 #include <algorithm>
 #include <array>

@@ -25,7 +25,7 @@
 //   or A >= saturation, or beyond the unambiguous range, have no depth. The amplitude image is
 //   noise-free A (clamped at saturation), returned in Frame::amplitude.
 //
-// structured-light: the three-step phase-shift rig of seed 000 (structured_light.h,
+// structured-light: the three-step phase-shift rig of seed 000 (synthetic/structured_light.h,
 //   SimulateStructuredLight): fringe images rendered from the projector model, decoded to depth.
 //
 // Colour noise (every model): c_meas = clamp(round(c + N(0, sigma^2)), 0, 255) per channel
@@ -36,11 +36,13 @@
 
 #include <opencv2/core.hpp>
 
+#include "cairn/datasets/synthetic/renderer.h"
+#include "cairn/datasets/synthetic/scene.h"
+#include "cairn/datasets/synthetic/simulated_frame.h"
+#include "cairn/datasets/synthetic/structured_light.h"
 #include "cairn/frontend/camera_io.h"
 #include "cairn/frontend/frame.h"
 #include "cairn/frontend/structured_light.h"
-#include "cairn/frontend/synthetic/renderer.h"
-#include "cairn/frontend/synthetic/scene.h"
 
 namespace cairn::synthetic {
 
@@ -102,13 +104,13 @@ TofMeasurement TofDepth(const RenderedView& view, const PinholeCamera& camera, c
 // The colour image with Gaussian noise (CV_8UC3 in, CV_8UC3 out).
 cv::Mat NoisyColor(const cv::Mat& color, double sigma, std::uint64_t seed);
 
-// Renders the scene at T_world_camera and applies the sensor: the Frame has image (noisy colour),
-// depth (+ valid), camera, amplitude (tof), fringe (structured light), T_world_camera_truth,
-// depth_truth, object_ids and face_ids. `visible` (optional, structured light) receives the mask
-// of pixels seen by both camera and projector. For structured light the camera must be the rig's
-// camera (SensorConfig::rig.camera). Throws InputError for an invalid camera.
-Frame SimulateFrame(const Scene& scene, const PinholeCamera& camera, const Pose3& T_world_camera,
-                    double timestamp, const SensorConfig& sensor, std::uint64_t seed,
-                    cv::Mat* visible = nullptr);
+// Renders the scene at T_world_camera and applies the sensor: the frame has image (noisy colour),
+// depth (+ valid), camera, amplitude (tof) and fringe (structured light); its truth has the pose,
+// the noise-free depth, object_ids and face_ids. `visible` (optional, structured light) receives
+// the mask of pixels seen by both camera and projector. For structured light the camera must be
+// the rig's camera (SensorConfig::rig.camera). Throws InputError for an invalid camera.
+SimulatedFrame SimulateFrame(const Scene& scene, const PinholeCamera& camera, const Pose3& T_world_camera,
+                             double timestamp, const SensorConfig& sensor, std::uint64_t seed,
+                             cv::Mat* visible = nullptr);
 
 }  // namespace cairn::synthetic

@@ -1,6 +1,6 @@
 // Rubble-scene generation and the scene JSON format (synthetic/scene.h).
 
-#include "cairn/frontend/synthetic/scene.h"
+#include "cairn/datasets/synthetic/scene.h"
 
 #include <algorithm>
 #include <cmath>

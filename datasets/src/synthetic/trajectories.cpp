@@ -1,6 +1,6 @@
 // Synthetic camera trajectories (synthetic/trajectories.h).
 
-#include "cairn/frontend/synthetic/trajectories.h"
+#include "cairn/datasets/synthetic/trajectories.h"
 
 #include <cmath>
 #include <fstream>

@@ -21,11 +21,13 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 
+#include "cairn/datasets/synthetic/scene.h"
+#include "cairn/datasets/synthetic/sensor_models.h"
+#include "cairn/datasets/synthetic/simulated_frame.h"
 #include "cairn/frontend/frame.h"
-#include "cairn/frontend/synthetic/scene.h"
-#include "cairn/frontend/synthetic/sensor_models.h"
 #include "cairn/graph/trajectory.h"
 
 namespace cairn::synthetic {
@@ -56,15 +58,16 @@ struct SequenceStats {
 SequenceStats WriteSequence(const std::string& dir, const Scene& scene, const Trajectory& trajectory,
                             const SequenceOptions& options);
 
-// Renders frames on the fly, exactly as WriteSequence writes them.
+// Renders frames on the fly, exactly as WriteSequence writes them; LastTruth() has every frame's truth.
 class SyntheticSource : public FrameSource {
  public:
   SyntheticSource(Scene scene, Trajectory trajectory, SequenceOptions options);
   std::optional<Frame> Next() override;
+  const FrameTruth* LastTruth() const override { return last_truth_ ? &*last_truth_ : nullptr; }
   std::size_t Size() const override { return trajectory_.size(); }
   const PinholeCamera& Camera() const override { return options_.camera; }
-  // Frame i (any order).
-  Frame FrameAt(std::size_t i) const;
+  // Frame i and its truth (any order).
+  SimulatedFrame FrameAt(std::size_t i) const;
   const Scene& scene() const { return scene_; }
   const Trajectory& trajectory() const { return trajectory_; }
 
@@ -72,6 +75,7 @@ class SyntheticSource : public FrameSource {
   Scene scene_;
   Trajectory trajectory_;
   SequenceOptions options_;
+  std::optional<FrameTruth> last_truth_;
   std::size_t next_ = 0;
 };
 
