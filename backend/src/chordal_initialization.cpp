@@ -1,3 +1,4 @@
+// Over 400 lines: 2D and 3D share the rotation and translation systems.
 // Chordal initialisation, Carlone et al. ICRA 2015 (see initialization.h).
 //
 // Both linear systems share one sparsity pattern, the graph of the unknown vertices: the

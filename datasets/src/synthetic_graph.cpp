@@ -1,3 +1,4 @@
+// Over 400 lines: the three graph skeletons share one noise and information assembly.
 #include "cairn/datasets/synthetic_graph.h"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// Over 400 lines: the TUM lists, association and loading share the list parsers.
 #include "cairn/frontend/tum_rgbd_source.h"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// Over 400 lines: the reader and writer share the 2D and 3D records' tags and formats.
 #include "cairn/graph/g2o_io.h"
 
 #include <algorithm>

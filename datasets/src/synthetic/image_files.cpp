@@ -1,3 +1,4 @@
+// Over 400 lines: the PNG and TIFF encoders share their deflate and checksum core.
 // Fast PNG and TIFF encoders (synthetic/image_files.h): PNG (ISO/IEC 15948), TIFF 6.0 with Adobe
 // deflate, zlib streams (RFC 1950) of deflate blocks with dynamic Huffman codes (RFC 1951).
 

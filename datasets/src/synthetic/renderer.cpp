@@ -1,3 +1,4 @@
+// Over 400 lines: the rasteriser and its textures share the face parametrisation.
 // Z-buffer rasteriser for synthetic scenes (synthetic/renderer.h).
 
 #include "cairn/datasets/synthetic/renderer.h"

@@ -1,3 +1,4 @@
+// Over 400 lines: scene generation and its JSON format share the primitives.
 // Rubble-scene generation and the scene JSON format (synthetic/scene.h).
 
 #include "cairn/datasets/synthetic/scene.h"

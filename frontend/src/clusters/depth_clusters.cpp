@@ -1,3 +1,4 @@
+// Over 400 lines: option checks and both cluster methods share the depth helpers.
 // Landmark clusters from depth keypoints (seed 000 Sect. 3.2.1 and 3.2.2). The steps are described
 // in depth_clusters.h: foreground.cpp holds step 1 on pixels, depth_edges.cpp step 2,
 // segment_check.cpp the segment test of step 4 (Eqs. 4-7) and link_graph.cpp steps 3-4 with the

@@ -1,3 +1,4 @@
+// Over 400 lines: surfaces, association and Gauss-Newton share private types.
 #include "cairn/frontend/icp.h"
 
 #include <algorithm>

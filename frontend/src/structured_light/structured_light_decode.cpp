@@ -1,3 +1,4 @@
+// Over 400 lines: phase, unwrapping and triangulation share the decoder state.
 // Three-step phase decoding (seed 000 Eqs. 1-3), temporal phase unwrapping and camera-projector
 // triangulation. See structured_light.h for the conventions and the choice of unwrapping.
 #include <algorithm>
