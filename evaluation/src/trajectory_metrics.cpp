@@ -12,15 +12,6 @@
 namespace cairn::evaluation {
 namespace {
 
-void CheckSorted(const Trajectory& trajectory, const char* what) {
-  for (std::size_t k = 1; k < trajectory.size(); ++k) {
-    if (!(trajectory[k].timestamp > trajectory[k - 1].timestamp)) {
-      throw InputError(std::string(what) + " trajectory is not sorted by strictly increasing " +
-                       "timestamp (pose " + std::to_string(k) + ")");
-    }
-  }
-}
-
 void CheckFinite(double value, const char* name) {
   if (!std::isfinite(value)) throw InputError(std::string(name) + " must be finite");
 }
@@ -189,8 +180,8 @@ RpeResult ComputeRpe(const Trajectory& groundtruth, const Trajectory& estimate,
   }
   if (groundtruth.size() < 2) throw InputError("RPE: the ground truth needs at least 2 poses");
   if (estimate.size() < 2) throw InputError("RPE: the estimate needs at least 2 poses");
-  CheckSorted(groundtruth, "RPE: ground-truth");
-  CheckSorted(estimate, "RPE: estimate");
+  CheckIncreasingTimestamps(groundtruth, "RPE: ground-truth");
+  CheckIncreasingTimestamps(estimate, "RPE: estimate");
 
   const std::size_t n_est = estimate.size();
   std::vector<double> stamps_gt(groundtruth.size());

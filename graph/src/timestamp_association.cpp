@@ -12,7 +12,13 @@
 namespace cairn {
 namespace {
 
-void CheckSorted(const Trajectory& trajectory, const char* what) {
+void CheckFinite(double value, const char* name) {
+  if (!std::isfinite(value)) throw InputError(std::string(name) + " must be finite");
+}
+
+}  // namespace
+
+void CheckIncreasingTimestamps(const Trajectory& trajectory, const char* what) {
   for (std::size_t k = 1; k < trajectory.size(); ++k) {
     if (!(trajectory[k].timestamp > trajectory[k - 1].timestamp)) {
       throw InputError(std::string(what) + " trajectory is not sorted by strictly increasing " +
@@ -21,20 +27,14 @@ void CheckSorted(const Trajectory& trajectory, const char* what) {
   }
 }
 
-void CheckFinite(double value, const char* name) {
-  if (!std::isfinite(value)) throw InputError(std::string(name) + " must be finite");
-}
-
-}  // namespace
-
 std::vector<std::pair<std::size_t, std::size_t>> AssociateByTimestamp(const Trajectory& first,
                                                                       const Trajectory& second,
                                                                       double max_difference,
                                                                       double offset) {
   CheckFinite(max_difference, "AssociateByTimestamp: max_difference");
   CheckFinite(offset, "AssociateByTimestamp: offset");
-  CheckSorted(first, "AssociateByTimestamp: first");
-  CheckSorted(second, "AssociateByTimestamp: second");
+  CheckIncreasingTimestamps(first, "AssociateByTimestamp: first");
+  CheckIncreasingTimestamps(second, "AssociateByTimestamp: second");
 
   // Candidate generation. For a fixed a, d(b) = a - (b + offset) is non-increasing in b (IEEE
   // rounding is monotone), so the b with -max_difference < d(b) < max_difference form one

@@ -21,6 +21,10 @@ namespace cairn {
 // strictly increasing timestamp (as ReadTumTrajectory returns them); otherwise InputError.
 // Runs in O((N + M + C) log C) for C candidates: only stamps inside the window are visited.
 // offset and max_difference in seconds; offset is added to the second trajectory's stamps.
+// Throws InputError naming `what` ("RPE: estimate") and the first offending pose when the
+// timestamps of `trajectory` are not strictly increasing.
+void CheckIncreasingTimestamps(const Trajectory& trajectory, const char* what);
+
 std::vector<std::pair<std::size_t, std::size_t>> AssociateByTimestamp(const Trajectory& first,
                                                                       const Trajectory& second,
                                                                       double max_difference = 0.02,
