@@ -1,6 +1,6 @@
 #pragma once
 // The picture of `cairn landmarks` (like seed 000 Figs. 8-9): a frame's keypoints and landmark
-// clusters on the left, the keyframe it was registered to on the right, and the cluster matches
+// clusters on the left, its reference keyframe on the right, and the cluster matches
 // between them (green: agree with the registration, red: not), with a caption.
 
 #include <cstddef>
@@ -14,7 +14,7 @@
 
 namespace cairn::evaluation {
 
-// The keyframe a frame was matched against, with the frame it was made from.
+// A frame's reference keyframe and the frame that keyframe holds.
 struct ReferenceView {
   const Frame* frame = nullptr;                // the keyframe's image
   const OdometryKeyframe* keyframe = nullptr;  // its features and clusters

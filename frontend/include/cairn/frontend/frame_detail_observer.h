@@ -1,5 +1,5 @@
 #pragma once
-// What the pipeline extracted from a frame and how it matched the keyframe it was registered to,
+// A frame's keypoints and clusters and its matches to its reference keyframe,
 // for drawing (`cairn landmarks`, the recall bench's dumps): an observer of the odometry
 // (odometry_observer.h). While attached, every frame gets its landmark clusters.
 #include <vector>

@@ -16,7 +16,7 @@
 
 namespace cairn {
 
-/// A keyframe: its pose estimate, what was extracted from it (what place recognition needs:
+/// A keyframe: its pose estimate, its extracted features (what place recognition needs:
 /// keypoints with descriptors, depth keypoints, landmark clusters), its colour and depth images
 /// while the store keeps them, and the constraint from its predecessor (T_from_to with from =
 /// previous keyframe id, to = this id; absent for the first).
