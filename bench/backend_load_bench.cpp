@@ -33,7 +33,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cairn/store/graph_service.h"
 #include "cairn/dds/config.h"
 #include "cairn/dds/conversions.h"
 #include "cairn/dds/participant.h"
@@ -42,6 +41,7 @@
 #include "cairn/dds/waitset.h"
 #include "cairn/dds/writer.h"
 #include "cairn/nodes/backend_node.h"
+#include "cairn/store/graph_service.h"
 
 namespace {
 

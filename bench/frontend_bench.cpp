@@ -35,8 +35,8 @@ void BM_RenderView(benchmark::State& state) {
     const auto& pose = d.trajectory[(k++ * 37) % d.trajectory.size()].T_world_body;
     benchmark::DoNotOptimize(RenderView(d.scene, camera, pose));
   }
-  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()),
-                                             benchmark::Counter::kIsRate);
+  state.counters["fps"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.SetLabel("640x480, default rubble scene, traverse poses");
 }
 
@@ -53,8 +53,8 @@ void BM_SimulateFrame(benchmark::State& state) {
     benchmark::DoNotOptimize(SimulateFrame(d.scene, camera, d.trajectory[i].T_world_body,
                                            d.trajectory[i].timestamp, sensor, i));
   }
-  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()),
-                                             benchmark::Counter::kIsRate);
+  state.counters["fps"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   static const char* names[] = {"none", "kinect", "tof", "structured-light"};
   state.SetLabel(std::string("640x480, sensor ") + names[state.range(0) & 3]);
 }
@@ -63,12 +63,12 @@ void BM_DecodeFringes(benchmark::State& state) {
   const auto& d = Data();
   SensorConfig sensor;
   sensor.model = SensorModel::kStructuredLight;
-  const Frame frame = SimulateFrame(d.scene, sensor.rig.camera, d.trajectory[0].T_world_body, 0.0,
-                                    sensor, 1).frame;
+  const Frame frame =
+      SimulateFrame(d.scene, sensor.rig.camera, d.trajectory[0].T_world_body, 0.0, sensor, 1).frame;
   const FringeDecoder decoder(sensor.rig);
   for (auto _ : state) benchmark::DoNotOptimize(decoder.Decode(frame.fringe));
-  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()),
-                                             benchmark::Counter::kIsRate);
+  state.counters["fps"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.SetLabel("640x480, " + std::to_string(frame.fringe.size()) + " fringe images per frame");
 }
 
@@ -79,8 +79,8 @@ void BM_EncodeFrameFiles(benchmark::State& state) {
   SensorConfig sensor;
   sensor.model = SensorModel::kStructuredLight;
   cv::Mat visible;
-  const SimulatedFrame simulated =
-      SimulateFrame(d.scene, sensor.rig.camera, d.trajectory[0].T_world_body, 0.0, sensor, 1, &visible);
+  const SimulatedFrame simulated = SimulateFrame(
+      d.scene, sensor.rig.camera, d.trajectory[0].T_world_body, 0.0, sensor, 1, &visible);
   const Frame& frame = simulated.frame;
   cv::Mat depth16;
   frame.depth.convertTo(depth16, CV_16U, 5000.0);
@@ -95,10 +95,11 @@ void BM_EncodeFrameFiles(benchmark::State& state) {
     bytes += EncodeTiff(simulated.truth.object_ids).size();
     bytes += EncodeTiff(simulated.truth.face_ids).size();
   }
-  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()),
-                                             benchmark::Counter::kIsRate);
+  state.counters["fps"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["MB"] = static_cast<double>(bytes) / 1e6;
-  state.SetLabel("640x480 structured-light frame, " + std::to_string(frame.fringe.size() + 6) + " images");
+  state.SetLabel("640x480 structured-light frame, " + std::to_string(frame.fringe.size() + 6) +
+                 " images");
 }
 
 BENCHMARK(BM_RenderView)->Unit(benchmark::kMillisecond);

@@ -33,7 +33,8 @@ KeyframeRecord Keyframe(std::int64_t id) {
   k.T_world_keyframe = Pose3::FromRotationVector(Eigen::Vector3d(0.01 * id, 0.2, -0.1),
                                                  Eigen::Vector3d(0.1 * id, 1.0, 2.0));
   k.clusters.resize(5);  // a few cluster summaries
-  for (std::size_t i = 0; i < k.clusters.size(); ++i) k.clusters[i].id = static_cast<std::uint32_t>(i);
+  for (std::size_t i = 0; i < k.clusters.size(); ++i)
+    k.clusters[i].id = static_cast<std::uint32_t>(i);
   return k;
 }
 

@@ -64,10 +64,11 @@ std::string SharedDatasetsDir() {
 }
 
 [[noreturn]] void Usage(const std::string& error) {
-  std::cerr << "cairn_incremental_replay_bench: " << error << "\n"
-            << "usage: cairn_incremental_replay_bench [FILE.g2o | --synthetic N [--kind KIND]]\n"
-            << "       [--full-every K | --full-on-loop] [--local-hops H] [--local-max-vertices M]\n"
-            << "       [--csv FILE] [--label TEXT]\n";
+  std::cerr
+      << "cairn_incremental_replay_bench: " << error << "\n"
+      << "usage: cairn_incremental_replay_bench [FILE.g2o | --synthetic N [--kind KIND]]\n"
+      << "       [--full-every K | --full-on-loop] [--local-hops H] [--local-max-vertices M]\n"
+      << "       [--csv FILE] [--label TEXT]\n";
   std::exit(2);
 }
 
@@ -112,8 +113,8 @@ Args ParseArgs(int argc, char** argv) {
 struct Sample {
   std::size_t vertices = 0;  // in the optimiser after this update
   bool full = false;
-  bool new_vertex = false;   // local update after a constraint that brought a new vertex
-  double seconds = 0.0;      // wall time of Add* + Update
+  bool new_vertex = false;  // local update after a constraint that brought a new vertex
+  double seconds = 0.0;     // wall time of Add* + Update
   int iterations = 0;
   std::size_t free_poses = 0;
 };
@@ -202,8 +203,8 @@ Result Replay(const cairn::BasicPoseGraph<PoseT>& graph, const Args& args) {
     if (!new_vertex) vertex_had_loop = true;
 
     // End of this vertex's batch of constraints?
-    const bool batch_end =
-        k + 1 == order.size() || std::max(order[k + 1].from, order[k + 1].to) != std::max(c.from, c.to);
+    const bool batch_end = k + 1 == order.size() ||
+                           std::max(order[k + 1].from, order[k + 1].to) != std::max(c.from, c.to);
     bool run_full = false;
     if (args.full_on_loop) {
       run_full = batch_end && vertex_had_loop;
@@ -261,17 +262,19 @@ void Report(const Result& r, const Args& args, const std::string& name, int dime
                                   : std::string("no full updates during the replay");
   std::printf("### Incremental replay: %s (%dD, %zu vertices, %zu constraints; %s)\n\n",
               name.c_str(), dimension, r.vertices, r.constraints, cadence.c_str());
-  std::printf("Replay wall time %.2f s: %zu local updates, %zu full updates%s.\n\n",
-              r.replay_seconds, local.size(), full.size(),
-              r.unusable_updates ? (", " + std::to_string(r.unusable_updates) +
-                                    " updates reported not usable").c_str()
-                                 : "");
+  std::printf(
+      "Replay wall time %.2f s: %zu local updates, %zu full updates%s.\n\n", r.replay_seconds,
+      local.size(), full.size(),
+      r.unusable_updates
+          ? (", " + std::to_string(r.unusable_updates) + " updates reported not usable").c_str()
+          : "");
 
   // Local-update latency binned by graph size.
   const std::size_t n = std::max<std::size_t>(r.vertices, 1);
   std::size_t width = n <= 1500 ? 250 : n <= 3000 ? 500 : 1000;
-  std::printf("Local updates (ms; \"odometry\" = the constraint brought a new vertex, \"loop\" = it "
-              "joined two existing ones):\n\n");
+  std::printf(
+      "Local updates (ms; \"odometry\" = the constraint brought a new vertex, \"loop\" = it "
+      "joined two existing ones):\n\n");
   std::printf("| vertices | updates | odometry p50 | p90 | p99 | max | loop p50 | p99 | max |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
   for (std::size_t lo = 0; lo < n; lo += width) {
@@ -324,8 +327,8 @@ void Report(const Result& r, const Args& args, const std::string& name, int dime
     std::printf("\n");
   }
 
-  const double rel = (r.objective_incremental - r.objective_batch) /
-                     std::max(std::abs(r.objective_batch), 1e-300);
+  const double rel =
+      (r.objective_incremental - r.objective_batch) / std::max(std::abs(r.objective_batch), 1e-300);
   std::printf("| objective (default) | value |\n|---|---|\n");
   std::printf("| incremental, at the end of the replay | %.10g |\n", r.objective_before_final_full);
   std::printf("| incremental, after one final full update (%.1f ms) | %.10g |\n",
@@ -367,14 +370,13 @@ int main(int argc, char** argv) {
       if (!probe) {
         std::printf("_skipped: %s not found (shared datasets absent; use --synthetic N)_\n\n",
                     args.input.c_str());
-        std::cerr << "cairn_incremental_replay_bench: " << args.input
-                  << " not found, skipped\n";
+        std::cerr << "cairn_incremental_replay_bench: " << args.input << " not found, skipped\n";
         return 0;
       }
       graph = cairn::ReadG2o(args.input).graph;
       const auto slash = args.input.find_last_of('/');
-      const auto dir = slash == std::string::npos ? std::string::npos
-                                                  : args.input.find_last_of('/', slash - 1);
+      const auto dir =
+          slash == std::string::npos ? std::string::npos : args.input.find_last_of('/', slash - 1);
       name = dir == std::string::npos ? args.input : args.input.substr(dir + 1);
     }
     if (!args.label.empty()) name = args.label;

@@ -27,6 +27,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
@@ -44,16 +45,16 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/rgbd.hpp>
 
-#include "cairn/evaluation/trajectory_metrics.h"
-#include "cairn/frontend/recall_observer.h"
 #include "cairn/datasets/synthetic/scene.h"
 #include "cairn/datasets/synthetic/sensor_models.h"
 #include "cairn/datasets/synthetic/sequence.h"
 #include "cairn/datasets/synthetic/trajectories.h"
+#include "cairn/evaluation/recall_observer.h"
+#include "cairn/evaluation/trajectory_metrics.h"
 #include "cairn/frontend/tum_rgbd_source.h"
 #include "cairn/frontend/visual_odometry.h"
-#include "synthetic_bench_source.h"
 #include "cairn/graph/trajectory.h"
+#include "synthetic_bench_source.h"
 
 namespace {
 
@@ -61,23 +62,29 @@ using Clock = std::chrono::steady_clock;
 
 // Command-line overrides of the ICP options of the cairn methods (< 0: the default).
 double g_icp_huber = -1, g_icp_boundary = -1;
-int g_keyframe_min_matches = -1, g_flann_checks = -1, g_depth_weighting = -1, g_icp_max_iterations = -1;
-double g_icp_tolerance = -1;  // > 0: both ICP convergence tolerances (metres and radians)
+int g_keyframe_min_matches = -1, g_flann_checks = -1, g_depth_weighting = -1,
+    g_icp_max_iterations = -1;
+double g_icp_tolerance = -1;   // > 0: both ICP convergence tolerances (metres and radians)
 std::string g_synthetic_mode;  // non-empty: the odometry mode of the synthetic runs (default sift)
-int g_min_cluster_keypoints = -1, g_regions_need_members = -1;  // >= 0: DepthClusterOptions overrides
-int g_priority_features = -1, g_max_features = -1, g_priority_candidates = -1;  // >= 0: FeatureOptions
+int g_min_cluster_keypoints = -1,
+    g_regions_need_members = -1;  // >= 0: DepthClusterOptions overrides
+int g_priority_features = -1, g_max_features = -1,
+    g_priority_candidates = -1;  // >= 0: FeatureOptions
 void ApplyOverrides(cairn::OdometryOptions* options) {
   if (g_priority_candidates >= 0) options->features.priority_candidates = g_priority_candidates;
   if (g_priority_features >= 0) options->features.priority_features = g_priority_features;
   if (g_max_features >= 0) options->features.max_features = g_max_features;
-  if (g_min_cluster_keypoints > 0) options->clusters.min_cluster_keypoints = g_min_cluster_keypoints;
-  if (g_regions_need_members >= 0) options->clusters.region_requires_depth_members = g_regions_need_members != 0;
+  if (g_min_cluster_keypoints > 0)
+    options->clusters.min_cluster_keypoints = g_min_cluster_keypoints;
+  if (g_regions_need_members >= 0)
+    options->clusters.region_requires_depth_members = g_regions_need_members != 0;
   if (g_depth_weighting >= 0) options->icp.depth_noise_weighting = g_depth_weighting != 0;
   if (g_flann_checks > 0) options->registration_flann_checks = g_flann_checks;
   if (g_keyframe_min_matches >= 0) options->keyframe_min_matches = g_keyframe_min_matches;
   if (g_icp_huber >= 0) options->icp.huber_k = g_icp_huber;
   if (g_icp_max_iterations > 0) options->icp.max_iterations = g_icp_max_iterations;
-  if (g_icp_tolerance > 0) options->icp.translation_tolerance_m = options->icp.rotation_tolerance_rad = g_icp_tolerance;
+  if (g_icp_tolerance > 0)
+    options->icp.translation_tolerance_m = options->icp.rotation_tolerance_rad = g_icp_tolerance;
   if (g_icp_boundary >= 0) options->icp.boundary_ratio = g_icp_boundary;
 }
 
@@ -96,14 +103,19 @@ double CpuMilliseconds() {
 }
 
 nlohmann::json StagesJson(const cairn::OdometryStageTimes& t) {
-  return {{"detect_intensity", t.detect_intensity}, {"detect_depth", t.detect_depth}, {"cluster", t.cluster},
-          {"match", t.match}, {"ransac", t.ransac}, {"icp", t.icp}, {"total", t.total},
+  return {{"detect_intensity", t.detect_intensity},
+          {"detect_depth", t.detect_depth},
+          {"cluster", t.cluster},
+          {"match", t.match},
+          {"ransac", t.ransac},
+          {"icp", t.icp},
+          {"total", t.total},
           {"evaluation", t.evaluation}};
 }
 
 cairn::OdometryStageTimes Scaled(cairn::OdometryStageTimes t, double factor) {
-  for (double* v : {&t.detect_intensity, &t.detect_depth, &t.cluster, &t.match, &t.ransac, &t.icp, &t.total,
-                    &t.evaluation})
+  for (double* v : {&t.detect_intensity, &t.detect_depth, &t.cluster, &t.match, &t.ransac, &t.icp,
+                    &t.total, &t.evaluation})
     *v *= factor;
   return t;
 }
@@ -111,7 +123,8 @@ cairn::OdometryStageTimes Scaled(cairn::OdometryStageTimes t, double factor) {
 cairn::Pose3 PoseFromRt(const cv::Mat& Rt) {
   Eigen::Matrix4d m;
   cv::cv2eigen(Rt, m);
-  return cairn::Pose3(Eigen::Quaterniond(m.topLeftCorner<3, 3>()).normalized(), m.topRightCorner<3, 1>());
+  return cairn::Pose3(Eigen::Quaterniond(m.topLeftCorner<3, 3>()).normalized(),
+                      m.topRightCorner<3, 1>());
 }
 
 // OpenCV's odometry, frame to frame: Rt maps points of the source (current) frame into the
@@ -129,20 +142,22 @@ RunResult RunOpenCv(const std::vector<cairn::Frame>& frames, cv::Ptr<cv::rgbd::O
     cv::patchNaNs(depth, 0);
     if (!previous_grey.empty()) {
       cv::Mat Rt;
-      const bool ok = odometry->compute(grey, depth, cv::Mat(), previous_grey, previous_depth, cv::Mat(), Rt);
+      const bool ok =
+          odometry->compute(grey, depth, cv::Mat(), previous_grey, previous_depth, cv::Mat(), Rt);
       if (ok) T_world_camera = T_world_camera * PoseFromRt(Rt);
     }
     r.trajectory.push_back({f.timestamp, T_world_camera});
     previous_grey = grey;
     previous_depth = depth;
   }
-  r.ms_per_frame = std::chrono::duration<double, std::milli>(Clock::now() - start).count() / frames.size();
+  r.ms_per_frame =
+      std::chrono::duration<double, std::milli>(Clock::now() - start).count() / frames.size();
   r.cpu_ms_per_frame = (CpuMilliseconds() - cpu_start) / frames.size();
   return r;
 }
 
-RunResult RunCairn(const std::vector<cairn::Frame>& frames, cairn::OdometryMode mode, double detection_scale,
-                   int icp_source_points) {
+RunResult RunCairn(const std::vector<cairn::Frame>& frames, cairn::OdometryMode mode,
+                   double detection_scale, int icp_source_points) {
   cairn::OdometryOptions options = cairn::OdometryOptions::ForMode(mode);
   if (detection_scale > 0) options.features.detection_scale = detection_scale;
   if (icp_source_points >= 0) options.icp.max_source_points = icp_source_points;
@@ -157,7 +172,8 @@ RunResult RunCairn(const std::vector<cairn::Frame>& frames, cairn::OdometryMode 
     stages += out.times;
     r.trajectory.push_back({out.timestamp, out.T_world_camera});
   }
-  r.ms_per_frame = std::chrono::duration<double, std::milli>(Clock::now() - start).count() / frames.size();
+  r.ms_per_frame =
+      std::chrono::duration<double, std::milli>(Clock::now() - start).count() / frames.size();
   r.cpu_ms_per_frame = (CpuMilliseconds() - cpu_start) / frames.size();
   r.stages = Scaled(stages, 1.0 / static_cast<double>(frames.size()));
   r.keyframes = static_cast<int>(odometry.Keyframes().size());
@@ -190,9 +206,9 @@ cv::Mat ReadMat(std::ifstream& in) {
 
 // The frame from the cache file when it exists (its truth: the pose only), else simulated (and
 // cached when a path is given).
-cairn::synthetic::SimulatedFrame CachedFrame(const std::string& path,
-                                             const std::function<cairn::synthetic::SimulatedFrame()>& simulate,
-                                             const cairn::PinholeCamera& camera) {
+cairn::synthetic::SimulatedFrame CachedFrame(
+    const std::string& path, const std::function<cairn::synthetic::SimulatedFrame()>& simulate,
+    const cairn::PinholeCamera& camera) {
   if (!path.empty()) {
     std::ifstream in(path, std::ios::binary);
     if (in) {
@@ -201,8 +217,9 @@ cairn::synthetic::SimulatedFrame CachedFrame(const std::string& path,
       double pose[8];
       in.read(reinterpret_cast<char*>(pose), sizeof(pose));
       f.timestamp = pose[0];
-      cached.truth.T_world_camera = cairn::Pose3(Eigen::Quaterniond(pose[7], pose[4], pose[5], pose[6]),
-                                                 Eigen::Vector3d(pose[1], pose[2], pose[3]));
+      cached.truth.T_world_camera =
+          cairn::Pose3(Eigen::Quaterniond(pose[7], pose[4], pose[5], pose[6]),
+                       Eigen::Vector3d(pose[1], pose[2], pose[3]));
       f.image = ReadMat(in);
       f.depth = ReadMat(in);
       f.valid = ReadMat(in);
@@ -253,16 +270,17 @@ void RunSynthetic(std::size_t frames, const std::string& only_trajectory,
       const SyntheticSource source = RubbleBenchSequence(scene, trajectory_name, frames, model);
       const cairn::Trajectory& truth = source.trajectory();
       cairn::OdometryOptions options = cairn::OdometryOptions::ForMode(
-          g_synthetic_mode.empty() ? cairn::OdometryMode::kSift : cairn::ParseOdometryMode(g_synthetic_mode));
+          g_synthetic_mode.empty() ? cairn::OdometryMode::kSift
+                                   : *cairn::OdometryModeFromString(g_synthetic_mode));
       if (detection_scale > 0) options.features.detection_scale = detection_scale;
       if (icp_source_points >= 0) options.icp.max_source_points = icp_source_points;
       ApplyOverrides(&options);
       cairn::VisualOdometry odometry(options);
-      cairn::RecallObserver recall(options);
+      cairn::evaluation::RecallObserver recall(options);
       odometry.AddObserver(&recall);
       double max_error = 0, odometry_ms = 0;
       int fallbacks = 0;
-      cairn::RecallCounts cluster_recall, keypoint_recall, appearance_recall;
+      cairn::evaluation::RecallCounts cluster_recall, keypoint_recall, appearance_recall;
       cairn::OdometryStageTimes stages;
       cairn::Pose3 T_world_camera;
       double clusters = 0;
@@ -275,22 +293,24 @@ void RunSynthetic(std::size_t frames, const std::string& only_trajectory,
           std::filesystem::create_directories(folder);
           cache_path = folder + "/" + std::to_string(i) + ".bin";
         }
-        const SimulatedFrame simulated = CachedFrame(cache_path, [&] { return source.FrameAt(i); }, source.Camera());
+        const SimulatedFrame simulated = CachedFrame(
+            cache_path, [&] { return source.FrameAt(i); }, source.Camera());
         const cairn::Frame& frame = simulated.frame;
         recall.Expect(simulated.truth);
         const cairn::OdometryFrameResult r = odometry.Process(frame);
-        const cairn::FrameRecall& frame_recall = recall.Last();
+        const cairn::evaluation::FrameRecall& frame_recall = recall.Last();
         odometry_ms += r.times.total;
         stages += r.times;
         fallbacks += r.fallback_reason.empty() ? 0 : 1;
         clusters += r.clusters;
         if (frame_recall.cluster) cluster_recall += *frame_recall.cluster;
         // The appearance-only pass (the seed's matching), before the guided pass replaced it.
-        appearance_recall +=
-            frame_recall.appearance_cluster.value_or(frame_recall.cluster.value_or(cairn::RecallCounts{}));
+        appearance_recall += frame_recall.appearance_cluster.value_or(
+            frame_recall.cluster.value_or(cairn::evaluation::RecallCounts{}));
         if (frame_recall.keypoint) keypoint_recall += *frame_recall.keypoint;
         const cairn::Pose3 T_first_i = truth.front().T_world_body.inverse() * truth[i].T_world_body;
-        max_error = std::max(max_error, (r.T_world_camera.translation - T_first_i.translation).norm());
+        max_error =
+            std::max(max_error, (r.T_world_camera.translation - T_first_i.translation).norm());
         estimates.push_back(r.T_world_camera);
         if (per_frame.is_open()) {
           // The keyframe this frame was registered to (for a new keyframe: its predecessor).
@@ -309,7 +329,7 @@ void RunSynthetic(std::size_t frames, const std::string& only_trajectory,
           line["frame"] = i;
           line["keyframe_frame"] = kf_frame;
           line["is_keyframe"] = r.is_keyframe;
-          line["registration"] = cairn::RegistrationName(r.registration);
+          line["registration"] = cairn::ToString(r.registration);
           line["inliers"] = r.inliers;
           line["matches"] = r.keypoint_matches;
           line["degenerate"] = r.degenerate;
@@ -318,10 +338,12 @@ void RunSynthetic(std::size_t frames, const std::string& only_trajectory,
           per_frame << line.dump() << "\n";
         }
         T_world_camera = r.T_world_camera;
-        std::cerr << "\r" << trajectory_name << " " << ToString(model) << " " << i + 1 << "/" << truth.size() << std::flush;
+        std::cerr << "\r" << trajectory_name << " " << ToString(model) << " " << i + 1 << "/"
+                  << truth.size() << std::flush;
       }
       std::cerr << "\n";
-      const cairn::Pose3 T_first_last = truth.front().T_world_body.inverse() * truth.back().T_world_body;
+      const cairn::Pose3 T_first_last =
+          truth.front().T_world_body.inverse() * truth.back().T_world_body;
       const double final_error = (T_world_camera.translation - T_first_last.translation).norm();
       const double length = PathLength(truth);
       std::cout << nlohmann::json{{"synthetic", trajectory_name},
@@ -341,7 +363,8 @@ void RunSynthetic(std::size_t frames, const std::string& only_trajectory,
                                   {"keypoint_recall", keypoint_recall.Recall()},
                                   {"keypoint_precision", keypoint_recall.Precision()},
                                   {"odometry_ms_per_frame", odometry_ms / truth.size()},
-                                  {"stages_ms_per_frame", StagesJson(Scaled(stages, 1.0 / truth.size()))}}
+                                  {"stages_ms_per_frame",
+                                   StagesJson(Scaled(stages, 1.0 / truth.size()))}}
                        .dump()
                 << std::endl;
     }
@@ -355,22 +378,31 @@ int main(int argc, char** argv) {
   int repeats = 3;
   std::size_t synthetic_frames = 0;
   bool real = true;
-  double detection_scale = 0;  // > 0: OdometryOptions::features.detection_scale of the cairn methods
+  double detection_scale =
+      0;  // > 0: OdometryOptions::features.detection_scale of the cairn methods
   int icp_source_points = -1;  // >= 0: OdometryOptions::icp.max_source_points (0 = all)
-  std::string only;  // run only the real-frame methods whose name contains this
+  std::string only;            // run only the real-frame methods whose name contains this
   std::string only_trajectory, only_sensor;  // synthetic: "traverse" | "loop", a sensor model name
   std::string per_frame_path;                // synthetic: per-frame errors (JSON lines)
   std::string cache_dir;                     // synthetic: rendered frames kept here
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--repeats" && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
-    else if (a == "--synthetic" && i + 1 < argc) synthetic_frames = static_cast<std::size_t>(std::atol(argv[++i]));
-    else if (a == "--no-real") real = false;
-    else if (a == "--only" && i + 1 < argc) only = argv[++i];
-    else if (a == "--detection-scale" && i + 1 < argc) detection_scale = std::atof(argv[++i]);
-    else if (a == "--icp-source-points" && i + 1 < argc) icp_source_points = std::atoi(argv[++i]);
-    else if (a == "--trajectory" && i + 1 < argc) only_trajectory = argv[++i];
-    else if (a == "--sensor" && i + 1 < argc) only_sensor = argv[++i];
+    if (a == "--repeats" && i + 1 < argc)
+      repeats = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--synthetic" && i + 1 < argc)
+      synthetic_frames = static_cast<std::size_t>(std::atol(argv[++i]));
+    else if (a == "--no-real")
+      real = false;
+    else if (a == "--only" && i + 1 < argc)
+      only = argv[++i];
+    else if (a == "--detection-scale" && i + 1 < argc)
+      detection_scale = std::atof(argv[++i]);
+    else if (a == "--icp-source-points" && i + 1 < argc)
+      icp_source_points = std::atoi(argv[++i]);
+    else if (a == "--trajectory" && i + 1 < argc)
+      only_trajectory = argv[++i];
+    else if (a == "--sensor" && i + 1 < argc)
+      only_sensor = argv[++i];
     else if (a == "--per-frame" && i + 1 < argc)
       per_frame_path = argv[++i];
     else if (a == "--cache" && i + 1 < argc)
@@ -383,9 +415,14 @@ int main(int argc, char** argv) {
       g_keyframe_min_matches = std::atoi(argv[++i]);
     else if (a == "--flann-checks" && i + 1 < argc)
       g_flann_checks = std::atoi(argv[++i]);
-    else if (a == "--synthetic-mode" && i + 1 < argc)
+    else if (a == "--synthetic-mode" && i + 1 < argc) {
       g_synthetic_mode = argv[++i];
-    else if (a == "--icp-tolerance" && i + 1 < argc)
+      if (!cairn::OdometryModeFromString(g_synthetic_mode)) {
+        std::fprintf(stderr, "--synthetic-mode: '%s' is not a mode (sift, orb or dsig)\n",
+                     g_synthetic_mode.c_str());
+        return 2;
+      }
+    } else if (a == "--icp-tolerance" && i + 1 < argc)
       g_icp_tolerance = std::atof(argv[++i]);
     else if (a == "--icp-max-iterations" && i + 1 < argc)
       g_icp_max_iterations = std::atoi(argv[++i]);
@@ -401,7 +438,8 @@ int main(int argc, char** argv) {
       g_regions_need_members = std::atoi(argv[++i]);
     else if (a == "--icp-depth-weighting" && i + 1 < argc)
       g_depth_weighting = std::atoi(argv[++i]);
-    else folder = a;
+    else
+      folder = a;
   }
   if (synthetic_frames > 0) {
     try {
@@ -414,7 +452,8 @@ int main(int argc, char** argv) {
   }
   if (!real) return 0;
   if (!std::filesystem::exists(folder)) {
-    std::cerr << "odometry_bench: " << folder << " not found (the shared datasets are absent); skipped\n";
+    std::cerr << "odometry_bench: " << folder
+              << " not found (the shared datasets are absent); skipped\n";
     return 0;
   }
   try {
@@ -424,7 +463,8 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i < source.Size(); ++i) {
       cairn::FrameTruth frame_truth;
       frames.push_back(source.Load(i, &frame_truth));
-      if (frame_truth.T_world_camera) truth.push_back({frames.back().timestamp, *frame_truth.T_world_camera});
+      if (frame_truth.T_world_camera)
+        truth.push_back({frames.back().timestamp, *frame_truth.T_world_camera});
     }
     const cairn::PinholeCamera& c = source.Camera();
     const cv::Mat K = (cv::Mat_<float>(3, 3) << c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1);
@@ -434,9 +474,16 @@ int main(int argc, char** argv) {
       std::function<RunResult()> run;
     };
     const std::vector<Method> methods = {
-        {"cairn sift", [&] { return RunCairn(frames, cairn::OdometryMode::kSift, detection_scale, icp_source_points); }},
-        {"cairn orb", [&] { return RunCairn(frames, cairn::OdometryMode::kOrb, detection_scale, icp_source_points); }},
-        {"opencv RgbdOdometry", [&] { return RunOpenCv(frames, cv::rgbd::RgbdOdometry::create(K)); }},
+        {"cairn sift",
+         [&] {
+           return RunCairn(frames, cairn::OdometryMode::kSift, detection_scale, icp_source_points);
+         }},
+        {"cairn orb",
+         [&] {
+           return RunCairn(frames, cairn::OdometryMode::kOrb, detection_scale, icp_source_points);
+         }},
+        {"opencv RgbdOdometry",
+         [&] { return RunOpenCv(frames, cv::rgbd::RgbdOdometry::create(K)); }},
         {"opencv ICPOdometry", [&] { return RunOpenCv(frames, cv::rgbd::ICPOdometry::create(K)); }},
     };
     for (const Method& m : methods) {
@@ -446,15 +493,17 @@ int main(int argc, char** argv) {
       std::vector<double> cpu;
       for (const RunResult& r : runs) cpu.push_back(r.cpu_ms_per_frame);
       std::sort(cpu.begin(), cpu.end());
-      std::sort(runs.begin(), runs.end(),
-                [](const RunResult& x, const RunResult& y) { return x.ms_per_frame < y.ms_per_frame; });
+      std::sort(runs.begin(), runs.end(), [](const RunResult& x, const RunResult& y) {
+        return x.ms_per_frame < y.ms_per_frame;
+      });
       const RunResult& median = runs[runs.size() / 2];
-      nlohmann::json line{{"method", m.name},
-                          {"frames", frames.size()},
-                          {"ate_rmse_m", cairn::evaluation::ComputeAte(truth, median.trajectory).error.rmse},
-                          {"ms_per_frame_median", median.ms_per_frame},
-                          {"cpu_ms_per_frame_median", cpu[cpu.size() / 2]},
-                          {"repeats", repeats}};
+      nlohmann::json line{
+          {"method", m.name},
+          {"frames", frames.size()},
+          {"ate_rmse_m", cairn::evaluation::ComputeAte(truth, median.trajectory).error.rmse},
+          {"ms_per_frame_median", median.ms_per_frame},
+          {"cpu_ms_per_frame_median", cpu[cpu.size() / 2]},
+          {"repeats", repeats}};
       if (median.stages) line["stages_ms_per_frame"] = StagesJson(*median.stages);
       if (median.keyframes >= 0) line["keyframes"] = median.keyframes;
       std::cout << line.dump() << std::endl;

@@ -29,7 +29,8 @@ std::string SharedDatasetsDir() {
 
 // sphere2500 read once; null when the shared data are absent.
 const cairn::PoseGraph3* Sphere2500() {
-  static const std::unique_ptr<cairn::PoseGraph3> graph = []() -> std::unique_ptr<cairn::PoseGraph3> {
+  static const std::unique_ptr<cairn::PoseGraph3> graph =
+      []() -> std::unique_ptr<cairn::PoseGraph3> {
     const std::string path = SharedDatasetsDir() + "/posegraph/3d/sphere2500.g2o";
     if (!std::ifstream(path)) return nullptr;
     cairn::G2oFile file = cairn::ReadG2o(path);
@@ -46,7 +47,9 @@ const cairn::PoseGraph3& SyntheticSphere(std::size_t poses) {
     cairn::SyntheticGraphOptions options;
     options.kind = cairn::SyntheticKind::kSphere;
     options.poses = poses;
-    it = cache.emplace(poses, std::get<cairn::PoseGraph3>(cairn::GenerateSyntheticGraph(options).noisy))
+    it = cache
+             .emplace(poses,
+                      std::get<cairn::PoseGraph3>(cairn::GenerateSyntheticGraph(options).noisy))
              .first;
   }
   return it->second;
@@ -65,8 +68,8 @@ const cairn::PoseGraph3* Select(benchmark::State& state) {
 
 void Label(benchmark::State& state, const cairn::PoseGraph3& graph) {
   state.SetLabel((state.range(0) == 0 ? std::string("sphere2500") : "synthetic sphere") + ", " +
-                 std::to_string(graph.numVertices()) + " poses, " +
-                 std::to_string(graph.numConstraints()) + " edges");
+                 std::to_string(graph.NumVertices()) + " poses, " +
+                 std::to_string(graph.NumConstraints()) + " edges");
 }
 
 template <cairn::ObjectiveKind kKind>
@@ -75,14 +78,18 @@ void BM_EvaluateObjective(benchmark::State& state) {
   if (graph == nullptr) return;
   for (auto _ : state) benchmark::DoNotOptimize(cairn::EvaluateObjective(*graph, kKind));
   Label(state, *graph);
-  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(graph->numConstraints()));
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(graph->NumConstraints()));
 }
 BENCHMARK_TEMPLATE(BM_EvaluateObjective, cairn::ObjectiveKind::kDefault)
-    ->Arg(0)->Arg(10000)->Unit(benchmark::kMillisecond);
+    ->Arg(0)
+    ->Arg(10000)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_EvaluateObjective, cairn::ObjectiveKind::kG2o)
-    ->Arg(0)->Unit(benchmark::kMillisecond);
+    ->Arg(0)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_EvaluateObjective, cairn::ObjectiveKind::kSeSync)
-    ->Arg(0)->Unit(benchmark::kMillisecond);
+    ->Arg(0)
+    ->Unit(benchmark::kMillisecond);
 
 void BM_InitializeChordal(benchmark::State& state) {
   const cairn::PoseGraph3* graph = Select(state);

@@ -19,6 +19,7 @@ PACKAGES=(
   nlohmann-json3-dev      # JSON
   libgtest-dev libgmock-dev
   libbenchmark-dev        # Google Benchmark
+  clang-format clang-tidy # scripts/lint.sh (run by CI)
 )
 
 missing=()

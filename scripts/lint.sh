@@ -48,7 +48,7 @@ cmake --build "$build" --target cairn_idl >/dev/null
 libraries="graph backend store frontend datasets evaluation loop_closure services"
 regex="^$here/($(echo $libraries | tr ' ' '|'))/.*\\.cpp\$"
 echo "lint: clang-tidy on the sources of: $libraries"
-run-clang-tidy -quiet -p "$build" -j "$(nproc 2>/dev/null || echo 2)" "$regex" >"$build/clang-tidy.log" 2>&1 || {
+run-clang-tidy -quiet -p "$build" -extra-arg=-std=c++17 -j "$(nproc 2>/dev/null || echo 2)" "$regex" >"$build/clang-tidy.log" 2>&1 || {
   grep -E "(error|warning):" "$build/clang-tidy.log" | sort -u >&2
   echo "lint: clang-tidy found problems (full log: $build/clang-tidy.log)" >&2
   exit 1

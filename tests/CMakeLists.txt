@@ -25,7 +25,7 @@ cairn_add_test_suite(backend LIBS cairn::backend cairn::datasets cairn::graph)
 cairn_add_test_suite(store LIBS cairn::store cairn::backend cairn::graph)
 # The frontend's tests run it on synthetic frames (cairn::datasets); the library itself never
 # depends on datasets.
-cairn_add_test_suite(frontend LIBS cairn::frontend cairn::datasets cairn::graph nlohmann_json::nlohmann_json)
+cairn_add_test_suite(frontend LIBS cairn::frontend cairn::evaluation cairn::datasets cairn::graph nlohmann_json::nlohmann_json)
 cairn_add_test_suite(datasets LIBS cairn::datasets cairn::frontend cairn::graph nlohmann_json::nlohmann_json)
 cairn_add_test_suite(evaluation LIBS cairn::evaluation cairn::datasets cairn::graph)
 cairn_add_test_suite(dds LIBS cairn::dds cairn::graph)

@@ -275,8 +275,8 @@ double Tau(const C& c) {
   return internal::TranslationPrecision<D>(c.information.template block<D, D>(0, 0));
 }
 
-Eigen::Matrix3d MeasuredRotation(const Constraint3& c) { return c.T_from_to.rotationMatrix(); }
-Eigen::Matrix2d MeasuredRotation(const Constraint2& c) { return c.T_from_to.rotationMatrix(); }
+Eigen::Matrix3d MeasuredRotation(const Constraint3& c) { return c.T_from_to.rotation_matrix(); }
+Eigen::Matrix2d MeasuredRotation(const Constraint2& c) { return c.T_from_to.rotation_matrix(); }
 
 void SetRotation(Pose3& pose, const Eigen::Matrix3d& R) {
   pose.rotation = Eigen::Quaterniond(R).normalized();
@@ -291,16 +291,18 @@ void SetRotation(Pose2& pose, const Eigen::Matrix2d& R) {
 // add_diagonal(v, w) (L_vv += w) and add_offdiagonal(e, w) (L_ij += w for edge e's ends i != j),
 // and the right-hand side b, one column per coordinate (anchored ends move to b).
 template <class PoseT, class AddDiagonal, class AddOffDiagonal>
-void AssembleTranslations(const BasicPoseGraph<PoseT>& graph, const std::vector<EdgeEnds>& edges,
-                          const std::vector<Eigen::Matrix<double, PoseT::kDimension, PoseT::kDimension>>& rotation,
-                          const std::vector<PoseT*>& pose_of_slot, AddDiagonal add_diagonal,
-                          AddOffDiagonal add_offdiagonal, Eigen::MatrixXd& b) {
+void AssembleTranslations(
+    const BasicPoseGraph<PoseT>& graph, const std::vector<EdgeEnds>& edges,
+    const std::vector<Eigen::Matrix<double, PoseT::kDimension, PoseT::kDimension>>& rotation,
+    const std::vector<PoseT*>& pose_of_slot, AddDiagonal add_diagonal,
+    AddOffDiagonal add_offdiagonal, Eigen::MatrixXd& b) {
   for (std::size_t e = 0; e < edges.size(); ++e) {
     const auto& c = graph.constraints[e];
     const double w = Tau(c);
     const int i = edges[e].i, j = edges[e].j;
     // t_j - t_i = R_i t~ =: d
-    const Eigen::Matrix<double, PoseT::kDimension, 1> d = rotation[edges[e].slot_i] * c.T_from_to.translation;
+    const Eigen::Matrix<double, PoseT::kDimension, 1> d =
+        rotation[edges[e].slot_i] * c.T_from_to.translation;
     if (i >= 0) {
       add_diagonal(i, w);
       b.row(i) -= w * d.transpose();
@@ -368,25 +370,25 @@ void InitializeChordal2d(PoseGraph2& graph, const VertexIndex<Pose2>& index,
   for (std::size_t e = 0; e < edges.size(); ++e) {
     const auto& c = graph.constraints[e];
     const double k = Kappa(c);
-    const Eigen::Matrix2d Rm = MeasuredRotation(c);
+    const Eigen::Matrix2d R_measured = MeasuredRotation(c);
     const int i = edges[e].i, j = edges[e].j;
     for (int v : {i, j})
       if (v >= 0) diagonal_block(v) += k * Eigen::Matrix2d::Identity();
     if (i >= 0 && j >= 0) {
       if (i == j) {
-        diagonal_block(i) -= k * (Rm + Rm.transpose());
+        diagonal_block(i) -= k * (R_measured + R_measured.transpose());
       } else {
         // H_ij = -k R~ (rows of i, columns of j); stored as the block (earlier, later).
         Eigen::Map<Eigen::Matrix2d> H(&upper[4 * static_cast<std::size_t>(pattern.edge_entry[e])]);
         if (pattern.rank[i] < pattern.rank[j])
-          H -= k * Rm;
+          H -= k * R_measured;
         else
-          H -= k * Rm.transpose();
+          H -= k * R_measured.transpose();
       }
     } else if (i >= 0) {
-      B.block<2, 2>(2 * i, 0) += k * Rm * rotation[edges[e].slot_j].transpose();
+      B.block<2, 2>(2 * i, 0) += k * R_measured * rotation[edges[e].slot_j].transpose();
     } else if (j >= 0) {
-      B.block<2, 2>(2 * j, 0) += k * Rm.transpose() * rotation[edges[e].slot_i].transpose();
+      B.block<2, 2>(2 * j, 0) += k * R_measured.transpose() * rotation[edges[e].slot_i].transpose();
     }
   }
   internal::BlockCholesky<2> rotation_cholesky(m, pattern.colptr, pattern.rows);
@@ -404,7 +406,8 @@ void InitializeChordal2d(PoseGraph2& graph, const VertexIndex<Pose2>& index,
   std::vector<double> laplacian_diagonal(m, 0.0), laplacian_upper(entries, 0.0);
   Eigen::MatrixXd b = Eigen::MatrixXd::Zero(m, 2);
   AssembleTranslations(
-      graph, edges, rotation, pose_of_slot, [&](int v, double w) { laplacian_diagonal[pattern.rank[v]] += w; },
+      graph, edges, rotation, pose_of_slot,
+      [&](int v, double w) { laplacian_diagonal[pattern.rank[v]] += w; },
       [&](std::size_t e, double w) { laplacian_upper[pattern.edge_entry[e]] += w; }, b);
   internal::BlockCholesky<1> translation_cholesky(m, pattern.colptr, pattern.rows);
   const Eigen::MatrixXd T = SolveInOrder(pattern, translation_cholesky, laplacian_diagonal,
@@ -416,8 +419,9 @@ void InitializeChordal2d(PoseGraph2& graph, const VertexIndex<Pose2>& index,
 }
 
 // The 3D path: both systems through CHOLMOD (the pose graph's ordering, then its D x D blocks).
-void InitializeChordal3d(PoseGraph3& graph, const VertexIndex<Pose3>& index, const std::vector<EdgeEnds>& edges,
-                         std::vector<Pose3*>& pose_of_slot, std::vector<Eigen::Matrix3d>& rotation) {
+void InitializeChordal3d(PoseGraph3& graph, const VertexIndex<Pose3>& index,
+                         const std::vector<EdgeEnds>& edges, std::vector<Pose3*>& pose_of_slot,
+                         std::vector<Eigen::Matrix3d>& rotation) {
   constexpr int D = 3;
   using MatrixD = Eigen::Matrix3d;
   const int m = index.NumUnknowns();
@@ -451,19 +455,19 @@ void InitializeChordal3d(PoseGraph3& graph, const VertexIndex<Pose3>& index, con
   for (std::size_t e = 0; e < edges.size(); ++e) {
     const auto& c = graph.constraints[e];
     const double k = Kappa(c);
-    const MatrixD Rm = MeasuredRotation(c);
+    const MatrixD R_measured = MeasuredRotation(c);
     const int i = edges[e].i, j = edges[e].j;
     for (int v : {i, j})
       if (v >= 0)
         for (int r = 0; r < D; ++r) H_values[block_pattern.Diagonal(v, r, r)] += k;
     if (i >= 0 && j >= 0) {
-      add_block(i, j, pattern.offdiag[e], -k * Rm);
-      if (i == j) add_block(j, i, -1, -k * Rm.transpose());
+      add_block(i, j, pattern.offdiag[e], -k * R_measured);
+      if (i == j) add_block(j, i, -1, -k * R_measured.transpose());
     } else if (i >= 0) {
       // r_j known: gradient term for r_i is -k R~ r_j -> B_i += k R~ r_j  (r_j = row c of R_j)
-      B.block<D, D>(D * i, 0) += k * Rm * rotation[edges[e].slot_j].transpose();
+      B.block<D, D>(D * i, 0) += k * R_measured * rotation[edges[e].slot_j].transpose();
     } else if (j >= 0) {
-      B.block<D, D>(D * j, 0) += k * Rm.transpose() * rotation[edges[e].slot_i].transpose();
+      B.block<D, D>(D * j, 0) += k * R_measured.transpose() * rotation[edges[e].slot_i].transpose();
     }
   }
   std::vector<int> block_order(D * m);
@@ -486,7 +490,8 @@ void InitializeChordal3d(PoseGraph3& graph, const VertexIndex<Pose3>& index, con
   std::vector<double> L_values(pattern.rows.size(), 0.0);
   Eigen::MatrixXd b = Eigen::MatrixXd::Zero(m, D);
   AssembleTranslations(
-      graph, edges, rotation, pose_of_slot, [&](int v, double w) { L_values[pattern.colptr[v]] += w; },
+      graph, edges, rotation, pose_of_slot,
+      [&](int v, double w) { L_values[pattern.colptr[v]] += w; },
       [&](std::size_t e, double w) { L_values[pattern.offdiag[e]] += w; }, b);
   cholmod_sparse L = Cholmod::View(m, pattern.colptr, pattern.rows, L_values.data());
   const Eigen::MatrixXd T = cholmod.Solve(&L, L_factor, b, "translation");
@@ -512,7 +517,7 @@ void InitializeChordalImpl(BasicPoseGraph<PoseT>& graph, const std::set<VertexId
   // Per vertex rotation (D x D); anchors keep theirs.
   std::vector<MatrixD> rotation(index.NumSlots());
   for (std::size_t s = 0; s < index.NumSlots(); ++s)
-    rotation[s] = pose_of_slot[s]->rotationMatrix();
+    rotation[s] = pose_of_slot[s]->rotation_matrix();
   if constexpr (D == 2)
     InitializeChordal2d(graph, index, edges, pose_of_slot, rotation);
   else
@@ -525,7 +530,7 @@ template <class PoseT>
 std::set<VertexId> GaugeVertices(const BasicPoseGraph<PoseT>& graph) {
   std::set<VertexId> gauge;
   for (VertexId id : graph.fixed)
-    if (graph.hasVertex(id)) gauge.insert(id);
+    if (graph.HasVertex(id)) gauge.insert(id);
   for (const auto& component : ConnectedComponents(graph)) {
     bool anchored = false;
     for (VertexId id : component) anchored = anchored || gauge.count(id) != 0;

@@ -159,7 +159,7 @@ UpdateSummary BasicIncrementalOptimizer<PoseT>::Update(UpdateMode mode) {
     if (summary.residuals > 0) ceres::Solve(solver_options, &m.full_problem, &ceres_summary);
   } else {
     if (m.touched.empty()) {
-      summary.termination = "nothing_to_do";
+      summary.termination = OptimizationTermination::kNothingToDo;
       return summary;
     }
     // Breadth-first window around the touched vertices, nearest first, bounded in size.
@@ -209,10 +209,10 @@ UpdateSummary BasicIncrementalOptimizer<PoseT>::Update(UpdateMode mode) {
     summary.iterations = static_cast<int>(ceres_summary.iterations.size()) - 1;
     summary.initial_objective = 2.0 * ceres_summary.initial_cost;
     summary.final_objective = 2.0 * ceres_summary.final_cost;
-    summary.termination = internal::TerminationWord(ceres_summary.termination_type);
+    summary.termination = internal::TerminationOf(ceres_summary.termination_type);
     summary.usable = ceres_summary.IsSolutionUsable();
   } else {
-    summary.termination = "nothing_to_do";
+    summary.termination = OptimizationTermination::kNothingToDo;
   }
   if (mode == UpdateMode::kFull) m.touched.clear();
   summary.seconds = SecondsSince(start);

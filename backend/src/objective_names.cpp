@@ -24,6 +24,24 @@ std::optional<ObjectiveKind> ObjectiveKindFromString(const std::string& text) {
   return std::nullopt;
 }
 
+const char* ToString(OptimizationTermination termination) {
+  switch (termination) {
+    case OptimizationTermination::kConvergence:
+      return "convergence";
+    case OptimizationTermination::kNoConvergence:
+      return "no_convergence";
+    case OptimizationTermination::kFailure:
+      return "failure";
+    case OptimizationTermination::kUserSuccess:
+      return "user_success";
+    case OptimizationTermination::kUserFailure:
+      return "user_failure";
+    case OptimizationTermination::kNothingToDo:
+      return "nothing_to_do";
+  }
+  return "failure";
+}
+
 const char* ToString(Initialization init) {
   switch (init) {
     case Initialization::kChordal:

@@ -69,7 +69,7 @@ void OptimizeWithSparseLm(PoseGraph2& graph, const OptimizerOptions& options,
   for (VertexId id : gauge) fixed[slot(id)] = 1;
 
   if (edges.empty()) {
-    summary.termination = "convergence";
+    summary.termination = OptimizationTermination::kConvergence;
     summary.message = "no constraints to optimise";
     summary.usable = true;
   } else {

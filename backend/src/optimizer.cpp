@@ -28,7 +28,7 @@ void ValidateGraph(const BasicPoseGraph<PoseT>& graph) {
       return "constraint " + std::to_string(k) + " (" + std::to_string(c.from) + " -> " +
              std::to_string(c.to) + ")";
     };
-    if (!graph.hasVertex(c.from) || !graph.hasVertex(c.to))
+    if (!graph.HasVertex(c.from) || !graph.HasVertex(c.to))
       throw InputError(name() + " refers to a missing vertex");
     if (c.from == c.to) throw InputError(name() + " connects a vertex to itself");
     if (!PoseParameters<PoseT>::AllFinite(c.T_from_to))
@@ -121,12 +121,12 @@ void OptimizeWithCeres(BasicPoseGraph<PoseT>& graph, const OptimizerOptions& opt
   if (problem.NumResidualBlocks() > 0) {
     ceres::Solve(solver_options, &problem, &ceres_summary);
     summary.iterations = static_cast<int>(ceres_summary.iterations.size()) - 1;
-    summary.termination = internal::TerminationWord(ceres_summary.termination_type);
+    summary.termination = internal::TerminationOf(ceres_summary.termination_type);
     summary.message = ceres_summary.message;
     summary.usable = ceres_summary.IsSolutionUsable();
     summary.solver_report = ceres_summary.FullReport();
   } else {
-    summary.termination = "convergence";
+    summary.termination = OptimizationTermination::kConvergence;
     summary.message = "no constraints to optimise";
     summary.usable = true;
   }
@@ -151,8 +151,8 @@ OptimizationSummary OptimizeImpl(BasicPoseGraph<PoseT>& graph, const OptimizerOp
   summary.objective_kind = options.objective;
   summary.initialization = options.initialization;
   summary.solver = ResolveSolverEngine(kDimension, options);
-  summary.poses = graph.numVertices();
-  summary.edges = graph.numConstraints();
+  summary.poses = graph.NumVertices();
+  summary.edges = graph.NumConstraints();
   const std::set<VertexId> gauge = GaugeVertices(graph);
   summary.fixed_poses = gauge.size();
   if constexpr (kDimension == 2) {
@@ -204,7 +204,7 @@ bool OptimizerOptions::IsValid(std::string* error) const {
 std::string OptimizationSummary::BriefReport() const {
   std::ostringstream out;
   out << "objective " << ToString(objective_kind) << ": " << initial_objective << " -> "
-      << final_objective << " in " << iterations << " iterations (" << termination << ", "
+      << final_objective << " in " << iterations << " iterations (" << ToString(termination) << ", "
       << ToString(solver) << "), init " << ToString(initialization) << " " << init_seconds
       << " s, solve " << solve_seconds << " s, " << poses << " poses, " << edges << " edges";
   return out.str();
@@ -224,7 +224,7 @@ template <class PoseT>
 static double EvaluateObjectiveImpl(const BasicPoseGraph<PoseT>& graph, ObjectiveKind kind) {
   for (std::size_t k = 0; k < graph.constraints.size(); ++k) {
     const auto& c = graph.constraints[k];
-    if (!graph.hasVertex(c.from) || !graph.hasVertex(c.to))
+    if (!graph.HasVertex(c.from) || !graph.HasVertex(c.to))
       throw InputError("constraint " + std::to_string(k) + " refers to a missing vertex");
   }
   internal::PoseProblemData<PoseT> data(kind, {});

@@ -126,13 +126,13 @@ void WriteAmbientJacobian(const Eigen::Matrix<double, R, 3>& J_t,
                           const Eigen::Matrix<double, R, 3>& J_q, const double* q, double* out) {
   const double x = q[0], y = q[1], z = q[2], w = q[3];
   // Pq^T (3 x 4), Pq the rows of EigenQuaternionManifold::PlusJacobian.
-  Eigen::Matrix<double, 3, 4> Pt;
-  Pt << w, -z, y, -x,  //
-      z, w, -x, -y,    //
+  Eigen::Matrix<double, 3, 4> P_q_T;
+  P_q_T << w, -z, y, -x,  //
+      z, w, -x, -y,       //
       -y, x, w, -z;
   Eigen::Map<Eigen::Matrix<double, R, 7, Eigen::RowMajor>> J(out);
   J.template leftCols<3>() = J_t;
-  J.template rightCols<4>().noalias() = J_q * Pt;
+  J.template rightCols<4>().noalias() = J_q * P_q_T;
 }
 
 // RelativePose3Residual with analytic Jacobians. With A = R~^T R_i^T, d = t_j - t_i and E the error
@@ -184,14 +184,14 @@ class RelativePose3Cost final : public ceres::SizedCostFunction<6, 7, 7> {
     }
     const Eigen::Matrix3d K_Rj_T = K * j.q_world.conjugate().toRotationMatrix();
     // d r / dt_j and d r / dq_j; pose i's are -J_t and 2 (U_t A) [d]_x - J_q.
-    const Eigen::Matrix<double, 6, 3> UA = sqrt_info_.leftCols<3>() * A;
+    const Eigen::Matrix<double, 6, 3> U_A = sqrt_info_.leftCols<3>() * A;
     const Eigen::Matrix<double, 6, 3> J_q = sqrt_info_.rightCols<3>() * K_Rj_T;
     if (jacobians[0] != nullptr) {
-      const Eigen::Matrix<double, 6, 3> J_t_i = -UA;
-      const Eigen::Matrix<double, 6, 3> J_q_i = 2.0 * UA * Hat(d) - J_q;
+      const Eigen::Matrix<double, 6, 3> J_t_i = -U_A;
+      const Eigen::Matrix<double, 6, 3> J_q_i = 2.0 * U_A * Hat(d) - J_q;
       WriteAmbientJacobian<6>(J_t_i, J_q_i, parameters[0] + 3, jacobians[0]);
     }
-    if (jacobians[1] != nullptr) WriteAmbientJacobian<6>(UA, J_q, parameters[1] + 3, jacobians[1]);
+    if (jacobians[1] != nullptr) WriteAmbientJacobian<6>(U_A, J_q, parameters[1] + 3, jacobians[1]);
     return true;
   }
 

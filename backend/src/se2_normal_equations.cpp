@@ -47,12 +47,13 @@ void Se2NormalEquations::Add(std::size_t k, const double* r, const double* J_i, 
   if (upper_entry_[k] < 0) return;
   // Block (earlier end in the order, later end) = J_earlier^T J_later.
   const bool i_first = rank_[ends[0]] < rank_[ends[1]];
-  const double* Lo = i_first ? J_i : J_j;
-  const double* Hi = i_first ? J_j : J_i;
+  const double* J_lo = i_first ? J_i : J_j;
+  const double* J_hi = i_first ? J_j : J_i;
   double* B = &upper_[9 * static_cast<std::size_t>(upper_entry_[k])];
   for (int c = 0; c < 3; ++c)
     for (int row = 0; row < 3; ++row)
-      B[3 * c + row] += Lo[row] * Hi[c] + Lo[3 + row] * Hi[3 + c] + Lo[6 + row] * Hi[6 + c];
+      B[3 * c + row] +=
+          J_lo[row] * J_hi[c] + J_lo[3 + row] * J_hi[3 + c] + J_lo[6 + row] * J_hi[6 + c];
 }
 
 void Se2NormalEquations::Diagonal(std::vector<double>& diagonal) const {

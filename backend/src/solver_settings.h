@@ -29,20 +29,20 @@ inline ceres::Solver::Options MakeSolverOptions(const OptimizerOptions& options)
   return o;
 }
 
-inline const char* TerminationWord(ceres::TerminationType type) {
+inline OptimizationTermination TerminationOf(ceres::TerminationType type) {
   switch (type) {
     case ceres::CONVERGENCE:
-      return "convergence";
+      return OptimizationTermination::kConvergence;
     case ceres::NO_CONVERGENCE:
-      return "no_convergence";
+      return OptimizationTermination::kNoConvergence;
     case ceres::FAILURE:
-      return "failure";
+      return OptimizationTermination::kFailure;
     case ceres::USER_SUCCESS:
-      return "user_success";
+      return OptimizationTermination::kUserSuccess;
     case ceres::USER_FAILURE:
-      return "user_failure";
+      return OptimizationTermination::kUserFailure;
   }
-  return "unknown";
+  return OptimizationTermination::kFailure;
 }
 
 }  // namespace cairn::internal

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <limits>
 #include <memory>
+#include <optional>
 
 #include "se2_normal_equations.h"
 
@@ -173,17 +174,18 @@ SparseLmResult MinimizeSparseLm2d(std::vector<double>& poses, const std::vector<
         "  factorisation and solve               %.6f s\n  total                       "
         "          %.6f s\n",
         linear_seconds, SecondsSince(start));
-    text += "Termination: " + result.termination + " (" + result.message + ")\n";
+    text +=
+        std::string("Termination: ") + ToString(result.termination) + " (" + result.message + ")\n";
     return text;
   };
-  auto finish = [&](const char* termination, const std::string& message) {
+  auto finish = [&](OptimizationTermination termination, const std::string& message) {
     result.termination = termination;
     result.message = message;
-    result.usable = result.termination != "failure";
+    result.usable = result.termination != OptimizationTermination::kFailure;
     result.report = report();
     return result;
   };
-  if (n == 0) return finish("convergence", "no free poses to optimise");
+  if (n == 0) return finish(OptimizationTermination::kConvergence, "no free poses to optimise");
 
   auto timed = [](double& seconds, auto&& f) {
     const auto t = Clock::now();
@@ -207,7 +209,7 @@ SparseLmResult MinimizeSparseLm2d(std::vector<double>& poses, const std::vector<
   IterationReport iteration_report;
   std::string message;
   auto finalize = [&](int iteration, bool successful, double cost,
-                      double step_norm) -> const char* {
+                      double step_norm) -> std::optional<OptimizationTermination> {
     iteration_report.iteration = iteration;
     iteration_report.objective = 2.0 * (cost + problem.FixedCost());
     iteration_report.gradient_max_norm = gradient_max_norm;
@@ -218,22 +220,23 @@ SparseLmResult MinimizeSparseLm2d(std::vector<double>& poses, const std::vector<
     if (iteration >= options.max_iterations) {
       message = "Maximum number of iterations reached. Number of iterations: " +
                 std::to_string(iteration) + ".";
-      return "no_convergence";
+      return OptimizationTermination::kNoConvergence;
     }
     if (successful && gradient_max_norm <= options.gradient_tolerance) {
       message = Format("Gradient tolerance reached. Gradient max norm: %e <= %e", gradient_max_norm,
                        options.gradient_tolerance);
-      return "convergence";
+      return OptimizationTermination::kConvergence;
     }
     if (!(radius > options.min_trust_region_radius)) {
       message = Format("Minimum trust region radius reached. Trust region radius: %e <= %e", radius,
                        options.min_trust_region_radius);
-      return "convergence";
+      return OptimizationTermination::kConvergence;
     }
-    return nullptr;
+    return std::nullopt;
   };
 
-  if (const char* word = finalize(0, true, x_cost, 0.0)) return finish(word, message);
+  if (const std::optional<OptimizationTermination> word = finalize(0, true, x_cost, 0.0))
+    return finish(*word, message);
   for (int iteration = 1;; ++iteration) {
     // The Levenberg-Marquardt step.
     if (!reuse_diagonal) {
@@ -256,7 +259,7 @@ SparseLmResult MinimizeSparseLm2d(std::vector<double>& poses, const std::vector<
     }
     if (!valid) {
       if (++consecutive_invalid >= options.max_consecutive_invalid_steps)
-        return finish("failure",
+        return finish(OptimizationTermination::kFailure,
                       "Number of consecutive invalid steps more than "
                       "Solver::Options::max_num_consecutive_invalid_steps: " +
                           std::to_string(options.max_consecutive_invalid_steps) +
@@ -264,7 +267,9 @@ SparseLmResult MinimizeSparseLm2d(std::vector<double>& poses, const std::vector<
       radius /= decrease_factor;
       decrease_factor *= 2.0;
       reuse_diagonal = true;
-      if (const char* word = finalize(iteration, false, x_cost, 0.0)) return finish(word, message);
+      if (const std::optional<OptimizationTermination> word =
+              finalize(iteration, false, x_cost, 0.0))
+        return finish(*word, message);
       continue;
     }
     consecutive_invalid = 0;
@@ -276,12 +281,12 @@ SparseLmResult MinimizeSparseLm2d(std::vector<double>& poses, const std::vector<
         options.parameter_tolerance * (x_norm + options.parameter_tolerance);
     if (step_norm <= step_size_tolerance)
       return finish(
-          "convergence",
+          OptimizationTermination::kConvergence,
           Format("Parameter tolerance reached. Relative step_norm: %e <= %e.",
                  step_norm / (x_norm + options.parameter_tolerance), options.parameter_tolerance));
     const double cost_change = x_cost - candidate_cost;
     if (std::abs(cost_change) <= options.function_tolerance * x_cost)
-      return finish("convergence",
+      return finish(OptimizationTermination::kConvergence,
                     Format("Function tolerance reached. |cost_change|/cost: %e <= %e",
                            std::abs(cost_change) / x_cost, options.function_tolerance));
 
@@ -306,8 +311,9 @@ SparseLmResult MinimizeSparseLm2d(std::vector<double>& poses, const std::vector<
       decrease_factor *= 2.0;
       reuse_diagonal = true;
     }
-    if (const char* word = finalize(iteration, successful, reported_cost, step_norm))
-      return finish(word, message);
+    if (const std::optional<OptimizationTermination> word =
+            finalize(iteration, successful, reported_cost, step_norm))
+      return finish(*word, message);
   }
 }
 

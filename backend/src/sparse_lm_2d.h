@@ -55,9 +55,10 @@ struct Se2Edge {
 };
 
 struct SparseLmResult {
-  int iterations = 0;       // as Ceres counts them: iterations recorded after iteration 0
-  std::string termination;  // "convergence", "no_convergence" or "failure"
-  std::string message;      // Ceres' wording
+  int iterations = 0;  // as Ceres counts them: iterations recorded after iteration 0
+  OptimizationTermination termination =
+      OptimizationTermination::kFailure;  // convergence, no_convergence or failure
+  std::string message;                    // Ceres' wording
   bool usable = false;
   std::string report;  // what ran and how long each part took
 };

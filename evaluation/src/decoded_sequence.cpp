@@ -45,8 +45,8 @@ DecodedSequence DecodeSequence(const DecodeSequenceOptions& options) {
     if (truth != nullptr && !truth->depth.empty()) {
       ++result.frames_with_ground_truth;
       bool from_generator = false;
-      const cv::Mat visible = BothVisibleMask(options.input, entry.stamp, truth->depth,
-                                              calibration, &from_generator);
+      const cv::Mat visible =
+          BothVisibleMask(options.input, entry.stamp, truth->depth, calibration, &from_generator);
       result.depth_error.AddFrame(frame->depth, frame->valid, truth->depth, visible,
                                   from_generator);
     }

@@ -17,8 +17,10 @@ cv::Scalar ClusterColour(int cluster) {
 
 cv::Mat ColourImage(const Frame& f) {
   cv::Mat bgr;
-  if (f.image.channels() == 1) cv::cvtColor(f.image, bgr, cv::COLOR_GRAY2BGR);
-  else bgr = f.image.clone();
+  if (f.image.channels() == 1)
+    cv::cvtColor(f.image, bgr, cv::COLOR_GRAY2BGR);
+  else
+    bgr = f.image.clone();
   return bgr;
 }
 
@@ -29,16 +31,20 @@ void DrawClusters(cv::Mat& canvas, const cv::Point2f& offset, const FeatureSet& 
   for (const LandmarkCluster& c : clusters)
     for (int k : c.keypoints) cluster_of[k] = c.id;
   for (std::size_t i = 0; i < features.size(); ++i) {
-    const cv::Point2f p(features.keypoints[i].pixel.x() + offset.x, features.keypoints[i].pixel.y() + offset.y);
-    if (cluster_of[i] < 0) cv::circle(canvas, p, 1, cv::Scalar(150, 150, 150), cv::FILLED, cv::LINE_AA);
-    else cv::circle(canvas, p, 3, ClusterColour(cluster_of[i]), 1, cv::LINE_AA);
+    const cv::Point2f p(features.keypoints[i].pixel.x() + offset.x,
+                        features.keypoints[i].pixel.y() + offset.y);
+    if (cluster_of[i] < 0)
+      cv::circle(canvas, p, 1, cv::Scalar(150, 150, 150), cv::FILLED, cv::LINE_AA);
+    else
+      cv::circle(canvas, p, 3, ClusterColour(cluster_of[i]), 1, cv::LINE_AA);
   }
   for (const LandmarkCluster& c : clusters) {
     std::vector<cv::Point> polygon;
     for (const cv::Point2f& p : c.boundary)
       polygon.emplace_back(static_cast<int>(p.x + offset.x), static_cast<int>(p.y + offset.y));
     // Weak clusters (partners of landmarks, no landmarks of their own) with a thin outline.
-    if (polygon.size() >= 2) cv::polylines(canvas, polygon, true, ClusterColour(c.id), c.weak ? 1 : 2, cv::LINE_AA);
+    if (polygon.size() >= 2)
+      cv::polylines(canvas, polygon, true, ClusterColour(c.id), c.weak ? 1 : 2, cv::LINE_AA);
   }
 }
 
@@ -53,10 +59,11 @@ LandmarkPicture DrawLandmarkPicture(const Frame& frame, std::size_t frame_index,
   DrawClusters(canvas, {0, 0}, detail.features, detail.clusters);
   const cv::Point2f right_offset(static_cast<float>(left.cols), 0);
   const int landmarks = LandmarkCount(detail.clusters);
-  std::string caption = "frame " + std::to_string(frame_index) + ": " + std::to_string(landmarks) + " landmarks (+" +
-                        std::to_string(static_cast<int>(detail.clusters.size()) - landmarks) + " weak clusters), " +
-                        std::to_string(detail.clustering.keypoints_kept) + " keypoints kept, " +
-                        std::to_string(detail.clustering.keypoints_dropped) + " dropped";
+  std::string caption =
+      "frame " + std::to_string(frame_index) + ": " + std::to_string(landmarks) + " landmarks (+" +
+      std::to_string(static_cast<int>(detail.clusters.size()) - landmarks) + " weak clusters), " +
+      std::to_string(detail.clustering.keypoints_kept) + " keypoints kept, " +
+      std::to_string(detail.clustering.keypoints_dropped) + " dropped";
   if (reference.frame && reference.keyframe) {
     ColourImage(*reference.frame).copyTo(canvas(cv::Rect(left.cols, 0, left.cols, left.rows)));
     const OdometryKeyframe& kf = *reference.keyframe;
@@ -72,16 +79,17 @@ LandmarkPicture DrawLandmarkPicture(const Frame& frame, std::size_t frame_index,
                cv::Point2f(b.pixel.x() + right_offset.x, b.pixel.y()),
                inlier[i] ? cv::Scalar(60, 220, 60) : cv::Scalar(40, 40, 230), 1, cv::LINE_AA);
     }
-    caption += "; " + std::to_string(detail.cluster_matches.clusters.size()) + " clusters matched to keyframe " +
-               std::to_string(detail.reference_keyframe) + " (frame " +
-               std::to_string(reference.frame_index) + "), " +
+    caption += "; " + std::to_string(detail.cluster_matches.clusters.size()) +
+               " clusters matched to keyframe " + std::to_string(detail.reference_keyframe) +
+               " (frame " + std::to_string(reference.frame_index) + "), " +
                std::to_string(detail.inlier_matches.size()) + "/" + std::to_string(matches.size()) +
                " matches kept by RANSAC";
   } else {
     caption += " (first keyframe: nothing to match)";
   }
   cv::rectangle(canvas, cv::Rect(0, 0, canvas.cols, 22), cv::Scalar(0, 0, 0), cv::FILLED);
-  cv::putText(canvas, caption, {6, 16}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+  cv::putText(canvas, caption, {6, 16}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(255, 255, 255),
+              1, cv::LINE_AA);
   return {canvas, caption};
 }
 

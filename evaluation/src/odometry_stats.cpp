@@ -7,10 +7,14 @@ using nlohmann::json;
 
 json StageTimesJson(const OdometryStageTimes& t, double frames) {
   const double n = frames > 0 ? frames : 1.0;
-  return json{{"detect_intensity", t.detect_intensity / n}, {"detect_depth", t.detect_depth / n},
-              {"cluster", t.cluster / n},  {"match", t.match / n},
-              {"ransac", t.ransac / n},    {"icp", t.icp / n},
-              {"total", t.total / n},      {"evaluation", t.evaluation / n}};
+  return json{{"detect_intensity", t.detect_intensity / n},
+              {"detect_depth", t.detect_depth / n},
+              {"cluster", t.cluster / n},
+              {"match", t.match / n},
+              {"ransac", t.ransac / n},
+              {"icp", t.icp / n},
+              {"total", t.total / n},
+              {"evaluation", t.evaluation / n}};
 }
 
 json RecallJson(const RecallCounts& c) {
@@ -28,6 +32,11 @@ void OdometryStats::Add(std::size_t frame, const OdometryFrameResult& r) {
   times_ += r.times;
   clusters_ += r.clusters;
   matched_clusters_ += r.matched_clusters;
+  cluster_matching_frames_ += r.clusters_matched ? 1 : 0;
+  clustered_frames_ += r.clustered ? 1 : 0;
+  icp_degenerate_ += r.icp_degenerate ? 1 : 0;
+  if (r.degenerate)
+    degenerate_list_.push_back({{"frame", frame}, {"direction", r.degenerate_direction}});
   kept_ += r.clustering.keypoints_kept;
   dropped_ += r.clustering.keypoints_dropped;
   degenerate_ += r.degenerate ? 1 : 0;
@@ -36,14 +45,15 @@ void OdometryStats::Add(std::size_t frame, const OdometryFrameResult& r) {
   if (!r.fallback_reason.empty()) {
     ++fallbacks_;
     fallback_list_.push_back({{"frame", frame},
-                              {"registration", RegistrationName(r.registration)},
+                              {"registration", ToString(r.registration)},
                               {"reason", r.fallback_reason}});
   }
 }
 
 void OdometryStats::AddRecall(const FrameRecall& r) {
   if (r.cluster) cluster_recall_ += *r.cluster, has_recall_ = true;
-  if (r.appearance_cluster) appearance_cluster_recall_ += *r.appearance_cluster, has_appearance_ = true;
+  if (r.appearance_cluster)
+    appearance_cluster_recall_ += *r.appearance_cluster, has_appearance_ = true;
   if (r.keypoint) keypoint_recall_ += *r.keypoint, has_recall_ = true;
 }
 
@@ -53,25 +63,38 @@ json OdometryStats::Json(std::size_t keyframes, const std::string& mode,
   json stats{{"frames", frames_},
              {"keyframes", keyframes},
              {"mode", mode},
-             {"clusters_per_frame", clusters_ / n},
-             {"matched_clusters", matched_clusters_},
-             {"matched_clusters_per_frame", matched_clusters_ / n},
              {"keypoints_kept", kept_},
              {"keypoints_dropped", dropped_},
              {"fallbacks", fallbacks_},
              {"degenerate", degenerate_},
+             {"degenerate_frames", degenerate_list_},
+             {"icp_degenerate", icp_degenerate_},
              {"single_keypoint_frames", single_keypoint_frames_},
              {"dsig_frames", dsig_frames_},
              {"fallback_frames", fallback_list_},
              {"ms_per_frame", 1000.0 * seconds / n},
              {"stage_ms_per_frame", StageTimesJson(times_, n)},
              {"intrinsics", intrinsics}};
+  // A stage that did not run is absent, not 0: the clusters of the frames that were clustered,
+  // the matched clusters of the frames whose association ran (both it and its keyframe clustered).
+  if (clustered_frames_ > 0) {
+    stats["clusters_per_frame"] =
+        static_cast<double>(clusters_) / static_cast<double>(clustered_frames_);
+    stats["clustered_frames"] = clustered_frames_;
+  }
+  if (cluster_matching_frames_ > 0) {
+    stats["matched_clusters"] = matched_clusters_;
+    stats["matched_clusters_per_frame"] =
+        static_cast<double>(matched_clusters_) / static_cast<double>(cluster_matching_frames_);
+    stats["cluster_matching_frames"] = cluster_matching_frames_;
+  }
   if (has_recall_) {
     if (use_clusters) {
       stats["cluster_recall"] = cluster_recall_.Recall();
       stats["cluster_recall_counts"] = RecallJson(cluster_recall_);
       // The appearance-only matching (the seed's), before the guided pass replaced its association.
-      if (has_appearance_) stats["appearance_cluster_recall_counts"] = RecallJson(appearance_cluster_recall_);
+      if (has_appearance_)
+        stats["appearance_cluster_recall_counts"] = RecallJson(appearance_cluster_recall_);
     }
     stats["keypoint_recall"] = keypoint_recall_.Recall();
     stats["keypoint_recall_counts"] = RecallJson(keypoint_recall_);

@@ -312,7 +312,11 @@ RunData LoadRun(const std::string& dir, const ReportOptions& options) {
                         ScalarText(ordered_json(options.max_difference)) + " s";
   RpeOptions rpe_options;
   rpe_options.delta = options.rpe_delta;
-  rpe_options.unit = ParseRpeUnit(options.rpe_unit);
+  const std::optional<RpeOptions::Unit> rpe_unit = RpeUnitFromString(options.rpe_unit);
+  if (!rpe_unit)
+    throw InputError("rpe_unit: '" + options.rpe_unit +
+                     "' is not a unit (use s, m, rad, deg or f)");
+  rpe_options.unit = *rpe_unit;
   run.rpe_description =
       "fixed delta " + ScalarText(ordered_json(options.rpe_delta)) + " " + options.rpe_unit;
   try {

@@ -30,13 +30,13 @@ json StatisticsJson(const ErrorStatistics& s) {
 }  // namespace
 
 std::string RpePairingName(const RpeOptions& options) {
-  return options.fixed_delta ? "delta " + Fixed(options.delta, 3) + " " + RpeUnitName(options.unit)
+  return options.fixed_delta ? "delta " + Fixed(options.delta, 3) + " " + ToString(options.unit)
                              : std::string("all pairs");
 }
 
 json AteJson(const AteResult& ate, const AteOptions& options, const EvaluatedFiles& files) {
   const ErrorStatistics& e = ate.error;
-  const Eigen::Matrix3d R = ate.T_gt_est.rotationMatrix();
+  const Eigen::Matrix3d R = ate.T_gt_est.rotation_matrix();
   const Eigen::Quaterniond& q = ate.T_gt_est.rotation;
   const Eigen::Vector3d& t = ate.T_gt_est.translation;
   return {
@@ -91,7 +91,7 @@ json RpeJson(const RpeResult& rpe, const RpeOptions& options, const EvaluatedFil
       {"rot_min_deg", a.min},
       {"rot_max_deg", a.max},
       {"delta", options.delta},
-      {"delta_unit", RpeUnitName(options.unit)},
+      {"delta_unit", ToString(options.unit)},
       {"fixed_delta", options.fixed_delta},
       {"max_pairs", options.max_pairs},
       {"offset", options.offset},

@@ -68,7 +68,7 @@ struct RigidMatrix {
   Eigen::Vector3d t;
 };
 
-RigidMatrix ToMatrix(const Pose3& pose) { return {pose.rotationMatrix(), pose.translation}; }
+RigidMatrix ToMatrix(const Pose3& pose) { return {pose.rotation_matrix(), pose.translation}; }
 
 // a^-1 * b for rigid transforms (TUM's ominus(a, b)).
 RigidMatrix Ominus(const RigidMatrix& a, const RigidMatrix& b) {
@@ -313,23 +313,28 @@ RpeResult ComputeRpe(const Trajectory& groundtruth, const Trajectory& estimate,
   return result;
 }
 
-const char* RpeUnitName(RpeOptions::Unit unit) {
+const char* ToString(RpeOptions::Unit unit) {
   switch (unit) {
-    case RpeOptions::Unit::kSeconds: return "s";
-    case RpeOptions::Unit::kMeters: return "m";
-    case RpeOptions::Unit::kRadians: return "rad";
-    case RpeOptions::Unit::kDegrees: return "deg";
-    case RpeOptions::Unit::kFrames: return "f";
+    case RpeOptions::Unit::kSeconds:
+      return "s";
+    case RpeOptions::Unit::kMeters:
+      return "m";
+    case RpeOptions::Unit::kRadians:
+      return "rad";
+    case RpeOptions::Unit::kDegrees:
+      return "deg";
+    case RpeOptions::Unit::kFrames:
+      return "f";
   }
   return "?";
 }
 
-RpeOptions::Unit ParseRpeUnit(const std::string& name) {
-  for (RpeOptions::Unit unit : {RpeOptions::Unit::kSeconds, RpeOptions::Unit::kMeters,
-                                RpeOptions::Unit::kRadians, RpeOptions::Unit::kDegrees,
-                                RpeOptions::Unit::kFrames})
-    if (name == RpeUnitName(unit)) return unit;
-  throw InputError("unknown RPE unit '" + name + "' (use s, m, rad, deg or f)");
+std::optional<RpeOptions::Unit> RpeUnitFromString(const std::string& text) {
+  for (RpeOptions::Unit unit :
+       {RpeOptions::Unit::kSeconds, RpeOptions::Unit::kMeters, RpeOptions::Unit::kRadians,
+        RpeOptions::Unit::kDegrees, RpeOptions::Unit::kFrames})
+    if (text == ToString(unit)) return unit;
+  return std::nullopt;
 }
 
 }  // namespace cairn::evaluation

@@ -104,9 +104,9 @@ SvgPlot AtePlot(const Trajectory& groundtruth, const Trajectory& estimate, const
   SvgPlot plot(960, 780);
   plot.SetTitle("Absolute trajectory error: RMSE " + Fixed(ate.error.rmse, 4) + " m (" +
                 std::to_string(ate.error.count) + " pairs)");
-  plot.SetSubtitle(description + " | mean " +
-                   Fixed(ate.error.mean, 4) + " m, median " + Fixed(ate.error.median, 4) + " m, max " +
-                   Fixed(ate.error.max, 4) + " m | top view, rigid alignment");
+  plot.SetSubtitle(description + " | mean " + Fixed(ate.error.mean, 4) + " m, median " +
+                   Fixed(ate.error.median, 4) + " m, max " + Fixed(ate.error.max, 4) +
+                   " m | top view, rigid alignment");
   plot.SetXLabel(std::string(1, names[ax]) + " [m]");
   plot.SetYLabel(std::string(1, names[ay]) + " [m]");
   plot.SetEqualAspect(true);

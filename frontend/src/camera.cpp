@@ -38,15 +38,27 @@ std::optional<PinholeCamera> PinholeCamera::TumPreset(const std::string& name) {
   // Calibrations published with the TUM RGB-D benchmark (colour camera, 640x480).
   PinholeCamera c;
   if (name == "fr1") {
-    c.fx = 517.3; c.fy = 516.5; c.cx = 318.6; c.cy = 255.3;
+    c.fx = 517.3;
+    c.fy = 516.5;
+    c.cx = 318.6;
+    c.cy = 255.3;
     c.distortion = {0.2624, -0.9531, -0.0054, 0.0026, 1.1633};
   } else if (name == "fr2") {
-    c.fx = 520.9; c.fy = 521.0; c.cx = 325.1; c.cy = 249.7;
+    c.fx = 520.9;
+    c.fy = 521.0;
+    c.cx = 325.1;
+    c.cy = 249.7;
     c.distortion = {0.2312, -0.7849, -0.0033, -0.0001, 0.9172};
   } else if (name == "fr3") {
-    c.fx = 535.4; c.fy = 539.2; c.cx = 320.1; c.cy = 247.6;
+    c.fx = 535.4;
+    c.fy = 539.2;
+    c.cx = 320.1;
+    c.cy = 247.6;
   } else if (name == "ros-default") {
-    c.fx = 525.0; c.fy = 525.0; c.cx = 319.5; c.cy = 239.5;
+    c.fx = 525.0;
+    c.fy = 525.0;
+    c.cx = 319.5;
+    c.cy = 239.5;
   } else {
     return std::nullopt;
   }

@@ -19,8 +19,9 @@ void CheckModel(const TofAccuracyModel& m) {
   if (!(m.offset_per_amplitude >= 0.0) || !std::isfinite(m.offset_per_amplitude))
     throw InputError("ToF accuracy model: offset_per_amplitude must be >= 0 and finite");
   if (m.background == 0.0 && m.offset_per_amplitude == 0.0)
-    throw InputError("ToF accuracy model: background and offset_per_amplitude are both zero "
-                     "(no shot noise)");
+    throw InputError(
+        "ToF accuracy model: background and offset_per_amplitude are both zero "
+        "(no shot noise)");
 }
 
 std::string Name(const Frame& f) { return f.source.empty() ? std::string("frame") : f.source; }
@@ -59,8 +60,7 @@ double TofRangeSigma(double amplitude, const TofAccuracyModel& model) {
   CheckModel(model);
   if (!(amplitude > 0.0) || !std::isfinite(amplitude))
     return std::numeric_limits<double>::infinity();
-  return model.k * std::sqrt(model.background + model.offset_per_amplitude * amplitude) /
-         amplitude;
+  return model.k * std::sqrt(model.background + model.offset_per_amplitude * amplitude) / amplitude;
 }
 
 cv::Mat TofAccuracyImage(const Frame& frame, const TofAccuracyModel& model) {
@@ -83,8 +83,7 @@ cv::Mat TofAccuracyImage(const Frame& frame, const TofAccuracyModel& model) {
   for (int v = 0; v < amplitude.rows; ++v) {
     const float* a = amplitude.ptr<float>(v);
     float* s = sigma.ptr<float>(v);
-    for (int u = 0; u < amplitude.cols; ++u)
-      s[u] = static_cast<float>(TofRangeSigma(a[u], model));
+    for (int u = 0; u < amplitude.cols; ++u) s[u] = static_cast<float>(TofRangeSigma(a[u], model));
   }
   return sigma;
 }
@@ -140,7 +139,7 @@ IntegrationTimeController::IntegrationTimeController(const IntegrationTimeOption
 double IntegrationTimeController::Update(double mean_intensity) {
   if (!std::isfinite(mean_intensity))
     throw InputError("integration-time controller: mean intensity is not finite");
-  last_deviation_ = mean_intensity - options_.set_point;  // D_t = I_t - I_a
+  last_deviation_ = mean_intensity - options_.set_point;     // D_t = I_t - I_a
   double next = current_ - options_.gain * last_deviation_;  // c_{t+1} = c_t - V_p D_t
   if (next < options_.min) next = options_.min;
   if (next > options_.max) next = options_.max;

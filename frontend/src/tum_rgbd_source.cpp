@@ -67,7 +67,8 @@ cv::Mat ReadImage(const fs::path& path, int flags, const char* what) {
     throw InputError(path.string() + ": unreadable " + what + " image (" + e.what() + ")");
   }
   if (image.empty())
-    throw InputError(path.string() + ": unreadable " + what + " image (not a decodable image file)");
+    throw InputError(path.string() + ": unreadable " + what +
+                     " image (not a decodable image file)");
   return image;
 }
 
@@ -130,9 +131,9 @@ std::vector<std::pair<double, std::string>> ReadTumFileList(const std::string& p
     const auto fields = SplitFields(line);
     if (IsComment(fields)) continue;
     if (fields.size() != 2)
-      throw ParseError(path, line_number,
-                       "expected 'timestamp filename', got " + std::to_string(fields.size()) +
-                           " field(s)");
+      throw ParseError(
+          path, line_number,
+          "expected 'timestamp filename', got " + std::to_string(fields.size()) + " field(s)");
     double stamp = 0.0;
     if (!ParseDouble(fields[0], &stamp))
       throw ParseError(path, line_number, "bad timestamp '" + fields[0] + "'");
@@ -174,7 +175,8 @@ std::vector<TumRgbdEntry> ReadAssociations(const std::string& path) {
     e.rgb_file = fields[1];
     e.depth_file = fields[3];
     if (!entries.empty() && !(e.rgb_timestamp > entries.back().rgb_timestamp))
-      throw ParseError(path, line_number, "rgb timestamps not sorted (not after the previous pair)");
+      throw ParseError(path, line_number,
+                       "rgb timestamps not sorted (not after the previous pair)");
     entries.push_back(std::move(e));
   }
   if (in.bad()) throw InputError(path + ": read error");
@@ -311,7 +313,8 @@ std::optional<Frame> TumRgbdSource::Next() {
   if (next_ >= entries_.size()) return std::nullopt;
   FrameTruth truth;
   Frame frame = Load(next_++, &truth);
-  if (truth.T_world_camera || !truth.depth.empty() || !truth.object_ids.empty() || !truth.face_ids.empty())
+  if (truth.T_world_camera || !truth.depth.empty() || !truth.object_ids.empty() ||
+      !truth.face_ids.empty())
     last_truth_ = std::move(truth);
   return frame;
 }

@@ -9,28 +9,13 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "cairn/graph/checked_output_file.h"
 #include "cairn/graph/error.h"
 
 namespace cairn {
 namespace {
 
 namespace fs = std::filesystem;
-
-class ListFile {
- public:
-  explicit ListFile(std::string path) : path_(std::move(path)), out_(path_, std::ios::binary) {
-    if (!out_) throw InputError(path_ + ": cannot write");
-  }
-  std::ostream& stream() { return out_; }
-  void Close() {
-    out_.close();
-    if (!out_) throw InputError(path_ + ": error while writing");
-  }
-
- private:
-  std::string path_;
-  std::ofstream out_;
-};
 
 ImageFileWriter ImwriteWriter(std::vector<int> parameters) {
   return [parameters](const std::string& path, const cv::Mat& image) {
@@ -41,7 +26,7 @@ ImageFileWriter ImwriteWriter(std::vector<int> parameters) {
 }  // namespace
 
 struct TumRgbdWriter::Lists {
-  ListFile rgb, depth, associations;
+  CheckedOutputFile rgb, depth, associations;
 };
 
 cv::Mat DepthToTum16(const cv::Mat& depth_m, const cv::Mat& valid) {
@@ -68,8 +53,9 @@ TumRgbdWriter::TumRgbdWriter(const std::string& dir, TumRgbdWriterOptions option
     throw InputError(dir + ": cannot create the output folders");
   if (!options_.write_rgb) options_.write_rgb = ImwriteWriter({});
   if (!options_.write_depth) options_.write_depth = ImwriteWriter({cv::IMWRITE_PNG_COMPRESSION, 1});
-  lists_.reset(new Lists{ListFile(root_ + "rgb.txt"), ListFile(root_ + "depth.txt"),
-                         ListFile(root_ + "associations.txt")});
+  lists_.reset(new Lists{CheckedOutputFile(root_ + "rgb.txt"),
+                         CheckedOutputFile(root_ + "depth.txt"),
+                         CheckedOutputFile(root_ + "associations.txt")});
   lists_->rgb.stream() << options_.rgb_header << "# timestamp filename\n";
   lists_->depth.stream() << options_.depth_header << "# timestamp filename\n";
 }

@@ -341,15 +341,15 @@ class Parser {
     std::string message;
     for (std::size_t k = 0; k < graph.constraints.size(); ++k) {
       const auto& c = graph.constraints[k];
-      const VertexId missing = !graph.hasVertex(c.from) ? c.from : c.to;
-      if (graph.hasVertex(missing)) continue;
+      const VertexId missing = !graph.HasVertex(c.from) ? c.from : c.to;
+      if (graph.HasVertex(missing)) continue;
       bad_line = builder->edge_lines[k];
       message = "edge " + std::to_string(c.from) + " -> " + std::to_string(c.to) + ": vertex " +
                 std::to_string(missing) + " is missing (no VERTEX line)";
       break;
     }
     for (const auto& [id, fix_line] : fixed_) {
-      if (graph.hasVertex(id)) {
+      if (graph.HasVertex(id)) {
         graph.fixed.insert(id);
         continue;
       }

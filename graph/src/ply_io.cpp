@@ -45,8 +45,8 @@ void WritePly(const std::string& path, const ColouredCloud& cloud, PlyFormat for
   }
   std::ofstream os(path, std::ios::binary);
   if (!os) throw InputError("cannot write '" + path + "'");
-  os << "ply\nformat "
-     << (format == PlyFormat::kAscii ? "ascii" : "binary_little_endian") << " 1.0\n";
+  os << "ply\nformat " << (format == PlyFormat::kAscii ? "ascii" : "binary_little_endian")
+     << " 1.0\n";
   for (const std::string& comment : comments) os << "comment " << OneLine(comment) << "\n";
   os << "element vertex " << cloud.size() << "\n";
   for (const char* property : kProperties) os << "property " << property << "\n";
@@ -54,8 +54,8 @@ void WritePly(const std::string& path, const ColouredCloud& cloud, PlyFormat for
   if (format == PlyFormat::kAscii) {
     os.precision(9);  // round-trips a float
     for (const ColouredPoint& p : cloud) {
-      os << p.position.x() << ' ' << p.position.y() << ' ' << p.position.z() << ' '
-         << int{p.rgb[0]} << ' ' << int{p.rgb[1]} << ' ' << int{p.rgb[2]} << '\n';
+      os << p.position.x() << ' ' << p.position.y() << ' ' << p.position.z() << ' ' << int{p.rgb[0]}
+         << ' ' << int{p.rgb[1]} << ' ' << int{p.rgb[2]} << '\n';
     }
   } else {
     std::vector<char> body(cloud.size() * kBinaryVertexBytes);
@@ -112,8 +112,9 @@ ColouredCloud ReadPly(const std::string& path) {
       std::getline(fields >> std::ws, rest);
       if (!have_count || property >= 6 || rest != kProperties[property])
         throw ParseError(path, line_no,
-                         "unexpected property '" + rest + "' (expected x y z float, red green "
-                         "blue uchar)");
+                         "unexpected property '" + rest +
+                             "' (expected x y z float, red green "
+                             "blue uchar)");
       ++property;
     } else {
       throw ParseError(path, line_no, "unexpected header line '" + line + "'");
@@ -125,9 +126,10 @@ ColouredCloud ReadPly(const std::string& path) {
   ColouredCloud cloud(count);
   if (ascii) {
     for (std::size_t i = 0; i < count; ++i) {
-      if (!next_line()) throw ParseError(path, line_no, "truncated: " + std::to_string(i) +
-                                                            " of " + std::to_string(count) +
-                                                            " vertices");
+      if (!next_line())
+        throw ParseError(
+            path, line_no,
+            "truncated: " + std::to_string(i) + " of " + std::to_string(count) + " vertices");
       std::istringstream fields(line);
       float x, y, z;
       int r, g, b;

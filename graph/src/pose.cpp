@@ -46,7 +46,7 @@ double WrapAngle(double angle) {
 
 Pose2::Pose2(double x, double y, double angle) : translation(x, y), theta(WrapAngle(angle)) {}
 
-Eigen::Matrix2d Pose2::rotationMatrix() const {
+Eigen::Matrix2d Pose2::rotation_matrix() const {
   const double c = std::cos(theta), s = std::sin(theta);
   Eigen::Matrix2d r;
   r << c, -s, s, c;
@@ -54,22 +54,22 @@ Eigen::Matrix2d Pose2::rotationMatrix() const {
 }
 
 Pose2 Pose2::inverse() const {
-  const Eigen::Vector2d t = -(rotationMatrix().transpose() * translation);
+  const Eigen::Vector2d t = -(rotation_matrix().transpose() * translation);
   return Pose2(t.x(), t.y(), -theta);
 }
 
 Pose2 Pose2::operator*(const Pose2& T_b_c) const {
-  const Eigen::Vector2d t = translation + rotationMatrix() * T_b_c.translation;
+  const Eigen::Vector2d t = translation + rotation_matrix() * T_b_c.translation;
   return Pose2(t.x(), t.y(), theta + T_b_c.theta);
 }
 
 Eigen::Vector2d Pose2::operator*(const Eigen::Vector2d& p_b) const {
-  return rotationMatrix() * p_b + translation;
+  return rotation_matrix() * p_b + translation;
 }
 
 double Pose2::angle() const { return std::abs(theta); }
 
-Pose3 Pose2::toPose3() const {
+Pose3 Pose2::ToPose3() const {
   return Pose3(Eigen::Quaterniond(Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitZ())),
                Eigen::Vector3d(translation.x(), translation.y(), 0.0));
 }

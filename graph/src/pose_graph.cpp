@@ -43,7 +43,7 @@ std::vector<std::vector<VertexId>> ConnectedComponents(const BasicPoseGraph<Pose
       if (it == adjacency.end()) continue;
       for (const auto& [k, w] : it->second) {
         (void)k;
-        if (!graph.hasVertex(w) || seen[w]) continue;
+        if (!graph.HasVertex(w) || seen[w]) continue;
         seen[w] = true;
         queue.push_back(w);
       }
@@ -68,7 +68,7 @@ std::size_t InitializeFromSpanningTree(BasicPoseGraph<PoseT>& graph,
       const auto it = adjacency.find(v);
       if (it == adjacency.end()) continue;
       for (const auto& [k, w] : it->second) {
-        if (!graph.hasVertex(w) || done[w]) continue;
+        if (!graph.HasVertex(w) || done[w]) continue;
         const auto& c = graph.constraints[k];
         const PoseT& T_world_v = graph.vertices.at(v);
         // c measures T_from_to; walk it forwards or backwards.
@@ -82,7 +82,7 @@ std::size_t InitializeFromSpanningTree(BasicPoseGraph<PoseT>& graph,
   };
   std::deque<VertexId> seeds;
   for (VertexId id : keep) {
-    if (graph.hasVertex(id)) {
+    if (graph.HasVertex(id)) {
       done[id] = true;
       seeds.push_back(id);
     }

@@ -1,8 +1,8 @@
 // cairn decode --in DIR --out DIR [--stats-json FILE]: decodes a fringe sequence (the layout in
 // cairn/frontend/structured_light.h) into a TUM RGB-D folder: rgb/ (the texture I' as 8-bit grey),
-// depth/ (16-bit PNG, 5000 per metre, 0 = invalid), rgb.txt, depth.txt, associations.txt, and copies
-// of groundtruth.txt and camera.json (evaluation/decoded_sequence.h). With depth_gt/ present it
-// prints and writes the depth error statistics (evaluation/depth_error.h).
+// depth/ (16-bit PNG, 5000 per metre, 0 = invalid), rgb.txt, depth.txt, associations.txt, and
+// copies of groundtruth.txt and camera.json (evaluation/decoded_sequence.h). With depth_gt/ present
+// it prints and writes the depth error statistics (evaluation/depth_error.h).
 
 #include <cstdio>
 #include <fstream>
@@ -27,11 +27,11 @@ void RunDecode(evaluation::DecodeSequenceOptions options, const std::string& sta
               options.output.c_str(), decoded.FramesPerSecond());
   if (decoded.frames_with_ground_truth > 0) {
     const evaluation::DepthErrorEvaluator& e = decoded.depth_error;
-    std::printf("decode: depth error over %zu valid pixels: rms %.3f mm, p95 %.3f mm, max %.2f mm; "
-                "valid %.2f %% of the %llu pixels seen by camera and projector\n",
-                e.errors().count(), e.errors().RmsMm(), e.errors().PercentileMm(0.95),
-                e.errors().MaxMm(), 100.0 * e.ValidFraction(),
-                static_cast<unsigned long long>(e.both_visible_pixels()));
+    std::printf(
+        "decode: depth error over %zu valid pixels: rms %.3f mm, p95 %.3f mm, max %.2f mm; "
+        "valid %.2f %% of the %llu pixels seen by camera and projector\n",
+        e.errors().count(), e.errors().RmsMm(), e.errors().PercentileMm(0.95), e.errors().MaxMm(),
+        100.0 * e.ValidFraction(), static_cast<unsigned long long>(e.both_visible_pixels()));
   } else {
     std::printf("decode: no depth_gt/ in %s: no error statistics\n", options.input.c_str());
   }
@@ -48,11 +48,14 @@ void AddDecodeCommand(CLI::App& app) {
   auto args = std::make_shared<evaluation::DecodeSequenceOptions>();
   auto stats_json = std::make_shared<std::string>();
   CLI::App* cmd = app.add_subcommand(
-      "decode", "Decode a three-step phase-shift fringe sequence into a TUM RGB-D folder (depth + texture)");
-  cmd->add_option("--in", args->input, "Fringe sequence folder (camera.json with a \"projector\" block, fringe/)")
+      "decode",
+      "Decode a three-step phase-shift fringe sequence into a TUM RGB-D folder (depth + texture)");
+  cmd->add_option("--in", args->input,
+                  "Fringe sequence folder (camera.json with a \"projector\" block, fringe/)")
       ->required();
   cmd->add_option("--out", args->output, "Output TUM RGB-D folder")->required();
-  cmd->add_option("--stats-json", *stats_json, "Write the statistics (frames, rms_mm, p95_mm, valid_fraction)");
+  cmd->add_option("--stats-json", *stats_json,
+                  "Write the statistics (frames, rms_mm, p95_mm, valid_fraction)");
   cmd->add_option("--min-modulation", args->decode.min_modulation,
                   "Minimum modulation I'' (grey levels); below -> invalid")
       ->capture_default_str();
@@ -62,8 +65,10 @@ void AddDecodeCommand(CLI::App& app) {
   cmd->add_option("--max-unwrap-residual", args->decode.max_unwrap_residual,
                   "Maximum coarse-fine phase residual (radians); above -> invalid")
       ->capture_default_str();
-  cmd->add_option("--min-depth", args->decode.min_depth, "Minimum depth (m)")->capture_default_str();
-  cmd->add_option("--max-depth", args->decode.max_depth, "Maximum depth (m)")->capture_default_str();
+  cmd->add_option("--min-depth", args->decode.min_depth, "Minimum depth (m)")
+      ->capture_default_str();
+  cmd->add_option("--max-depth", args->decode.max_depth, "Maximum depth (m)")
+      ->capture_default_str();
   cmd->callback([args, stats_json]() { RunDecode(*args, *stats_json); });
 }
 

@@ -53,7 +53,7 @@ Trajectory ToTrajectory(const BasicPoseGraph<PoseT>& graph) {
   t.reserve(graph.vertices.size());
   for (const auto& [id, pose] : graph.vertices) {
     if constexpr (std::is_same_v<PoseT, Pose2>) {
-      t.push_back({kSecondsPerVertex * static_cast<double>(id), pose.toPose3()});
+      t.push_back({kSecondsPerVertex * static_cast<double>(id), pose.ToPose3()});
     } else {
       t.push_back({kSecondsPerVertex * static_cast<double>(id), pose});
     }
@@ -127,7 +127,7 @@ void RunDemo(const DemoArgs& args) {
   j["initial_objective"] = summary.initial_objective;
   j["objective"] = summary.final_objective;
   j["iterations"] = summary.iterations;
-  j["termination"] = summary.termination;
+  j["termination"] = ToString(summary.termination);
   j["ate_rmse"] = ate.error.rmse;
   j["ate_rmse_dead_reckoning"] = ate_initial.error.rmse;
   j["rpe_trans_rmse"] = rpe.translation.rmse;

@@ -26,7 +26,9 @@ void AddDemoCommand(CLI::App& app) {
   cmd->add_option("--frames", args->frames,
                   "Frames of the loop (default " + std::to_string(kDefaultLoopFrames) +
                       "; fewer for a quicker run)");
-  cmd->add_option("--domain", *domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
+  cmd->add_option("--domain", *domain, "DDS domain id")
+      ->check(CLI::Range(0, 232))
+      ->capture_default_str();
   cmd->add_flag("--quiet,-q", args->quiet, "No progress and no summary");
   cmd->callback([args, domain] {
     args->source = "synthetic";

@@ -136,7 +136,7 @@ void RunRpe(const CommonOptions& o, const RpeCliOptions& r) {
   const LoadedTrajectory est = Load(o.est_path, o.duplicates, "estimate");
   RpeOptions options;
   options.delta = r.delta;
-  options.unit = evaluation::ParseRpeUnit(r.unit);
+  options.unit = *evaluation::RpeUnitFromString(r.unit);  // --delta-unit is checked by IsMember
   options.fixed_delta = !r.all_pairs;
   options.max_pairs = r.max_pairs;
   options.offset = o.offset;

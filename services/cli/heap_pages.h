@@ -10,8 +10,9 @@ namespace cairn::cli {
 // and OpenCV's SIFT some 60 MB of pyramid images per 640x480 frame; with the allocator's defaults
 // those come from fresh mmap'd 4 KiB pages each time, and on virtual machines a first-touch page
 // fault is expensive. Costs resident memory that is not given back (up to the largest working
-// set, at most 1 GiB of reserve). Call once, first thing in main, before other threads start. Does nothing when GLIBC_TUNABLES already sets malloc options,
-// so a user's own tuning wins. Best effort: a refusal by the kernel leaves the defaults.
+// set, at most 1 GiB of reserve). Call once, first thing in main, before other threads start. Does
+// nothing when GLIBC_TUNABLES already sets malloc options, so a user's own tuning wins. Best
+// effort: a refusal by the kernel leaves the defaults.
 void PreferLargeHeapPages();
 
 }  // namespace cairn::cli

@@ -1,6 +1,6 @@
 // cairn landmarks --tum DIR --frame K [--out FILE.png] [--mode sift|orb]: runs the frontend up to
-// frame K and draws that frame's keypoints, landmark clusters and its cluster matches to the keyframe
-// it was registered to, side by side (evaluation/landmark_picture.h).
+// frame K and draws that frame's keypoints, landmark clusters and its cluster matches to the
+// keyframe it was registered to, side by side (evaluation/landmark_picture.h).
 
 #include <iostream>
 #include <map>
@@ -33,7 +33,8 @@ void RunLandmarks(const LandmarksArgs& args) {
   if (args.frame >= source.Size())
     throw InputError("--frame " + std::to_string(args.frame) + ": " + args.tum + " has " +
                      std::to_string(source.Size()) + " frames");
-  OdometryOptions options = OdometryOptions::ForMode(ParseOdometryMode(args.mode));
+  OdometryOptions options =
+      OdometryOptions::ForMode(*OdometryModeFromString(args.mode));  // --mode: IsMember
   VisualOdometry odometry(options);
   FrameDetailObserver detail_observer(options.ransac.inlier_threshold_m);
   std::map<int, std::size_t> keyframe_frame;  // keyframe id -> frame index
@@ -52,7 +53,8 @@ void RunLandmarks(const LandmarksArgs& args) {
     reference.frame_index = keyframe_frame.at(detail.reference_keyframe);
     reference_frame = source.Load(reference.frame_index);
     reference.frame = &reference_frame;
-    reference.keyframe = &odometry.Keyframes().at(static_cast<std::size_t>(detail.reference_keyframe));
+    reference.keyframe =
+        &odometry.Keyframes().at(static_cast<std::size_t>(detail.reference_keyframe));
   }
   const evaluation::LandmarkPicture picture =
       evaluation::DrawLandmarkPicture(current, args.frame, detail, reference);
@@ -69,7 +71,9 @@ void AddLandmarksCommand(CLI::App& app) {
   cmd->add_option("--tum", args->tum, "TUM-layout folder")->required();
   cmd->add_option("--frame", args->frame, "Frame index (0-based)")->required();
   cmd->add_option("--out", args->out, "Output image (PNG)")->capture_default_str();
-  cmd->add_option("--mode", args->mode, "sift, orb or dsig")->capture_default_str();
+  cmd->add_option("--mode", args->mode, "sift, orb or dsig")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"sift", "orb", "dsig"}));
   cmd->add_option("--intrinsics", args->intrinsics, "fr1, fr2, fr3, ros-default or a camera.json");
   cmd->callback([args]() { RunLandmarks(*args); });
 }

@@ -15,8 +15,8 @@
 
 namespace {
 
-constexpr const char* kSensorCommands[] = {"synth", "decode", "odometry", "landmarks", "node",
-                                           "run",   "demo"};
+constexpr const char* kSensorCommands[] = {"synth", "decode", "odometry", "landmarks",
+                                           "node",  "run",    "demo"};
 
 bool IsSensorCommand(const char* name) {
   for (const char* command : kSensorCommands)
@@ -43,7 +43,8 @@ int main(int argc, char** argv) {
   cairn::cli::PreferLargeHeapPages();
   cairn::StopIdleBlasThreads();  // BLAS runs on the solver's threads, one by default
 
-  CLI::App app{"Cairn: factor-graph SLAM backend (pose-graph optimisation, evaluation, simulation)"};
+  CLI::App app{
+      "Cairn: factor-graph SLAM backend (pose-graph optimisation, evaluation, simulation)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "cairn 0.1.0");
   cairn::cli::AddOptimizeCommand(app);
@@ -54,10 +55,15 @@ int main(int argc, char** argv) {
   // Listed for --help; `cairn synth ...` runs cairn-sensor before parsing gets here.
   app.add_subcommand("synth", "Synthetic rubble RGB-D sequences (run `cairn synth --help`)");
   app.add_subcommand("decode", "Decode a fringe sequence into depth (run `cairn decode --help`)");
-  app.add_subcommand("odometry", "Visual odometry over a TUM RGB-D folder (run `cairn odometry --help`)");
-  app.add_subcommand("landmarks", "Draw a frame's landmark clusters and matches (run `cairn landmarks --help`)");
+  app.add_subcommand("odometry",
+                     "Visual odometry over a TUM RGB-D folder (run `cairn odometry --help`)");
+  app.add_subcommand("landmarks",
+                     "Draw a frame's landmark clusters and matches (run `cairn landmarks --help`)");
   app.add_subcommand("node", "Run one DDS node: backend or frontend (run `cairn node --help`)");
-  app.add_subcommand("run", "Frontend and backend nodes in one process over DDS (run `cairn run --help`)");
-  app.add_subcommand("demo", "End-to-end demo: synthetic loop -> nodes over DDS -> trajectory, map, report (run `cairn demo --help`)");
+  app.add_subcommand("run",
+                     "Frontend and backend nodes in one process over DDS (run `cairn run --help`)");
+  app.add_subcommand("demo",
+                     "End-to-end demo: synthetic loop -> nodes over DDS -> trajectory, map, report "
+                     "(run `cairn demo --help`)");
   return cairn::cli::ParseAndRun(app, argc, argv);
 }

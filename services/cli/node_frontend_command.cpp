@@ -39,8 +39,8 @@ void RunNodeFrontend(const NodeFrontendArgs& args) {
   ShutdownSignals signals;  // before the participant, so a signal during start-up is seen
   const std::atomic<bool>& stop = signals.stop();
   nodes::FrontendNode node(options);
-  const std::size_t frames = source ? node.Run(*source, stop, {}, args.max_frames)
-                                    : node.RunOnTopic(stop);
+  const std::size_t frames =
+      source ? node.Run(*source, stop, {}, args.max_frames) : node.RunOnTopic(stop);
   bool acknowledged = true;
   if (!stop.load()) {
     acknowledged = node.WaitForAcknowledgement(
@@ -51,7 +51,10 @@ void RunNodeFrontend(const NodeFrontendArgs& args) {
               << node.odometry().Keyframes().size() << " keyframes, published "
               << node.LastKeyframeSequence() << " keyframes and " << node.LastConstraintSequence()
               << " constraints"
-              << (stop.load() ? " (stopped)" : acknowledged ? ", all acknowledged" : "") << "\n";
+              << (stop.load()    ? " (stopped)"
+                  : acknowledged ? ", all acknowledged"
+                                 : "")
+              << "\n";
   }
   if (!acknowledged)
     throw InputError("node frontend: the backend did not acknowledge everything within " +
@@ -72,8 +75,8 @@ void AddNodeFrontendCommand(CLI::App& node) {
   cmd->add_option("--robot", args->robot, "Robot id (overrides the configuration)")
       ->check(CLI::NonNegativeNumber);
   auto* tum = cmd->add_option("--tum", args->tum, "TUM-layout folder to run over, then exit");
-  auto* topic = cmd->add_flag("--topic", args->topic,
-                              "Subscribe to rt/cairn/rgbd until SIGINT / SIGTERM");
+  auto* topic =
+      cmd->add_flag("--topic", args->topic, "Subscribe to rt/cairn/rgbd until SIGINT / SIGTERM");
   tum->excludes(topic);
   cmd->add_option("--max-frames", args->max_frames, "--tum: stop after N frames (0 = all)");
   cmd->add_option("--ack-timeout", args->ack_timeout_s,

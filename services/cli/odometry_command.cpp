@@ -1,22 +1,20 @@
-// cairn odometry --tum DIR -o TRAJ.txt [--intrinsics fr1|fr2|fr3|ros-default|FILE] [--mode sift|orb]
+// cairn odometry --tum DIR -o TRAJ.txt [--intrinsics fr1|fr2|fr3|ros-default|FILE] [--mode
+// sift|orb]
 //                [--keyframes-out KF.txt] [--graph-out GRAPH.g2o] [--stats-json FILE]:
-// runs the frontend (frontend/visual_odometry.h) over a TUM-layout folder and writes a pose for every
-// frame (TUM format), the keyframe trajectory and the keyframe pose graph.
+// runs the frontend (frontend/visual_odometry.h) over a TUM-layout folder and writes a pose for
+// every frame (TUM format), the keyframe trajectory and the keyframe pose graph.
 
-#include <chrono>
-#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
-#include "cairn/evaluation/odometry_stats.h"
+#include "cairn/evaluation/odometry_run.h"
 #include "cairn/frontend/keyframe_graph.h"
-#include "cairn/frontend/frame_truth.h"
-#include "cairn/frontend/recall_observer.h"
 #include "cairn/frontend/tum_rgbd_source.h"
 #include "cairn/frontend/visual_odometry.h"
+#include "cairn/graph/checked_output_file.h"
 #include "cairn/graph/error.h"
 #include "cairn/graph/g2o_io.h"
 #include "cairn/graph/pose_graph.h"
@@ -49,45 +47,32 @@ void RunOdometry(const OdometryArgs& args) {
   TumRgbdOptions source_options;
   source_options.intrinsics = args.intrinsics;
   TumRgbdSource source(args.tum, source_options);
-  OdometryOptions options = OdometryOptions::ForMode(ParseOdometryMode(args.mode));
+  OdometryOptions options =
+      OdometryOptions::ForMode(*OdometryModeFromString(args.mode));  // --mode: IsMember
   options.use_clusters = !args.single_keypoints;
   options.register_with_clusters = args.cluster_registration;
   if (args.detection_scale > 0) options.features.detection_scale = args.detection_scale;
   options.icp_pixel_stride = args.icp_stride;
   VisualOdometry odometry(options);
-  // Recall against the folder's ground truth (synthetic folders: object ids and true poses).
-  RecallObserver recall(options);
-  odometry.AddObserver(&recall);
-
-  const std::size_t total =
-      args.max_frames > 0 ? std::min(args.max_frames, source.Size()) : source.Size();
-  const bool draw = !args.quiet && StderrIsTerminal();
-  Trajectory trajectory;
-  evaluation::OdometryStats stats;
-  const auto start = std::chrono::steady_clock::now();
-  for (std::size_t i = 0; i < total; ++i) {
-    FrameTruth truth;
-    const Frame frame = source.Load(i, &truth);
-    recall.Expect(truth);
-    const OdometryFrameResult r = odometry.Process(frame);
-    trajectory.push_back({r.timestamp, r.T_world_camera});
-    stats.Add(i, r);
-    stats.AddRecall(recall.Last());
-    if (draw) {
+  evaluation::OdometryRunOptions run_options;
+  run_options.max_frames = args.max_frames;
+  if (!args.quiet && StderrIsTerminal()) {
+    run_options.progress = [](std::size_t done, std::size_t total, const OdometryFrameResult& r,
+                              std::size_t keyframes) {
       std::ostringstream line;
       const int width = 30;
-      const int filled = static_cast<int>(width * (i + 1) / total);
+      const int filled = total > 0 ? static_cast<int>(width * done / total) : 0;
       line << "odometry [" << std::string(filled, '#') << std::string(width - filled, '.') << "] "
-           << i + 1 << "/" << total << "  " << odometry.Keyframes().size() << " keyframes  "
+           << done << "/" << total << "  " << keyframes << " keyframes  "
            << static_cast<int>(r.times.total) << " ms/frame";
       ProgressLine(line.str());
-    }
+    };
   }
-  if (draw) EndProgress();
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() -
-      stats.times().evaluation / 1000.0;
-  if (trajectory.empty()) throw InputError(args.tum + ": no frames");
+  const evaluation::OdometryRun run = evaluation::RunOdometry(source, odometry, run_options);
+  if (run_options.progress) EndProgress();
+  const Trajectory& trajectory = run.trajectory;
+  const evaluation::OdometryStats& stats = run.stats;
+  const double seconds = run.seconds;
 
   WriteTumTrajectory(args.out, trajectory);
   const auto& keyframes = odometry.Keyframes();
@@ -100,14 +85,15 @@ void RunOdometry(const OdometryArgs& args) {
   if (!args.stats_json.empty()) {
     const json json_stats = stats.Json(keyframes.size(), args.mode, source.IntrinsicsSource(),
                                        seconds, options.use_clusters);
-    std::ofstream os(args.stats_json);
-    if (!os) throw InputError("cannot write " + args.stats_json);
-    os << json_stats.dump(2) << "\n";
+    CheckedOutputFile file(args.stats_json);
+    file.stream() << json_stats.dump(2) << "\n";
+    file.Close();
   }
   if (!args.quiet)
-    std::cout << "odometry: " << trajectory.size() << " frames, " << keyframes.size() << " keyframes, "
-              << stats.fallbacks() << " fallbacks, " << static_cast<int>(1000.0 * seconds / n)
-              << " ms/frame (" << args.mode << ") -> " << args.out << "\n";
+    std::cout << "odometry: " << trajectory.size() << " frames, " << keyframes.size()
+              << " keyframes, " << stats.fallbacks() << " fallbacks, "
+              << static_cast<int>(1000.0 * seconds / n) << " ms/frame (" << args.mode << ") -> "
+              << args.out << "\n";
 }
 
 }  // namespace
@@ -115,27 +101,35 @@ void RunOdometry(const OdometryArgs& args) {
 void AddOdometryCommand(CLI::App& app) {
   auto args = std::make_shared<OdometryArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "odometry", "Visual odometry over a TUM RGB-D folder: landmark clusters, RANSAC, ICP, keyframes");
-  cmd->add_option("--tum", args->tum, "TUM-layout folder (rgb.txt, depth.txt; `cairn synth` output)")
+      "odometry",
+      "Visual odometry over a TUM RGB-D folder: landmark clusters, RANSAC, ICP, keyframes");
+  cmd->add_option("--tum", args->tum,
+                  "TUM-layout folder (rgb.txt, depth.txt; `cairn synth` output)")
       ->required();
   cmd->add_option("-o,--out", args->out, "Trajectory of every frame (TUM format)")->required();
-  cmd->add_option("--intrinsics", args->intrinsics,
-                  "fr1, fr2, fr3, ros-default or a camera.json (default: the folder's camera.json or "
-                  "guessed from its name)");
-  cmd->add_option("--mode", args->mode, "sift (the seed), orb (fast) or dsig (range only, for dark scenes)")->capture_default_str();
+  cmd->add_option(
+      "--intrinsics", args->intrinsics,
+      "fr1, fr2, fr3, ros-default or a camera.json (default: the folder's camera.json or "
+      "guessed from its name)");
+  cmd->add_option("--mode", args->mode,
+                  "sift (the seed), orb (fast) or dsig (range only, for dark scenes)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"sift", "orb", "dsig"}));
   cmd->add_option("--keyframes-out", args->keyframes_out, "Keyframe trajectory (TUM format)");
   cmd->add_option("--graph-out", args->graph_out, "Keyframe pose graph (g2o) for `cairn optimize`");
   cmd->add_option("--stats-json", args->stats_json, "Counts and per-stage timings as JSON");
   cmd->add_option("--max-frames", args->max_frames, "Stop after N frames (0 = all)");
   cmd->add_flag("--single-keypoints", args->single_keypoints,
                 "No landmark clusters at all (faster): register with individual keypoints");
-  cmd->add_flag("--cluster-registration", args->cluster_registration,
-                "Register with the cluster matches only, as seed 000 does (default: every keypoint)");
+  cmd->add_flag(
+      "--cluster-registration", args->cluster_registration,
+      "Register with the cluster matches only, as seed 000 does (default: every keypoint)");
   cmd->add_option("--detection-scale", args->detection_scale,
                   "Detect keypoints on the image resized by this factor (0.5: 4x faster SIFT; "
                   "default: 1 for sift, 0.5 for orb)")
       ->check(CLI::Range(0.1, 1.0));
-  cmd->add_option("--icp-stride", args->icp_stride, "ICP uses every n-th depth pixel (rows and columns)")
+  cmd->add_option("--icp-stride", args->icp_stride,
+                  "ICP uses every n-th depth pixel (rows and columns)")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
   cmd->add_flag("--quiet,-q", args->quiet, "No progress and no summary");

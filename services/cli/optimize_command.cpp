@@ -132,7 +132,7 @@ void RunOptimize(const OptimizeArgs& args) {
     j["init_seconds"] = summary.init_seconds;
     j["solve_seconds"] = summary.solve_seconds;
     j["write_seconds"] = write_seconds;
-    j["termination"] = summary.termination;
+    j["termination"] = ToString(summary.termination);
     j["usable"] = summary.usable;
     j["message"] = summary.message;
     j["information_repaired"] = report.information_repaired;

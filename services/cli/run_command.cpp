@@ -1,5 +1,6 @@
 // cairn run [--source synthetic|tum:DIR] [--config FILE] [--out DIR] [--domain N] [--frames N]:
-// the frontend and backend nodes in one process over DDS, and the run folder (cairn/nodes/pipeline.h).
+// the frontend and backend nodes in one process over DDS, and the run folder
+// (cairn/nodes/pipeline.h).
 
 #include <memory>
 
@@ -18,7 +19,8 @@ void AddRunCommand(CLI::App& app) {
                   "synthetic (the default rubble scene, loop trajectory, rendered into OUT/input) "
                   "or tum:DIR (a TUM-layout folder, e.g. `cairn synth` output)")
       ->capture_default_str();
-  cmd->add_option("--config", args->config, "Node configuration file (JSON; docs in node_config.h)");
+  cmd->add_option("--config", args->config,
+                  "Node configuration file (JSON; docs in node_config.h)");
   cmd->add_option("--out", args->out, "Run folder to write (created)")->capture_default_str();
   cmd->add_option("--domain", args->domain, "DDS domain id (overrides the configuration)")
       ->check(CLI::Range(0, 232));

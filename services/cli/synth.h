@@ -22,9 +22,9 @@ struct SynthArgs {
   bool quiet = false;
 };
 
-// Renders the sequence into args.out (cairn/datasets/synthetic/sequence.h), with a progress line on a
-// terminal and a summary line on standard output unless quiet. `seed_given`: --seed was given
-// (it excludes --scene). Throws InputError for bad arguments or unwritable files.
+// Renders the sequence into args.out (cairn/datasets/synthetic/sequence.h), with a progress line on
+// a terminal and a summary line on standard output unless quiet. `seed_given`: --seed was given (it
+// excludes --scene). Throws InputError for bad arguments or unwritable files.
 void RunSynth(const SynthArgs& args, bool seed_given);
 
 }  // namespace cairn::cli

@@ -1,6 +1,7 @@
 // cairn synth --out DIR [--scene FILE | --seed N] [--trajectory loop|traverse|FILE] [--frames N]
 //             [--sensor none|kinect|tof|structured-light] [--width W --height H]:
-// renders a synthetic rubble sequence into a TUM-layout folder (cairn/datasets/synthetic/sequence.h).
+// renders a synthetic rubble sequence into a TUM-layout folder
+// (cairn/datasets/synthetic/sequence.h).
 
 #include <chrono>
 #include <cmath>
@@ -41,12 +42,14 @@ void RunSynth(const SynthArgs& args, bool seed_given) {
   mallopt(M_MMAP_THRESHOLD, 256 << 20);
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
 #endif
-  const SensorModel model = ParseSensorModel(args.sensor, "--sensor");
+  const SensorModel model = *SensorModelFromString(args.sensor);  // --sensor: IsMember
   if (!(args.fps > 0) || !std::isfinite(args.fps)) throw InputError("--fps must be positive");
-  if (!(args.speed_mm_s >= 0) || !std::isfinite(args.speed_mm_s)) throw InputError("--speed must be >= 0");
+  if (!(args.speed_mm_s >= 0) || !std::isfinite(args.speed_mm_s))
+    throw InputError("--speed must be >= 0");
   Scene scene;
   if (!args.scene.empty()) {
-    if (seed_given) throw InputError("--scene and --seed exclude each other (the scene file has its seed)");
+    if (seed_given)
+      throw InputError("--scene and --seed exclude each other (the scene file has its seed)");
     scene = ReadSceneJson(args.scene);
   } else {
     SceneOptions o;
@@ -69,22 +72,24 @@ void RunSynth(const SynthArgs& args, bool seed_given) {
   const auto start = std::chrono::steady_clock::now();
   if (draw) {
     options.progress = [&](std::size_t done, std::size_t total) {
-      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double elapsed =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       std::ostringstream line;
       const int width = 30;
       const int filled = static_cast<int>(width * done / total);
-      line << "synth [" << std::string(filled, '#') << std::string(width - filled, '.') << "] " << done << "/"
-           << total << "  " << static_cast<int>(elapsed) << " s";
+      line << "synth [" << std::string(filled, '#') << std::string(width - filled, '.') << "] "
+           << done << "/" << total << "  " << static_cast<int>(elapsed) << " s";
       ProgressLine(line.str());
     };
   }
   const SequenceStats stats = WriteSequence(args.out, scene, trajectory, options);
   if (draw) EndProgress();
-  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double total =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!args.quiet) {
-    std::cout << "synth: " << stats.frames << " frames (" << args.width << "x" << args.height << ", sensor "
-              << ToString(model) << ", trajectory " << args.trajectory << ") -> " << args.out << " in "
-              << static_cast<int>(total * 10 + 0.5) / 10.0 << " s (render "
+    std::cout << "synth: " << stats.frames << " frames (" << args.width << "x" << args.height
+              << ", sensor " << ToString(model) << ", trajectory " << args.trajectory << ") -> "
+              << args.out << " in " << static_cast<int>(total * 10 + 0.5) / 10.0 << " s (render "
               << static_cast<int>(1000 * stats.render_seconds / stats.frames) << " ms/frame, write "
               << static_cast<int>(1000 * stats.write_seconds / stats.frames) << " ms/frame)\n";
   }
@@ -95,24 +100,35 @@ void AddSynthCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "synth", "Render a synthetic rubble-scene sequence (TUM layout with ground truth)");
   cmd->add_option("--out", args->out, "Output folder (created)")->required();
-  auto* scene = cmd->add_option("--scene", args->scene, "Scene JSON file (datasets/synthetic/*.json)");
-  auto* seed = cmd->add_option("--seed", args->seed, "Seed of a generated scene (default 1)")->check(kNotNegative);
+  auto* scene =
+      cmd->add_option("--scene", args->scene, "Scene JSON file (datasets/synthetic/*.json)");
+  auto* seed = cmd->add_option("--seed", args->seed, "Seed of a generated scene (default 1)")
+                   ->check(kNotNegative);
   scene->excludes(seed);
-  cmd->add_option("--trajectory", args->trajectory,
-                  "traverse (slow robot, 15 mm/s), loop (once round the room), or a TUM trajectory file")
+  cmd->add_option(
+         "--trajectory", args->trajectory,
+         "traverse (slow robot, 15 mm/s), loop (once round the room), or a TUM trajectory file")
       ->capture_default_str();
   cmd->add_option("--frames", args->frames, "Number of frames (TUM file: at most; 0 = all)")
       ->check(kNotNegative)
       ->capture_default_str();
-  cmd->add_option("--sensor", args->sensor, "Depth sensor model: none, kinect, tof, structured-light")
+  cmd->add_option("--sensor", args->sensor,
+                  "Depth sensor model: none, kinect, tof, structured-light")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"none", "kinect", "tof", "structured-light"}));
+  cmd->add_option("--width", args->width, "Image width")
+      ->check(CLI::Range(16, 8192))
       ->capture_default_str();
-  cmd->add_option("--width", args->width, "Image width")->check(CLI::Range(16, 8192))->capture_default_str();
-  cmd->add_option("--height", args->height, "Image height")->check(CLI::Range(16, 8192))->capture_default_str();
+  cmd->add_option("--height", args->height, "Image height")
+      ->check(CLI::Range(16, 8192))
+      ->capture_default_str();
   cmd->add_option("--speed", args->speed_mm_s, "Traverse speed, mm/s")->capture_default_str();
-  cmd->add_option("--fps", args->fps, "Frame rate (built-in trajectories; TUM files are thinned to it)")
+  cmd->add_option("--fps", args->fps,
+                  "Frame rate (built-in trajectories; TUM files are thinned to it)")
       ->capture_default_str();
-  cmd->add_flag("--raw-trajectory", args->raw_trajectory,
-                "TUM file: keep its world frame (default: move its first pose to the traverse start)");
+  cmd->add_flag(
+      "--raw-trajectory", args->raw_trajectory,
+      "TUM file: keep its world frame (default: move its first pose to the traverse start)");
   cmd->add_flag("--quiet,-q", args->quiet, "No progress and no summary");
   cmd->callback([args, seed]() {
     if (args->frames == 0 && (args->trajectory == "loop" || args->trajectory == "traverse"))

@@ -140,7 +140,8 @@ struct GraphService::Impl {
   AppendStatus Append(const ConstraintRecord& c) { return store->AppendConstraint(c); }
 
   void Track(internal::SequenceTracker& tracker, SequenceNumber sequence, SampleResult& result) {
-    result.closed_gap = tracker.Classify(sequence) == internal::SequenceTracker::Arrival::kClosesGap;
+    result.closed_gap =
+        tracker.Classify(sequence) == internal::SequenceTracker::Arrival::kClosesGap;
     result.gap_opened = tracker.Record(sequence);
     counters.gaps += result.gap_opened;
     counters.gaps_closed += result.closed_gap ? 1 : 0;
@@ -197,7 +198,8 @@ SampleResult GraphService::Reject(const StreamKey& stream, SequenceNumber sequen
   ++s.counters.received;
   SampleResult result;
   internal::SequenceTracker& tracker = s.trackers[stream];
-  if (sequence > 0 && tracker.Classify(sequence) == internal::SequenceTracker::Arrival::kDuplicate) {
+  if (sequence > 0 &&
+      tracker.Classify(sequence) == internal::SequenceTracker::Arrival::kDuplicate) {
     ++s.counters.duplicates;
     result.verdict = SampleVerdict::kDuplicate;
     return result;

@@ -86,7 +86,8 @@ GraphRecord ReadRecord(const Statement& s, const std::filesystem::path& file) {
     k.stamp = col.Double();
     k.T_world_keyframe = col.Pose();
     auto clusters = internal::DecodeClusters(col.Blob());
-    if (!clusters) throw corrupt("has a cluster-summary blob of a size that is not a whole number of clusters");
+    if (!clusters)
+      throw corrupt("has a cluster-summary blob of a size that is not a whole number of clusters");
     k.clusters = std::move(*clusters);
     if (!s.ColumnIsNull(4 + 12)) throw corrupt("has both a keyframe and a constraint row");
     return k;

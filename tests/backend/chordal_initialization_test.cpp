@@ -53,10 +53,10 @@ void DenseChordal(BasicPoseGraph<PoseT>& graph, const std::set<VertexId>& anchor
   auto entry = [&](int v, int r, int c) { return D * D * v + D * r + c; };  // R_v(r, c)
   for (const auto& c : graph.constraints) {
     const double k = Kappa(c);
-    const MatrixD Rm = c.T_from_to.rotationMatrix();
+    const MatrixD Rm = c.T_from_to.rotation_matrix();
     const int i = index.at(c.from), j = index.at(c.to);
-    const MatrixD Ri = graph.vertices.at(c.from).rotationMatrix();
-    const MatrixD Rj = graph.vertices.at(c.to).rotationMatrix();
+    const MatrixD Ri = graph.vertices.at(c.from).rotation_matrix();
+    const MatrixD Rj = graph.vertices.at(c.to).rotation_matrix();
     // Residual entry (r, s): R_j(r, s) - sum_q R_i(r, q) Rm(q, s).
     for (int r = 0; r < D; ++r)
       for (int s = 0; s < D; ++s) {
@@ -94,7 +94,7 @@ void DenseChordal(BasicPoseGraph<PoseT>& graph, const std::set<VertexId>& anchor
     const double w = Tau(c);
     const int i = index.at(c.from), j = index.at(c.to);
     const Eigen::Matrix<double, D, 1> d =
-        graph.vertices.at(c.from).rotationMatrix() * c.T_from_to.translation;
+        graph.vertices.at(c.from).rotation_matrix() * c.T_from_to.translation;
     // residual t_j - t_i - d
     Eigen::VectorXd row = Eigen::VectorXd::Zero(m);
     Eigen::Matrix<double, 1, D> constant = -d.transpose();
@@ -170,7 +170,7 @@ void ExpectMatchesDenseReference(std::uint32_t seed) {
   for (const auto& [id, pose] : reference.vertices) {
     const PoseT& got = graph.vertices.at(id);
     EXPECT_LT((got.translation - pose.translation).norm(), 1e-9) << "vertex " << id;
-    EXPECT_LT((got.rotationMatrix() - pose.rotationMatrix()).norm(), 1e-9) << "vertex " << id;
+    EXPECT_LT((got.rotation_matrix() - pose.rotation_matrix()).norm(), 1e-9) << "vertex " << id;
   }
 }
 

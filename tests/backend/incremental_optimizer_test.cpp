@@ -55,13 +55,13 @@ TEST(IncrementalOptimizer, LocalReplayThenFullUpdateReachesTheBatchOptimum) {
   bool bounded = true;
   Replay(graph, inc, options.local_max_vertices, &bounded);
   EXPECT_TRUE(bounded) << "a local update freed more poses than local_max_vertices";
-  EXPECT_EQ(inc.NumVertices(), graph.numVertices());
-  EXPECT_EQ(inc.NumConstraints(), graph.numConstraints());
+  EXPECT_EQ(inc.NumVertices(), graph.NumVertices());
+  EXPECT_EQ(inc.NumConstraints(), graph.NumConstraints());
 
   const double after_local = inc.Objective();
   const UpdateSummary full = inc.Update(UpdateMode::kFull);
   EXPECT_TRUE(full.usable);
-  EXPECT_EQ(full.free_poses, graph.numVertices() - 1);
+  EXPECT_EQ(full.free_poses, graph.NumVertices() - 1);
   EXPECT_LE(inc.Objective(), after_local);
   // Same minimum as the batch solve (the gauge is vertex 0 in both).
   EXPECT_NEAR(inc.Objective(), batch_summary.final_objective, 1e-6 * batch_summary.final_objective);
@@ -127,7 +127,7 @@ TEST(IncrementalOptimizer, BadInputIsRejectedAndChangesNothing) {
   EXPECT_EQ(inc.NumConstraints(), 0u);
   EXPECT_EQ(inc.NumVertices(), 2u);
   EXPECT_THROW(inc.Pose(9), InputError);
-  EXPECT_EQ(inc.Update(UpdateMode::kLocal).termination, "nothing_to_do");
+  EXPECT_EQ(inc.Update(UpdateMode::kLocal).termination, OptimizationTermination::kNothingToDo);
 }
 
 }  // namespace

@@ -238,7 +238,7 @@ TEST(SparseLm, TerminationReasonsMatchCeres) {
   ExpectSameAsCeres(g, options, "max_iterations 1");
   {
     const EngineRun r = Solve(g, options, SolverEngine::kSparseLm);
-    EXPECT_EQ(r.summary.termination, "no_convergence");
+    EXPECT_EQ(r.summary.termination, OptimizationTermination::kNoConvergence);
     EXPECT_TRUE(r.summary.usable);
     EXPECT_EQ(r.summary.iterations, 1);
   }
@@ -251,7 +251,7 @@ TEST(SparseLm, TerminationReasonsMatchCeres) {
   ExpectSameAsCeres(g, options, "gradient tolerance");
   {
     const EngineRun r = Solve(g, options, SolverEngine::kSparseLm);
-    EXPECT_EQ(r.summary.termination, "convergence");
+    EXPECT_EQ(r.summary.termination, OptimizationTermination::kConvergence);
     EXPECT_EQ(r.summary.message.rfind("Gradient tolerance reached", 0), 0u) << r.summary.message;
     EXPECT_LE(r.reports.back().gradient_max_norm, 1e-3);
   }
@@ -272,7 +272,7 @@ TEST(SparseLm, EmptyAndFullyFixedGraphs) {
   options.solver = SolverEngine::kSparseLm;
   OptimizationSummary s = Optimize(g, options);
   EXPECT_TRUE(s.usable);
-  EXPECT_EQ(s.termination, "convergence");
+  EXPECT_EQ(s.termination, OptimizationTermination::kConvergence);
   Constraint2 c;
   c.from = 0;
   c.to = 1;

@@ -23,11 +23,11 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
+using test::ExpectSvg;
 using test::Quote;
 using test::ReadAll;
-using test::RunResult;
 using test::RunCairn;
-using test::ExpectSvg;
+using test::RunResult;
 
 nlohmann::json ReadJson(const fs::path& path) {
   std::ifstream f(path);

@@ -16,15 +16,17 @@ namespace cairn {
 namespace {
 
 namespace fs = std::filesystem;
-using ::testing::HasSubstr;
 using evaluation::ComputeAte;
+using ::testing::HasSubstr;
 
 class OdometryCli : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new fs::path(test::TempDir("odometry_cli"));
-    const test::RunResult synth = test::RunCairn(
-        "synth --out " + test::Quote((*dir_ / "seq").string()) + " --frames 20 --speed 60 --sensor kinect -q", *dir_);
+    const test::RunResult synth =
+        test::RunCairn("synth --out " + test::Quote((*dir_ / "seq").string()) +
+                           " --frames 20 --speed 60 --sensor kinect -q",
+                       *dir_);
     ASSERT_EQ(synth.exit_code, 0) << synth.output;
   }
   static void TearDownTestSuite() {
@@ -37,11 +39,13 @@ fs::path* OdometryCli::dir_ = nullptr;
 
 TEST_F(OdometryCli, WritesTrajectoryKeyframesGraphAndStats) {
   const fs::path& d = *dir_;
-  const test::RunResult r = test::RunCairn(
-      "odometry --tum " + test::Quote((d / "seq").string()) + " -o " + test::Quote((d / "est.txt").string()) +
-          " --keyframes-out " + test::Quote((d / "kf.txt").string()) + " --graph-out " +
-          test::Quote((d / "kf.g2o").string()) + " --stats-json " + test::Quote((d / "stats.json").string()),
-      d);
+  const test::RunResult r =
+      test::RunCairn("odometry --tum " + test::Quote((d / "seq").string()) + " -o " +
+                         test::Quote((d / "est.txt").string()) + " --keyframes-out " +
+                         test::Quote((d / "kf.txt").string()) + " --graph-out " +
+                         test::Quote((d / "kf.g2o").string()) + " --stats-json " +
+                         test::Quote((d / "stats.json").string()),
+                     d);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const Trajectory estimate = ReadTumTrajectory((d / "est.txt").string());
   ASSERT_EQ(estimate.size(), 20u) << "one pose per frame";
@@ -49,9 +53,9 @@ TEST_F(OdometryCli, WritesTrajectoryKeyframesGraphAndStats) {
   EXPECT_LT(ComputeAte(truth, estimate).error.rmse, 0.01);
 
   const nlohmann::json stats = nlohmann::json::parse(test::ReadAll(d / "stats.json"));
-  for (const char* key : {"frames", "keyframes", "clusters_per_frame", "matched_clusters", "keypoints_kept",
-                          "keypoints_dropped", "fallbacks", "ms_per_frame", "stage_ms_per_frame",
-                          "cluster_recall", "keypoint_recall"})
+  for (const char* key : {"frames", "keyframes", "clusters_per_frame", "matched_clusters",
+                          "keypoints_kept", "keypoints_dropped", "fallbacks", "ms_per_frame",
+                          "stage_ms_per_frame", "cluster_recall", "keypoint_recall"})
     EXPECT_TRUE(stats.contains(key)) << key;
   EXPECT_EQ(stats["frames"], 20);
   EXPECT_GT(stats["keypoint_recall"].get<double>(), 0.0);
@@ -59,35 +63,42 @@ TEST_F(OdometryCli, WritesTrajectoryKeyframesGraphAndStats) {
   const Trajectory keyframes = ReadTumTrajectory((d / "kf.txt").string());
   EXPECT_EQ(keyframes.size(), stats["keyframes"].get<std::size_t>());
   const G2oFile graph = ReadG2o((d / "kf.g2o").string());
-  EXPECT_EQ(std::get<PoseGraph3>(graph.graph).numVertices(), keyframes.size());
+  EXPECT_EQ(std::get<PoseGraph3>(graph.graph).NumVertices(), keyframes.size());
   // The graph goes straight into the optimiser.
-  const test::RunResult opt =
-      test::RunCairn("optimize " + test::Quote((d / "kf.g2o").string()) + " -o " + test::Quote((d / "opt.g2o").string()), d);
+  const test::RunResult opt = test::RunCairn("optimize " + test::Quote((d / "kf.g2o").string()) +
+                                                 " -o " + test::Quote((d / "opt.g2o").string()),
+                                             d);
   EXPECT_EQ(opt.exit_code, 0) << opt.output;
 }
 
 TEST_F(OdometryCli, LandmarksDrawsAPicture) {
   const fs::path& d = *dir_;
-  const test::RunResult r = test::RunCairn("landmarks --tum " + test::Quote((d / "seq").string()) +
-                                               " --frame 5 --out " + test::Quote((d / "lm.png").string()),
-                                           d);
+  const test::RunResult r =
+      test::RunCairn("landmarks --tum " + test::Quote((d / "seq").string()) + " --frame 5 --out " +
+                         test::Quote((d / "lm.png").string()),
+                     d);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("landmarks (+"));  // landmarks and weak clusters counted apart
   ASSERT_TRUE(fs::exists(d / "lm.png"));
   EXPECT_GT(fs::file_size(d / "lm.png"), 10000u);
-  const test::RunResult bad = test::RunCairn(
-      "landmarks --tum " + test::Quote((d / "seq").string()) + " --frame 500 --out " + test::Quote((d / "x.png").string()), d);
+  const test::RunResult bad =
+      test::RunCairn("landmarks --tum " + test::Quote((d / "seq").string()) +
+                         " --frame 500 --out " + test::Quote((d / "x.png").string()),
+                     d);
   EXPECT_NE(bad.exit_code, 0);
   EXPECT_THAT(bad.output, HasSubstr("--frame 500"));
 }
 
 TEST_F(OdometryCli, MissingFolderAndBadModeAreClearErrors) {
   const fs::path& d = *dir_;
-  const test::RunResult missing = test::RunCairn("odometry --tum /nonexistent/seq -o " + test::Quote((d / "e.txt").string()), d);
+  const test::RunResult missing = test::RunCairn(
+      "odometry --tum /nonexistent/seq -o " + test::Quote((d / "e.txt").string()), d);
   EXPECT_NE(missing.exit_code, 0);
   EXPECT_THAT(missing.output, HasSubstr("/nonexistent/seq"));
-  const test::RunResult mode = test::RunCairn(
-      "odometry --tum " + test::Quote((d / "seq").string()) + " -o " + test::Quote((d / "e.txt").string()) + " --mode surf", d);
+  const test::RunResult mode =
+      test::RunCairn("odometry --tum " + test::Quote((d / "seq").string()) + " -o " +
+                         test::Quote((d / "e.txt").string()) + " --mode surf",
+                     d);
   EXPECT_NE(mode.exit_code, 0);
   EXPECT_THAT(mode.output, HasSubstr("surf"));
 }

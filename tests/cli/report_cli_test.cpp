@@ -26,14 +26,14 @@ namespace cairn {
 namespace {
 
 namespace fs = std::filesystem;
+using evaluation::ComputeRpe;
+using evaluation::RpeResult;
 using test::Quote;
 using test::ReadAll;
 using test::RunCairn;
 using test::RunResult;
 using ::testing::HasSubstr;
 using ::testing::Not;
-using evaluation::ComputeRpe;
-using evaluation::RpeResult;
 
 constexpr std::size_t kPoses = 120;  // a multiple of 4 (see above)
 constexpr double kRate = 30.0;       // Hz

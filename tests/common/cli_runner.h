@@ -43,8 +43,9 @@ inline std::string ReadAll(const std::filesystem::path& path) {
 inline RunResult RunCairn(const std::string& args, const std::filesystem::path& dir,
                           const std::string& environment = "") {
   const std::filesystem::path out = dir / "output.txt";
-  const std::string command =
-      (environment.empty() ? "" : "env " + environment + " ") + Quote(CAIRN_BINARY) + " " + args + " > " + Quote(out.string()) + " 2>&1 < /dev/null";
+  const std::string command = (environment.empty() ? "" : "env " + environment + " ") +
+                              Quote(CAIRN_BINARY) + " " + args + " > " + Quote(out.string()) +
+                              " 2>&1 < /dev/null";
   const int status = std::system(command.c_str());
   RunResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

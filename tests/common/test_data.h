@@ -2,10 +2,10 @@
 // Locating the shared public datasets (../shared/datasets beside the checkout). They are never
 // copied into the project: tests that need them skip with a clear message when they are absent.
 
-#include <filesystem>
-#include <string>
 #include <unistd.h>
 #include <cstdlib>
+#include <filesystem>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -34,7 +34,7 @@ inline std::filesystem::path TempDir(const std::string& name) {
 #define CAIRN_REQUIRE_SHARED(relative)                                                      \
   do {                                                                                      \
     if (!std::filesystem::exists(::cairn::test::SharedFile(relative)))                      \
-      GTEST_SKIP() << "shared dataset " << (relative) << " not found under "               \
+      GTEST_SKIP() << "shared dataset " << (relative) << " not found under "                \
                    << ::cairn::test::SharedDatasets()                                       \
                    << " (set CAIRN_SHARED_DATASETS or place ../shared/datasets beside the " \
                       "checkout)";                                                          \

@@ -46,7 +46,10 @@ Accuracy Measure(const std::vector<SimulatedFrame>& frames, const std::vector<cv
           a.depth_max = std::max<double>(a.depth_max, gt);
         }
         if (!fr.valid.at<unsigned char>(v, u)) continue;
-        if (vis) ++valid_visible; else ++a.valid_outside;
+        if (vis)
+          ++valid_visible;
+        else
+          ++a.valid_outside;
         errors.push_back(std::abs(double(fr.depth.at<float>(v, u)) - gt) * 1e3);
       }
   }
@@ -88,17 +91,20 @@ TEST_F(StructuredLightRender, DefaultRigMeetsTheAccuracyTargetOnRubble) {
   std::vector<cv::Mat> visible;
   for (std::size_t i = 0; i < poses_.size(); ++i) {
     cv::Mat vis;
-    frames.push_back(SimulateStructuredLight(scene_, cal, poses_[i], StructuredLightNoise{}, 17 + i, &vis));
+    frames.push_back(
+        SimulateStructuredLight(scene_, cal, poses_[i], StructuredLightNoise{}, 17 + i, &vis));
     visible.push_back(vis);
     ASSERT_EQ(frames.back().frame.fringe.size(), 15u);
     ASSERT_EQ(frames.back().frame.fringe[0].type(), CV_8UC1);
     ASSERT_EQ(frames.back().frame.image.type(), CV_8UC3);
   }
   const Accuracy a = Measure(frames, visible);
-  std::printf("rubble, default rig, 8-bit, 1 grey level: rms %.3f mm, p95 %.3f mm, max %.2f mm, valid %.2f %% "
-              "of %zu both-visible pixels (%zu valid outside), truth depth %.2f-%.2f m\n",
-              a.rms_mm, a.p95_mm, a.max_mm, 100 * a.valid_fraction, a.visible, a.valid_outside, a.depth_min,
-              a.depth_max);
+  std::printf(
+      "rubble, default rig, 8-bit, 1 grey level: rms %.3f mm, p95 %.3f mm, max %.2f mm, valid %.2f "
+      "%% "
+      "of %zu both-visible pixels (%zu valid outside), truth depth %.2f-%.2f m\n",
+      a.rms_mm, a.p95_mm, a.max_mm, 100 * a.valid_fraction, a.visible, a.valid_outside, a.depth_min,
+      a.depth_max);
   EXPECT_LE(a.rms_mm, 1.0);
   EXPECT_GE(a.valid_fraction, 0.95);
   EXPECT_EQ(a.valid_outside, 0u);  // nothing decoded where the projector does not reach
@@ -126,7 +132,8 @@ TEST_F(StructuredLightRender, DeterministicInTheSeedAndNoiseFreeIsExact) {
   const Frame a = SimulateStructuredLight(scene_, cal, poses_[1], StructuredLightNoise{}, 5).frame;
   const Frame b = SimulateStructuredLight(scene_, cal, poses_[1], StructuredLightNoise{}, 5).frame;
   const Frame c = SimulateStructuredLight(scene_, cal, poses_[1], StructuredLightNoise{}, 6).frame;
-  for (std::size_t i = 0; i < a.fringe.size(); ++i) EXPECT_EQ(cv::norm(a.fringe[i], b.fringe[i], cv::NORM_INF), 0.0);
+  for (std::size_t i = 0; i < a.fringe.size(); ++i)
+    EXPECT_EQ(cv::norm(a.fringe[i], b.fringe[i], cv::NORM_INF), 0.0);
   EXPECT_GT(cv::norm(a.fringe[0], c.fringe[0], cv::NORM_L1), 0.0);
   // No noise, no quantisation: the decoded depth equals the rendered depth.
   StructuredLightNoise exact;
@@ -135,8 +142,8 @@ TEST_F(StructuredLightRender, DeterministicInTheSeedAndNoiseFreeIsExact) {
   cv::Mat vis;
   const SimulatedFrame e = SimulateStructuredLight(scene_, cal, poses_[1], exact, 1, &vis);
   const Accuracy acc = Measure({e}, {vis});
-  std::printf("noise-free float fringes on rubble: rms %.2e mm, max %.2e mm, valid %.2f %%\n", acc.rms_mm,
-              acc.max_mm, 100 * acc.valid_fraction);
+  std::printf("noise-free float fringes on rubble: rms %.2e mm, max %.2e mm, valid %.2f %%\n",
+              acc.rms_mm, acc.max_mm, 100 * acc.valid_fraction);
   EXPECT_LT(acc.max_mm, 1e-3);
   EXPECT_GT(acc.valid_fraction, 0.97);
 }
@@ -147,7 +154,8 @@ TEST_F(StructuredLightRender, RejectsADistortedCameraAndBadNoise) {
   EXPECT_THROW(SimulateStructuredLight(scene_, cal, poses_[0], {}, 1), InputError);
   StructuredLightNoise bad;
   bad.grey_noise_std = -1;
-  EXPECT_THROW(SimulateStructuredLight(scene_, DefaultStructuredLightRig(), poses_[0], bad, 1), InputError);
+  EXPECT_THROW(SimulateStructuredLight(scene_, DefaultStructuredLightRig(), poses_[0], bad, 1),
+               InputError);
 }
 
 TEST_F(StructuredLightRender, DecodeSpeed) {

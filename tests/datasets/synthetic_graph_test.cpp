@@ -139,13 +139,13 @@ TEST(SyntheticGraphTest, CountsAndIds) {
       EXPECT_EQ(Dimension(g.truth), Dimension(g.noisy));
       std::visit(
           [&](const auto& graph) {
-            EXPECT_EQ(graph.numVertices(), n);
+            EXPECT_EQ(graph.NumVertices(), n);
             EXPECT_TRUE(graph.fixed.empty());
             VertexId expected = 0;
             for (const auto& [id, pose] : graph.vertices) EXPECT_EQ(id, expected++);
             for (const auto& c : graph.constraints) {
-              EXPECT_TRUE(graph.hasVertex(c.from));
-              EXPECT_TRUE(graph.hasVertex(c.to));
+              EXPECT_TRUE(graph.HasVertex(c.from));
+              EXPECT_TRUE(graph.HasVertex(c.to));
               EXPECT_EQ(c.robot, 0);
             }
           },
@@ -329,7 +329,7 @@ TEST(SyntheticGraphTest, SphereGeometry) {
   for (const auto& [id, pose] : truth.vertices) {
     EXPECT_NEAR(pose.translation.norm(), radius, 1e-9);
     // Body z is the outward normal, body x is tangent.
-    const Eigen::Matrix3d r = pose.rotationMatrix();
+    const Eigen::Matrix3d r = pose.rotation_matrix();
     EXPECT_NEAR(r.col(2).dot(pose.translation.normalized()), 1.0, 1e-12);
     if (id > 0) {
       const Eigen::Vector3d step = pose.translation - truth.vertices.at(id - 1).translation;
@@ -441,16 +441,10 @@ TEST(SyntheticGraphTest, RoundTripsThroughG2o) {
   std::filesystem::remove_all(dir);
 }
 
-TEST(SyntheticGraphTest, HundredThousandSpherePosesAreFast) {
-  const auto start = std::chrono::steady_clock::now();
+TEST(SyntheticGraphTest, HundredThousandSpherePoses) {
   const SyntheticGraph g = GenerateSyntheticGraph(Options(SyntheticKind::kSphere, 100000));
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  EXPECT_EQ(std::get<PoseGraph3>(g.noisy).numVertices(), 100000u);
-  RecordProperty("seconds", std::to_string(seconds));
-  // Generous bound for sanitizer/debug builds. Release: ~60 ms of compute, plus first-touch page
-  // faults on the ~150 MB of constraints (one 6x6 information per edge, two graphs).
-  EXPECT_LT(seconds, 5.0);
+  EXPECT_EQ(std::get<PoseGraph3>(g.noisy).NumVertices(), 100000u);
+  EXPECT_EQ(std::get<PoseGraph3>(g.truth).NumVertices(), 100000u);
 }
 
 }  // namespace

@@ -46,7 +46,11 @@ Scene FloorScene() {
 
 struct Moments {
   double n = 0, sum = 0, sum2 = 0;
-  void Add(double v) { n += 1; sum += v; sum2 += v * v; }
+  void Add(double v) {
+    n += 1;
+    sum += v;
+    sum2 += v * v;
+  }
   double Mean() const { return sum / n; }
   double Std() const { return std::sqrt(std::max(0.0, sum2 / n - Mean() * Mean())); }
 };
@@ -57,7 +61,8 @@ TEST(SyntheticSensor, NoneIsExact) {
   to.frames = 1;
   SensorConfig sensor;
   sensor.model = SensorModel::kNone;
-  const SimulatedFrame s = SimulateFrame(DefaultScene(), cam, TraverseTrajectory(6, to)[0].T_world_body, 0.0, sensor, 1);
+  const SimulatedFrame s =
+      SimulateFrame(DefaultScene(), cam, TraverseTrajectory(6, to)[0].T_world_body, 0.0, sensor, 1);
   ASSERT_EQ(s.frame.depth.type(), CV_32FC1);
   EXPECT_EQ(cv::norm(s.frame.depth, s.truth.depth, cv::NORM_INF), 0.0);
   ASSERT_TRUE(s.truth.T_world_camera.has_value());
@@ -70,7 +75,8 @@ TEST(SyntheticSensor, KinectNoiseGrowsWithZSquared) {
   SensorConfig sensor;
   sensor.model = SensorModel::kKinect;
   const KinectModel& km = sensor.kinect;
-  std::vector<Pose3> poses{LookPose({0, 0, 0.7}, 0, 70 * M_PI / 180), LookPose({0, 0, 1.4}, 0, 50 * M_PI / 180),
+  std::vector<Pose3> poses{LookPose({0, 0, 0.7}, 0, 70 * M_PI / 180),
+                           LookPose({0, 0, 1.4}, 0, 50 * M_PI / 180),
                            LookPose({0, 0, 2.0}, 0, 50 * M_PI / 180),
                            LookPose({0, 0, 0.4}, 0, 12 * M_PI / 180)};  // grazing far floor
   const std::vector<std::pair<double, double>> bins{{0.6, 0.9}, {1.3, 1.6}, {1.9, 2.2}, {2.6, 3.0}};
@@ -85,7 +91,8 @@ TEST(SyntheticSensor, KinectNoiseGrowsWithZSquared) {
         for (int x = 0; x < cam.width; ++x) {
           const double z = s.truth.depth.at<float>(y, x), zm = f.depth.at<float>(y, x);
           const cv::Vec3f n = v.normal_camera.at<cv::Vec3f>(y, x);
-          const Eigen::Vector3d ray = Eigen::Vector3d((x - cam.cx) / cam.fx, (y - cam.cy) / cam.fy, 1).normalized();
+          const Eigen::Vector3d ray =
+              Eigen::Vector3d((x - cam.cx) / cam.fx, (y - cam.cy) / cam.fy, 1).normalized();
           const double cos_inc = std::abs(n[0] * ray.x() + n[1] * ray.y() + n[2] * ray.z());
           if (z > 0 && cos_inc < std::cos(km.max_incidence_deg * M_PI / 180) - 1e-3) {
             ++grazing;
@@ -103,9 +110,11 @@ TEST(SyntheticSensor, KinectNoiseGrowsWithZSquared) {
     const double zc = 0.5 * (bins[b].first + bins[b].second);
     // The expected std over the bin: sqrt(mean of (c z^2)^2) ~ c zc^2 (bins are narrow).
     const double expected = km.sigma_coefficient * zc * zc;
-    std::printf("kinect z in [%.1f, %.1f): n %.0f, mean %+.2f mm, std %.3f mm, model %.3f mm (ratio %.3f)\n",
-                bins[b].first, bins[b].second, m[b].n, 1e3 * m[b].Mean(), 1e3 * m[b].Std(), 1e3 * expected,
-                m[b].Std() / expected);
+    std::printf(
+        "kinect z in [%.1f, %.1f): n %.0f, mean %+.2f mm, std %.3f mm, model %.3f mm (ratio "
+        "%.3f)\n",
+        bins[b].first, bins[b].second, m[b].n, 1e3 * m[b].Mean(), 1e3 * m[b].Std(), 1e3 * expected,
+        m[b].Std() / expected);
     ASSERT_GT(m[b].n, 5000);
     EXPECT_NEAR(m[b].Std() / expected, 1.0, 0.2);
     EXPECT_LT(std::abs(m[b].Mean()), 0.25 * expected);
@@ -118,7 +127,8 @@ TEST(SyntheticSensor, KinectDropsDepthEdges) {
   to.frames = 1;
   SensorConfig sensor;
   sensor.model = SensorModel::kKinect;
-  const SimulatedFrame s = SimulateFrame(DefaultScene(), cam, TraverseTrajectory(6, to)[0].T_world_body, 0.0, sensor, 3);
+  const SimulatedFrame s =
+      SimulateFrame(DefaultScene(), cam, TraverseTrajectory(6, to)[0].T_world_body, 0.0, sensor, 3);
   const Frame& f = s.frame;
   std::size_t edges = 0, kept = 0;
   for (int y = 1; y + 1 < cam.height; ++y)
@@ -153,20 +163,26 @@ TEST(SyntheticSensor, TofNoiseInverselyProportionalToAmplitude) {
   double worst_amplitude_error = 0;
   const Trajectory traj = TraverseTrajectory(6, to);
   for (std::size_t i = 0; i < traj.size(); ++i) {
-    const Frame f = SimulateFrame(DefaultScene(), cam, traj[i].T_world_body, 0.0, sensor, 40 + i).frame;
+    const Frame f =
+        SimulateFrame(DefaultScene(), cam, traj[i].T_world_body, 0.0, sensor, 40 + i).frame;
     const RenderedView v = RenderView(DefaultScene(), cam, traj[i].T_world_body);
     ASSERT_EQ(f.amplitude.type(), CV_32FC1);
     for (int y = 0; y < cam.height; ++y)
       for (int x = 0; x < cam.width; ++x) {
-        const double z = v.depth.at<float>(y, x), r = v.range.at<float>(y, x), a = f.amplitude.at<float>(y, x);
+        const double z = v.depth.at<float>(y, x), r = v.range.at<float>(y, x),
+                     a = f.amplitude.at<float>(y, x);
         if (!(z > 0)) continue;
         // A = k T rho cos(theta) / r^2.
         const cv::Vec3f al = v.albedo.at<cv::Vec3f>(y, x);
         const cv::Vec3f n = v.normal_camera.at<cv::Vec3f>(y, x);
-        const Eigen::Vector3d ray = Eigen::Vector3d((x - cam.cx) / cam.fx, (y - cam.cy) / cam.fy, 1).normalized();
-        const double expected = tm.amplitude_scale * tm.integration_time_ms * (al[0] + al[1] + al[2]) / 3.0 *
-                                std::abs(n[0] * ray.x() + n[1] * ray.y() + n[2] * ray.z()) / (r * r);
-        worst_amplitude_error = std::max(worst_amplitude_error, std::abs(a - std::min(expected, tm.saturation)) / (1 + expected));
+        const Eigen::Vector3d ray =
+            Eigen::Vector3d((x - cam.cx) / cam.fx, (y - cam.cy) / cam.fy, 1).normalized();
+        const double expected =
+            tm.amplitude_scale * tm.integration_time_ms * (al[0] + al[1] + al[2]) / 3.0 *
+            std::abs(n[0] * ray.x() + n[1] * ray.y() + n[2] * ray.z()) / (r * r);
+        worst_amplitude_error =
+            std::max(worst_amplitude_error,
+                     std::abs(a - std::min(expected, tm.saturation)) / (1 + expected));
         const double zm = f.depth.at<float>(y, x);
         if (!(zm > 0)) continue;
         const double range_error = (zm / z - 1.0) * r;
@@ -182,9 +198,11 @@ TEST(SyntheticSensor, TofNoiseInverselyProportionalToAmplitude) {
   std::vector<double> log_a, log_s;
   for (std::size_t b = 0; b < raw.size(); ++b) {
     if (raw[b].n < 2000) continue;
-    std::printf("tof amplitude [%4.0f, %4.0f): n %6.0f, range error std %.2f mm, model at mean A %.2f mm, normalised std %.3f\n",
-                edges[b], edges[b + 1], raw[b].n, 1e3 * raw[b].Std(), 1e3 * tm.RangeSigma(amp[b].Mean()),
-                normalised[b].Std());
+    std::printf(
+        "tof amplitude [%4.0f, %4.0f): n %6.0f, range error std %.2f mm, model at mean A %.2f mm, "
+        "normalised std %.3f\n",
+        edges[b], edges[b + 1], raw[b].n, 1e3 * raw[b].Std(), 1e3 * tm.RangeSigma(amp[b].Mean()),
+        normalised[b].Std());
     EXPECT_NEAR(normalised[b].Std(), 1.0, 0.1);
     log_a.push_back(std::log(amp[b].Mean()));
     log_s.push_back(std::log(raw[b].Std()));
@@ -192,11 +210,17 @@ TEST(SyntheticSensor, TofNoiseInverselyProportionalToAmplitude) {
   ASSERT_GE(log_a.size(), 3u);
   // Slope of log(std) against log(amplitude): -1 for noise inversely proportional to amplitude.
   double ma = 0, ms = 0;
-  for (std::size_t i = 0; i < log_a.size(); ++i) { ma += log_a[i]; ms += log_s[i]; }
+  for (std::size_t i = 0; i < log_a.size(); ++i) {
+    ma += log_a[i];
+    ms += log_s[i];
+  }
   ma /= log_a.size();
   ms /= log_s.size();
   double num = 0, den = 0;
-  for (std::size_t i = 0; i < log_a.size(); ++i) { num += (log_a[i] - ma) * (log_s[i] - ms); den += (log_a[i] - ma) * (log_a[i] - ma); }
+  for (std::size_t i = 0; i < log_a.size(); ++i) {
+    num += (log_a[i] - ma) * (log_s[i] - ms);
+    den += (log_a[i] - ma) * (log_a[i] - ma);
+  }
   std::printf("tof: slope of log std vs log amplitude %.3f (model -1)\n", num / den);
   EXPECT_NEAR(num / den, -1.0, 0.15);
 }
@@ -236,7 +260,8 @@ void ExpectSameFolders(const fs::path& a, const fs::path& b) {
 
 TEST(SyntheticSequence, SameSeedGivesIdenticalFilesAndSourceMatchesFiles) {
   for (SensorModel model : {SensorModel::kKinect, SensorModel::kTof}) {
-    const fs::path base = fs::temp_directory_path() / ("cairn_synth_seq_" + ToString(model));
+    const fs::path base =
+        fs::temp_directory_path() / (std::string("cairn_synth_seq_") + ToString(model));
     fs::remove_all(base);
     SequenceOptions o;
     o.camera = SyntheticCamera(160, 120, model);
@@ -258,23 +283,29 @@ TEST(SyntheticSequence, SameSeedGivesIdenticalFilesAndSourceMatchesFiles) {
       ASSERT_TRUE(truth.T_world_camera.has_value());
       EXPECT_EQ((truth.T_world_camera->translation - traj[i].T_world_body.translation).norm(), 0.0);
       const std::string stamp = StampName(traj[i].timestamp);
-      const cv::Mat rgb = cv::imread((base / "a" / "rgb" / (stamp + ".png")).string(), cv::IMREAD_UNCHANGED);
+      const cv::Mat rgb =
+          cv::imread((base / "a" / "rgb" / (stamp + ".png")).string(), cv::IMREAD_UNCHANGED);
       EXPECT_EQ(cv::norm(rgb, f->image, cv::NORM_INF), 0.0);
-      const cv::Mat d16 = cv::imread((base / "a" / "depth" / (stamp + ".png")).string(), cv::IMREAD_UNCHANGED);
+      const cv::Mat d16 =
+          cv::imread((base / "a" / "depth" / (stamp + ".png")).string(), cv::IMREAD_UNCHANGED);
       ASSERT_EQ(d16.type(), CV_16UC1);
       cv::Mat d;
       d16.convertTo(d, CV_32FC1, 1.0 / 5000);
       EXPECT_LE(cv::norm(d, f->depth, cv::NORM_INF), 0.5 / 5000 + 1e-6);
-      const cv::Mat gt = cv::imread((base / "a" / "depth_gt" / (stamp + ".tiff")).string(), cv::IMREAD_UNCHANGED);
+      const cv::Mat gt =
+          cv::imread((base / "a" / "depth_gt" / (stamp + ".tiff")).string(), cv::IMREAD_UNCHANGED);
       ASSERT_EQ(gt.type(), CV_32FC1);
       EXPECT_EQ(cv::norm(gt, truth.depth, cv::NORM_INF), 0.0);
-      const cv::Mat ids = cv::imread((base / "a" / "ids" / (stamp + ".tiff")).string(), cv::IMREAD_UNCHANGED);
+      const cv::Mat ids =
+          cv::imread((base / "a" / "ids" / (stamp + ".tiff")).string(), cv::IMREAD_UNCHANGED);
       ASSERT_EQ(ids.type(), CV_32SC1);
       EXPECT_EQ(cv::norm(ids, truth.object_ids, cv::NORM_INF), 0.0);
-      const cv::Mat faces = cv::imread((base / "a" / "faces" / (stamp + ".tiff")).string(), cv::IMREAD_UNCHANGED);
+      const cv::Mat faces =
+          cv::imread((base / "a" / "faces" / (stamp + ".tiff")).string(), cv::IMREAD_UNCHANGED);
       EXPECT_EQ(cv::norm(faces, truth.face_ids, cv::NORM_INF), 0.0);
       if (model == SensorModel::kTof) {
-        const cv::Mat amp = cv::imread((base / "a" / "amplitude" / (stamp + ".tiff")).string(), cv::IMREAD_UNCHANGED);
+        const cv::Mat amp = cv::imread((base / "a" / "amplitude" / (stamp + ".tiff")).string(),
+                                       cv::IMREAD_UNCHANGED);
         EXPECT_EQ(cv::norm(amp, f->amplitude, cv::NORM_INF), 0.0);
       }
       ++i;
@@ -293,8 +324,10 @@ TEST(SyntheticSequence, SameSeedGivesIdenticalFilesAndSourceMatchesFiles) {
     o.noise_seed = 10;
     WriteSequence((base / "c").string(), DefaultScene(), traj, o);
     const std::string s0 = StampName(traj[0].timestamp);
-    EXPECT_NE(ReadAll(base / "a" / "rgb" / (s0 + ".png")), ReadAll(base / "c" / "rgb" / (s0 + ".png")));
-    EXPECT_EQ(ReadAll(base / "a" / "depth_gt" / (s0 + ".tiff")), ReadAll(base / "c" / "depth_gt" / (s0 + ".tiff")));
+    EXPECT_NE(ReadAll(base / "a" / "rgb" / (s0 + ".png")),
+              ReadAll(base / "c" / "rgb" / (s0 + ".png")));
+    EXPECT_EQ(ReadAll(base / "a" / "depth_gt" / (s0 + ".tiff")),
+              ReadAll(base / "c" / "depth_gt" / (s0 + ".tiff")));
     fs::remove_all(base);
   }
 }
@@ -315,9 +348,12 @@ TEST(SyntheticSequence, StructuredLightEndToEnd) {
     EXPECT_TRUE(fs::exists(base / "a" / "fringe" / (s0 + "_" + std::to_string(k) + ".png"))) << k;
   const ProjectorCalibration rig = ReadProjectorCalibration((base / "a" / "camera.json").string());
   EXPECT_EQ(rig.camera.width, 320);
-  const cv::Mat d16 = cv::imread((base / "a" / "depth" / (s0 + ".png")).string(), cv::IMREAD_UNCHANGED);
-  const cv::Mat gt = cv::imread((base / "a" / "depth_gt" / (s0 + ".tiff")).string(), cv::IMREAD_UNCHANGED);
-  const cv::Mat vis = cv::imread((base / "a" / "projector_visible" / (s0 + ".png")).string(), cv::IMREAD_UNCHANGED);
+  const cv::Mat d16 =
+      cv::imread((base / "a" / "depth" / (s0 + ".png")).string(), cv::IMREAD_UNCHANGED);
+  const cv::Mat gt =
+      cv::imread((base / "a" / "depth_gt" / (s0 + ".tiff")).string(), cv::IMREAD_UNCHANGED);
+  const cv::Mat vis =
+      cv::imread((base / "a" / "projector_visible" / (s0 + ".png")).string(), cv::IMREAD_UNCHANGED);
   ASSERT_FALSE(d16.empty());
   ASSERT_FALSE(vis.empty());
   std::vector<double> err;
@@ -334,8 +370,9 @@ TEST(SyntheticSequence, StructuredLightEndToEnd) {
     }
   ASSERT_GT(both, 1000u);
   std::sort(err.begin(), err.end());
-  std::printf("structured light (320x240): valid %.3f of the pixels both see, median |error| %.3f mm\n",
-              static_cast<double>(valid) / both, err.empty() ? NAN : 1e3 * err[err.size() / 2]);
+  std::printf(
+      "structured light (320x240): valid %.3f of the pixels both see, median |error| %.3f mm\n",
+      static_cast<double>(valid) / both, err.empty() ? NAN : 1e3 * err[err.size() / 2]);
   EXPECT_GT(static_cast<double>(valid) / both, 0.7);
   fs::remove_all(base);
 }
@@ -356,8 +393,9 @@ TEST(SyntheticSequence, CliSameSeedTwiceAndBadScene) {
     std::ofstream bad(base / "bad.json");
     bad << R"({"generator": {"debris": "lots"}})";
   }
-  const std::string cmd = binary + " synth --out " + (base / "c").string() + " --scene " + (base / "bad.json").string() +
-                          " --frames 1 2> " + (base / "err.txt").string();
+  const std::string cmd = binary + " synth --out " + (base / "c").string() + " --scene " +
+                          (base / "bad.json").string() + " --frames 1 2> " +
+                          (base / "err.txt").string();
   EXPECT_NE(std::system(cmd.c_str()), 0);
   const std::string err = ReadAll(base / "err.txt");
   EXPECT_NE(err.find("generator.debris"), std::string::npos) << err;

@@ -36,9 +36,7 @@ inline void ExpectHeaderEq(const Header& expected, const Header& actual) {
 }
 
 // Record stamps travel as builtin_interfaces/Time (nanoseconds): equal to well below a microsecond.
-inline void ExpectStampNear(double expected, double actual) {
-  EXPECT_NEAR(expected, actual, 1e-6);
-}
+inline void ExpectStampNear(double expected, double actual) { EXPECT_NEAR(expected, actual, 1e-6); }
 
 inline void ExpectConstraintEq(const ConstraintRecord& expected, const ConstraintRecord& actual) {
   ExpectStampNear(expected.stamp, actual.stamp);

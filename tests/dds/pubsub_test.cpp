@@ -181,10 +181,20 @@ TEST_F(DdsPubSub, ASmallerTakeAfterALargerOneIsSafe) {
     });
   };
   write(1, 3);
-  ASSERT_TRUE(PollUntil([&] { take(256); return got.size() == 3; }, kTimeout));
+  ASSERT_TRUE(PollUntil(
+      [&] {
+        take(256);
+        return got.size() == 3;
+      },
+      kTimeout));
   got.clear();
   write(4, 5);
-  ASSERT_TRUE(PollUntil([&] { take(2); return got.size() == 5; }, kTimeout));
+  ASSERT_TRUE(PollUntil(
+      [&] {
+        take(2);
+        return got.size() == 5;
+      },
+      kTimeout));
   EXPECT_EQ(got, (std::vector<SequenceNumber>{4, 5, 6, 7, 8}));
 }
 

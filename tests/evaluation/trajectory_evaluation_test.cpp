@@ -50,8 +50,8 @@ TEST(TrajectoryEvaluation, RpeJsonNamesItsUnitAndPairing) {
 
 TEST(TrajectoryEvaluation, RpeUnitNamesRoundTrip) {
   for (const char* name : {"s", "m", "rad", "deg", "f"})
-    EXPECT_STREQ(RpeUnitName(ParseRpeUnit(name)), name);
-  EXPECT_THROW(ParseRpeUnit("km"), std::exception);
+    EXPECT_STREQ(ToString(*RpeUnitFromString(name)), name);
+  EXPECT_FALSE(RpeUnitFromString("km"));
 }
 
 }  // namespace

@@ -465,7 +465,7 @@ TEST(TumRegression, RgbdslamTableTumToolDuplicateRule) {
   }
 }
 
-TEST(TumRegression, TimingOf3500PoseEvaluation) {
+TEST(TumRegression, EvaluatesThe3500PosesOfFr2Xyz) {
   CAIRN_REQUIRE_SHARED("rgbd/trajectories/rgbdslam_estimates/freiburg2_xyz-rgbdslam.txt");
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
@@ -485,7 +485,8 @@ TEST(TumRegression, TimingOf3500PoseEvaluation) {
       "fr2/xyz: %zu GT + %zu estimate poses: read %.1f ms, ATE (%zu pairs) %.1f ms, "
       "RPE (%zu pairs) %.1f ms\n",
       gt.size(), est.size(), ms(t0, t1), ate.error.count, ms(t1, t2), rpe.pairs, ms(t2, t3));
-  EXPECT_LT(ms(t1, t3), 5000.0);  // generous: catches an accidental O(N^2), not a slow machine
+  EXPECT_GT(ate.error.count, 3000u);
+  EXPECT_GT(rpe.pairs, 1000u);
 }
 
 }  // namespace

@@ -64,19 +64,23 @@ const synthetic::Scene& BoxesOnFloorScene() {
        "size": [0.25, 0.35, 0.2]},
       {"kind": "box", "object_id": 4, "position": [1.6, 0.05, 0.2], "size": [0.3, 0.5, 0.4]}
     ]})",
-                                                                        "boxes_on_floor");
+                                                                  "boxes_on_floor");
   return scene;
 }
 
-synthetic::SimulatedFrame RenderFrame(const synthetic::Scene& scene, const Pose3& T_world_camera,
-                                      synthetic::SensorModel model = synthetic::SensorModel::kNone) {
+synthetic::SimulatedFrame RenderFrame(
+    const synthetic::Scene& scene, const Pose3& T_world_camera,
+    synthetic::SensorModel model = synthetic::SensorModel::kNone) {
   synthetic::SensorConfig sensor;
   sensor.model = model;
-  return synthetic::SimulateFrame(scene, synthetic::SyntheticCamera(640, 480, model), T_world_camera, 0.0, sensor,
+  return synthetic::SimulateFrame(scene, synthetic::SyntheticCamera(640, 480, model),
+                                  T_world_camera, 0.0, sensor,
                                   /*seed=*/7);
 }
 
-synthetic::SimulatedFrame TwoBoxFrame() { return RenderFrame(TwoBoxScene(), synthetic::LookPose({0.0, 0.0, 1.0}, 0.0, 0.0)); }
+synthetic::SimulatedFrame TwoBoxFrame() {
+  return RenderFrame(TwoBoxScene(), synthetic::LookPose({0.0, 0.0, 1.0}, 0.0, 0.0));
+}
 
 const synthetic::Scene& RubbleScene() {
   static const synthetic::Scene scene = synthetic::GenerateRubbleScene(synthetic::SceneOptions{});
@@ -103,28 +107,34 @@ Detected DetectFeatures(const Frame& frame, const DepthClusterOptions& options =
   const FeatureDetector intensity_detector(intensity_options);
   const cv::Mat valid = frame.ValidMask();
   Detected d;
-  d.depth = depth_detector.Detect(ForegroundDepthGrey(frame, options), {}, frame.depth, valid, frame.camera);
-  d.intensity = intensity_detector.Detect(IntensityImage(frame), {}, frame.depth, valid, frame.camera);
+  d.depth = depth_detector.Detect(ForegroundDepthGrey(frame, options), {}, frame.depth, valid,
+                                  frame.camera);
+  d.intensity =
+      intensity_detector.Detect(IntensityImage(frame), {}, frame.depth, valid, frame.camera);
   return d;
 }
 
 int ObjectAt(const FrameTruth& truth, const Eigen::Vector2f& pixel) {
-  const int u = static_cast<int>(std::lround(pixel.x())), v = static_cast<int>(std::lround(pixel.y()));
+  const int u = static_cast<int>(std::lround(pixel.x())),
+            v = static_cast<int>(std::lround(pixel.y()));
   return truth.object_ids.at<int>(v, u);
 }
 
 // The object ids within `radius` pixels of a keypoint.
 std::set<int> ObjectsNear(const FrameTruth& truth, const Eigen::Vector2f& pixel, int radius) {
   std::set<int> ids;
-  const int u0 = static_cast<int>(std::lround(pixel.x())), v0 = static_cast<int>(std::lround(pixel.y()));
+  const int u0 = static_cast<int>(std::lround(pixel.x())),
+            v0 = static_cast<int>(std::lround(pixel.y()));
   for (int v = std::max(0, v0 - radius); v <= std::min(truth.object_ids.rows - 1, v0 + radius); ++v)
-    for (int u = std::max(0, u0 - radius); u <= std::min(truth.object_ids.cols - 1, u0 + radius); ++u)
+    for (int u = std::max(0, u0 - radius); u <= std::min(truth.object_ids.cols - 1, u0 + radius);
+         ++u)
       ids.insert(truth.object_ids.at<int>(v, u));
   return ids;
 }
 
 void AddEdges(DepthView& view) {
-  const clusters::DepthEdgeMap map = clusters::DepthEdges(view.depth, view.valid, clusters::DepthEdgeOptions{});
+  const clusters::DepthEdgeMap map =
+      clusters::DepthEdges(view.depth, view.valid, clusters::DepthEdgeOptions{});
   view.edges = map.edges;
   view.edge_normals = map.normals;
 }
@@ -138,12 +148,14 @@ DepthView ViewOf(const Frame& frame, const DepthClusterOptions& options = {}) {
   return view;
 }
 
-std::set<int> MemberObjects(const FrameTruth& truth, const LandmarkCluster& c, const FeatureSet& depth) {
+std::set<int> MemberObjects(const FrameTruth& truth, const LandmarkCluster& c,
+                            const FeatureSet& depth) {
   std::set<int> ids;
   for (int m : c.depth_members) ids.insert(ObjectAt(truth, depth.keypoints[m].pixel));
   return ids;
 }
-std::set<int> KeypointObjects(const FrameTruth& truth, const LandmarkCluster& c, const FeatureSet& intensity) {
+std::set<int> KeypointObjects(const FrameTruth& truth, const LandmarkCluster& c,
+                              const FeatureSet& intensity) {
   std::set<int> ids;
   for (int k : c.keypoints) ids.insert(ObjectAt(truth, intensity.keypoints[k].pixel));
   return ids;
@@ -160,8 +172,10 @@ void ExpectReportAddsUp(const ClusteringReport& r, const std::vector<LandmarkClu
     EXPECT_EQ(clusters[c].id, static_cast<int>(c));
     kept += static_cast<int>(clusters[c].keypoints.size());
     linked += static_cast<int>(clusters[c].depth_members.size());
-    for (int k : clusters[c].keypoints) EXPECT_TRUE(seen_keypoints.insert(k).second) << "keypoint " << k << " twice";
-    for (int m : clusters[c].depth_members) EXPECT_TRUE(seen_members.insert(m).second) << "member " << m << " twice";
+    for (int k : clusters[c].keypoints)
+      EXPECT_TRUE(seen_keypoints.insert(k).second) << "keypoint " << k << " twice";
+    for (int m : clusters[c].depth_members)
+      EXPECT_TRUE(seen_members.insert(m).second) << "member " << m << " twice";
   }
   EXPECT_EQ(r.keypoints_kept, kept);
   EXPECT_EQ(r.linked, linked);
@@ -175,7 +189,8 @@ cv::Mat ConstantDepth(float z) { return cv::Mat(60, 100, CV_32FC1, cv::Scalar(z)
 TEST(DepthClusterSegment, FlatSurfaceIsContinuous) {
   DepthView view;
   view.depth = ConstantDepth(1.0F);
-  const SegmentCheck check = CheckSegment(view, {10, 30}, 1.0F, {90, 30}, 1.0F, SegmentTestOptions{});
+  const SegmentCheck check =
+      CheckSegment(view, {10, 30}, 1.0F, {90, 30}, 1.0F, SegmentTestOptions{});
   EXPECT_TRUE(check.Linked()) << ToString(check.verdict);
   EXPECT_GT(check.samples, 70);
   EXPECT_LT(check.mean_deviation_m, 1e-6F);
@@ -204,8 +219,10 @@ TEST(DepthClusterSegment, SegmentAcrossADepthDiscontinuityIsNotLinked) {
   EXPECT_EQ(CheckSegment(view, a, 1.0F, b, 1.0F, {}).verdict, SegmentVerdict::kOutsideDepthBand);
   // With the Canny-Deriche edges, the first edge pixel stops it.
   AddEdges(view);
-  EXPECT_GT(cv::countNonZero(view.edges.colRange(40, 60)), 2 * 50) << "both sides of the strip are edges";
-  EXPECT_EQ(cv::countNonZero(view.edges.colRange(0, 35)), 0) << "no edges on the flat part or the border";
+  EXPECT_GT(cv::countNonZero(view.edges.colRange(40, 60)), 2 * 50)
+      << "both sides of the strip are edges";
+  EXPECT_EQ(cv::countNonZero(view.edges.colRange(0, 35)), 0)
+      << "no edges on the flat part or the border";
   EXPECT_EQ(CheckSegment(view, a, 1.0F, b, 1.0F, {}).verdict, SegmentVerdict::kCrossesEdge);
   // A segment on one side of the strip is still linked.
   EXPECT_TRUE(CheckSegment(view, {5, 10}, 1.0F, {35, 50}, 1.0F, {}).Linked());
@@ -228,10 +245,13 @@ TEST(DepthClusterSegment, SegmentAlongAnEdgeIsLinkedAcrossItIsNot) {
   edges_only.depth_threshold_m = 10.0F;
   edges_only.step_threshold_m = 10.0F;
   edges_only.rms_threshold_m = 10.0F;
-  EXPECT_EQ(CheckSegment(view, {30, 20}, 0.6F, {30, 45}, 1.0F, edges_only).verdict, SegmentVerdict::kCrossesEdge);
-  EXPECT_EQ(CheckSegment(view, {30, 20}, 0.6F, {38, 45}, 1.0F, edges_only).verdict, SegmentVerdict::kCrossesEdge);
+  EXPECT_EQ(CheckSegment(view, {30, 20}, 0.6F, {30, 45}, 1.0F, edges_only).verdict,
+            SegmentVerdict::kCrossesEdge);
+  EXPECT_EQ(CheckSegment(view, {30, 20}, 0.6F, {38, 45}, 1.0F, edges_only).verdict,
+            SegmentVerdict::kCrossesEdge);
   // Adjacent pixels across the boundary: nothing to sample, the end depths decide.
-  EXPECT_EQ(CheckSegment(view, {30, 29}, 0.6F, {30, 30}, 1.0F, {}).verdict, SegmentVerdict::kOutsideDepthBand);
+  EXPECT_EQ(CheckSegment(view, {30, 29}, 0.6F, {30, 30}, 1.0F, {}).verdict,
+            SegmentVerdict::kOutsideDepthBand);
 }
 
 TEST(DepthClusterSegment, StepBetweenEndDepthsIsNotLinked) {
@@ -240,7 +260,8 @@ TEST(DepthClusterSegment, StepBetweenEndDepthsIsNotLinked) {
   DepthView view;
   view.depth = ConstantDepth(1.0F);
   view.depth.colRange(50, 100).setTo(1.3F);
-  EXPECT_EQ(CheckSegment(view, {10, 30}, 1.0F, {90, 30}, 1.3F, {}).verdict, SegmentVerdict::kDepthStep);
+  EXPECT_EQ(CheckSegment(view, {10, 30}, 1.0F, {90, 30}, 1.3F, {}).verdict,
+            SegmentVerdict::kDepthStep);
   SegmentTestOptions band_only;
   band_only.step_threshold_m = band_only.step_threshold_relative = 0.0F;
   band_only.rms_threshold_m = band_only.rms_threshold_relative = 0.0F;
@@ -255,8 +276,9 @@ TEST(DepthClusterSegment, FoldBetweenTwoSurfacesIsRough) {
   DepthView view;
   view.depth = ConstantDepth(1.0F);
   for (int u = 0; u < 100; ++u)
-    view.depth.col(u).setTo(1.0F - 0.008F * (1.0F - std::abs(static_cast<float>(u) - 50.0F) / 40.0F) *
-                                       (std::abs(static_cast<float>(u) - 50.0F) <= 40.0F ? 1.0F : 0.0F));
+    view.depth.col(u).setTo(1.0F -
+                            0.008F * (1.0F - std::abs(static_cast<float>(u) - 50.0F) / 40.0F) *
+                                (std::abs(static_cast<float>(u) - 50.0F) <= 40.0F ? 1.0F : 0.0F));
   const SegmentCheck check = CheckSegment(view, {10, 30}, 1.0F, {90, 30}, 1.0F, {});
   EXPECT_EQ(check.verdict, SegmentVerdict::kRoughPath);
   EXPECT_NEAR(check.rms_deviation_m, 0.008 / std::sqrt(3.0), 5e-4);
@@ -272,7 +294,8 @@ TEST(DepthClusterSegment, DiagonalEdgeLineCannotBeSlippedThrough) {
   view.depth = ConstantDepth(1.0F);
   view.edges = cv::Mat(60, 100, CV_8UC1, cv::Scalar(0));
   for (int k = 0; k < 60; ++k) view.edges.at<unsigned char>(k, 59 - k) = 255;
-  EXPECT_EQ(CheckSegment(view, {10, 10}, 1.0F, {50, 50}, 1.0F, {}).verdict, SegmentVerdict::kCrossesEdge);
+  EXPECT_EQ(CheckSegment(view, {10, 10}, 1.0F, {50, 50}, 1.0F, {}).verdict,
+            SegmentVerdict::kCrossesEdge);
 }
 
 TEST(DepthClusterSegment, HolesAndEndpointMargins) {
@@ -281,34 +304,37 @@ TEST(DepthClusterSegment, HolesAndEndpointMargins) {
   DepthView view;
   view.depth = ConstantDepth(1.0F);
   view.depth.colRange(30, 70).setTo(0.0F);
-  EXPECT_EQ(CheckSegment(view, {10, 30}, 1.0F, {90, 30}, 1.0F, {}).verdict, SegmentVerdict::kMissingDepth);
+  EXPECT_EQ(CheckSegment(view, {10, 30}, 1.0F, {90, 30}, 1.0F, {}).verdict,
+            SegmentVerdict::kMissingDepth);
   view.depth = ConstantDepth(1.0F);
   view.depth.colRange(48, 52).setTo(0.0F);
   EXPECT_TRUE(CheckSegment(view, {10, 30}, 1.0F, {90, 30}, 1.0F, {}).Linked());
   view.valid = cv::Mat(60, 100, CV_8UC1, cv::Scalar(255));
   AddEdges(view);
-  EXPECT_EQ(CheckSegment(view, {10, 30}, 1.0F, {90, 30}, 1.0F, {}).verdict, SegmentVerdict::kCrossesEdge);
+  EXPECT_EQ(CheckSegment(view, {10, 30}, 1.0F, {90, 30}, 1.0F, {}).verdict,
+            SegmentVerdict::kCrossesEdge);
   // Edges next to an end point are not tested: a keypoint sits on the discontinuity that made it.
   view = DepthView{};
   view.depth = ConstantDepth(1.0F);
   view.depth.colRange(0, 12).setTo(2.0F);
   AddEdges(view);
   EXPECT_TRUE(CheckSegment(view, {12, 30}, 1.0F, {60, 30}, 1.0F, {}).Linked());
-  EXPECT_EQ(CheckSegment(view, {-5, 30}, 1.0F, {60, 30}, 1.0F, {}).verdict, SegmentVerdict::kOutsideImage);
+  EXPECT_EQ(CheckSegment(view, {-5, 30}, 1.0F, {60, 30}, 1.0F, {}).verdict,
+            SegmentVerdict::kOutsideImage);
 }
-
 
 // ---- depth regions (connectivity by region growing bounded by the edges) -----------------------
 
-// A plane at z0 seen frontally with a "roof" ridge: depth falls linearly towards column `ridge` from
-// both sides (a crease, no depth step), and a block at 0.6 m in the lower right corner.
+// A plane at z0 seen frontally with a "roof" ridge: depth falls linearly towards column `ridge`
+// from both sides (a crease, no depth step), and a block at 0.6 m in the lower right corner.
 cv::Mat RoofWithBlock(float noise_m, std::uint64_t seed) {
   cv::Mat depth(120, 200, CV_32FC1);
   cv::RNG rng(seed);
   for (int v = 0; v < depth.rows; ++v)
     for (int u = 0; u < depth.cols; ++u) {
-      float z = 1.2F - 0.003F * static_cast<float>(std::abs(u - 100));  // ridge (farthest) at u = 100
-      if (u >= 150 && v >= 80) z = 0.6F;                                 // the block
+      float z =
+          1.2F - 0.003F * static_cast<float>(std::abs(u - 100));  // ridge (farthest) at u = 100
+      if (u >= 150 && v >= 80) z = 0.6F;                          // the block
       depth.at<float>(v, u) = z + static_cast<float>(rng.gaussian(noise_m));
     }
   return depth;
@@ -326,30 +352,36 @@ TEST(DepthClusterRegions, StepsAndCreasesBoundRegionsNoiseDoesNot) {
   for (float noise : {0.0F, 0.002F}) {  // exact, and Kinect-like noise at 1 m
     const cv::Mat depth = RoofWithBlock(noise, 3);
     const cv::Mat valid(depth.size(), CV_8UC1, cv::Scalar(255));
-    const clusters::DepthEdgeMap edges = clusters::DepthEdges(depth, valid, clusters::DepthEdgeOptions{});
+    const clusters::DepthEdgeMap edges =
+        clusters::DepthEdges(depth, valid, clusters::DepthEdgeOptions{});
     clusters::DepthRegionOptions options;
     options.crease_threshold = DepthClusterOptions{}.region_crease_threshold;
-    const clusters::DepthRegions r = clusters::SegmentDepthRegions(depth, valid, edges.edges, options);
+    const clusters::DepthRegions r =
+        clusters::SegmentDepthRegions(depth, valid, edges.edges, options);
     const cv::Rect left(10, 10, 80, 60), right(110, 10, 30, 60), block(160, 90, 35, 25);
     // Each face is one region (noise neither splits nor speckles it away) ...
     EXPECT_EQ(RegionCount(r, left), 1) << "noise " << noise;
     EXPECT_EQ(RegionCount(r, right), 1) << "noise " << noise;
     EXPECT_EQ(RegionCount(r, block), 1) << "noise " << noise;
     // ... and the crease and the step separate them.
-    const int l = r.labels.at<int>(40, 50), rr = r.labels.at<int>(40, 125), b = r.labels.at<int>(100, 175);
+    const int l = r.labels.at<int>(40, 50), rr = r.labels.at<int>(40, 125),
+              b = r.labels.at<int>(100, 175);
     EXPECT_NE(l, rr) << "the ridge is a crease";
     EXPECT_NE(rr, b) << "the block is 0.3 m and more nearer";
     EXPECT_NE(l, b);
     // The crease test off: the ridge no longer separates the two roof faces.
     options.crease_threshold = 0.0F;
-    const clusters::DepthRegions no_crease = clusters::SegmentDepthRegions(depth, valid, edges.edges, options);
-    EXPECT_EQ(no_crease.labels.at<int>(40, 50), no_crease.labels.at<int>(40, 125)) << "noise " << noise;
+    const clusters::DepthRegions no_crease =
+        clusters::SegmentDepthRegions(depth, valid, edges.edges, options);
+    EXPECT_EQ(no_crease.labels.at<int>(40, 50), no_crease.labels.at<int>(40, 125))
+        << "noise " << noise;
   }
 }
 
 TEST(DepthClusterRegions, OnlyConcaveCreasesBoundRegions) {
   // The roof's ridge is a valley seen from the camera (farthest at u = 100), as where two touching
-  // objects meet; turned over (nearest at u = 100) it is a convex edge, as between two faces of one box.
+  // objects meet; turned over (nearest at u = 100) it is a convex edge, as between two faces of one
+  // box.
   for (float noise : {0.0F, 0.002F}) {
     const cv::Mat valley = RoofWithBlock(noise, 5);
     cv::Mat ridge = valley.clone();
@@ -360,9 +392,12 @@ TEST(DepthClusterRegions, OnlyConcaveCreasesBoundRegions) {
     clusters::DepthRegionOptions options;
     options.crease_threshold = DepthClusterOptions{}.region_crease_threshold;
     options.crease_concave_only = true;
-    for (const cv::Mat* depth : {static_cast<const cv::Mat*>(&valley), static_cast<const cv::Mat*>(&ridge)}) {
-      const clusters::DepthEdgeMap edges = clusters::DepthEdges(*depth, valid, clusters::DepthEdgeOptions{});
-      const clusters::DepthRegions r = clusters::SegmentDepthRegions(*depth, valid, edges.edges, options);
+    for (const cv::Mat* depth :
+         {static_cast<const cv::Mat*>(&valley), static_cast<const cv::Mat*>(&ridge)}) {
+      const clusters::DepthEdgeMap edges =
+          clusters::DepthEdges(*depth, valid, clusters::DepthEdgeOptions{});
+      const clusters::DepthRegions r =
+          clusters::SegmentDepthRegions(*depth, valid, edges.edges, options);
       const int l = r.labels.at<int>(40, 50), rr = r.labels.at<int>(40, 125);
       EXPECT_GT(l, 0) << "noise " << noise;
       EXPECT_GT(rr, 0) << "noise " << noise;
@@ -374,8 +409,10 @@ TEST(DepthClusterRegions, OnlyConcaveCreasesBoundRegions) {
     }
     // Every crease: the convex ridge bounds regions too.
     options.crease_concave_only = false;
-    const clusters::DepthEdgeMap edges = clusters::DepthEdges(ridge, valid, clusters::DepthEdgeOptions{});
-    const clusters::DepthRegions all = clusters::SegmentDepthRegions(ridge, valid, edges.edges, options);
+    const clusters::DepthEdgeMap edges =
+        clusters::DepthEdges(ridge, valid, clusters::DepthEdgeOptions{});
+    const clusters::DepthRegions all =
+        clusters::SegmentDepthRegions(ridge, valid, edges.edges, options);
     EXPECT_NE(all.labels.at<int>(40, 50), all.labels.at<int>(40, 125)) << "noise " << noise;
   }
 }
@@ -397,14 +434,18 @@ TEST(DepthClusterRegions, NecksSplitRegionsHolesAndThinObjectsDoNot) {
     for (int u = 152; u < 208; u += 5) valid.at<unsigned char>(v, u) = 0;
   valid(cv::Rect(230, 10, 6, 100)).setTo(255);  // the bar
   clusters::DepthRegionOptions options;
-  const clusters::DepthRegions whole = clusters::SegmentDepthRegions(depth, valid, cv::Mat(), options);
-  EXPECT_EQ(whole.labels.at<int>(35, 35), whole.labels.at<int>(35, 105)) << "without the split the bridge joins them";
+  const clusters::DepthRegions whole =
+      clusters::SegmentDepthRegions(depth, valid, cv::Mat(), options);
+  EXPECT_EQ(whole.labels.at<int>(35, 35), whole.labels.at<int>(35, 105))
+      << "without the split the bridge joins them";
   options.neck_px = 4;
-  const clusters::DepthRegions split = clusters::SegmentDepthRegions(depth, valid, cv::Mat(), options);
+  const clusters::DepthRegions split =
+      clusters::SegmentDepthRegions(depth, valid, cv::Mat(), options);
   EXPECT_GT(split.labels.at<int>(35, 35), 0);
   EXPECT_GT(split.labels.at<int>(35, 105), 0);
   EXPECT_NE(split.labels.at<int>(35, 35), split.labels.at<int>(35, 105)) << "the bridge is a neck";
-  EXPECT_EQ(RegionCount(split, cv::Rect(150, 10, 60, 60)), 1) << "single-pixel holes do not cut a surface";
+  EXPECT_EQ(RegionCount(split, cv::Rect(150, 10, 60, 60)), 1)
+      << "single-pixel holes do not cut a surface";
   EXPECT_EQ(RegionCount(split, cv::Rect(230, 10, 6, 100)), 1) << "a thin object stays one region";
   EXPECT_EQ(split.count, 4);
   // No pixel is lost: the bridge's pixels join the nearer square.
@@ -414,14 +455,16 @@ TEST(DepthClusterRegions, NecksSplitRegionsHolesAndThinObjectsDoNot) {
   EXPECT_EQ(split.labels.at<int>(31, 78), split.labels.at<int>(35, 105));
   // A bridge as wide as the neck test (9 px) is no neck.
   valid(cv::Rect(60, 26, 20, 12)).setTo(255);
-  const clusters::DepthRegions wide = clusters::SegmentDepthRegions(depth, valid, cv::Mat(), options);
+  const clusters::DepthRegions wide =
+      clusters::SegmentDepthRegions(depth, valid, cv::Mat(), options);
   EXPECT_EQ(wide.labels.at<int>(35, 35), wide.labels.at<int>(35, 105));
 }
 
 TEST(DepthClusterRegions, SilhouetteKeypointTakesTheNearerRegion) {
   const cv::Mat depth = RoofWithBlock(0.0F, 1);
   const cv::Mat valid(depth.size(), CV_8UC1, cv::Scalar(255));
-  const clusters::DepthEdgeMap edges = clusters::DepthEdges(depth, valid, clusters::DepthEdgeOptions{});
+  const clusters::DepthEdgeMap edges =
+      clusters::DepthEdges(depth, valid, clusters::DepthEdgeOptions{});
   const clusters::DepthRegions r = clusters::SegmentDepthRegions(depth, valid, edges.edges, {});
   // The block's corner at (150, 80) sits on the edge; with the block's depth it takes the block.
   EXPECT_EQ(clusters::RegionAt(r, depth, {150.0F, 80.0F}, 0.6F, 3), r.labels.at<int>(100, 175));
@@ -437,11 +480,14 @@ TEST(DepthClusters, NeverSpanTwoObjectsSeparatedByADepthStep) {
   DepthClusterOptions options;
   const Detected d = DetectFeatures(frame, options);
   ClusteringReport report;
-  const std::vector<LandmarkCluster> clusters = ClusterLandmarks(frame, d.depth, d.intensity, options, &report);
+  const std::vector<LandmarkCluster> clusters =
+      ClusterLandmarks(frame, d.depth, d.intensity, options, &report);
   ExpectReportAddsUp(report, clusters, d);
-  std::printf("two boxes: %d depth keypoints (%d background), %d intensity; %d clusters, kept %d dropped %d\n",
-              report.depth_keypoints, report.background_removed, static_cast<int>(d.intensity.size()),
-              report.clusters, report.keypoints_kept, report.keypoints_dropped);
+  std::printf(
+      "two boxes: %d depth keypoints (%d background), %d intensity; %d clusters, kept %d dropped "
+      "%d\n",
+      report.depth_keypoints, report.background_removed, static_cast<int>(d.intensity.size()),
+      report.clusters, report.keypoints_kept, report.keypoints_dropped);
   std::set<int> objects_with_landmarks;
   for (const LandmarkCluster& c : clusters) {
     const std::set<int> members = MemberObjects(truth, c, d.depth);
@@ -449,8 +495,10 @@ TEST(DepthClusters, NeverSpanTwoObjectsSeparatedByADepthStep) {
     // Zero tolerance: the objects are bounded by depth steps of 0.5 m and more. A cluster may have
     // no depth keypoint of its own (a face, or a part of one split off at a neck, whose depth
     // keypoints sit on the silhouette: region_requires_depth_members is off).
-    EXPECT_LE(members.size(), 1U) << "cluster " << c.id << " has members on " << members.size() << " objects";
-    EXPECT_EQ(keypoints.size(), 1U) << "cluster " << c.id << " has keypoints on " << keypoints.size() << " objects";
+    EXPECT_LE(members.size(), 1U) << "cluster " << c.id << " has members on " << members.size()
+                                  << " objects";
+    EXPECT_EQ(keypoints.size(), 1U)
+        << "cluster " << c.id << " has keypoints on " << keypoints.size() << " objects";
     if (keypoints.size() == 1) objects_with_landmarks.insert(*keypoints.begin());
     EXPECT_GE(static_cast<int>(c.keypoints.size()), options.min_cluster_keypoints);
   }
@@ -461,12 +509,17 @@ TEST(DepthClusters, NeverSpanTwoObjectsSeparatedByADepthStep) {
 
   // With the foreground mask computed by the caller (once for several steps): the same clusters.
   const cv::Mat foreground = DepthForegroundMask(frame, options);
-  const std::vector<LandmarkCluster> again = ClusterLandmarks(frame, d.depth, d.intensity, options, nullptr, foreground);
+  const std::vector<LandmarkCluster> again =
+      ClusterLandmarks(frame, d.depth, d.intensity, options, nullptr, foreground);
   ASSERT_EQ(again.size(), clusters.size());
-  for (std::size_t c = 0; c < clusters.size(); ++c) EXPECT_EQ(again[c].keypoints, clusters[c].keypoints);
-  EXPECT_EQ(cv::norm(ForegroundDepthGrey(frame, foreground), ForegroundDepthGrey(frame, options), cv::NORM_INF), 0.0);
+  for (std::size_t c = 0; c < clusters.size(); ++c)
+    EXPECT_EQ(again[c].keypoints, clusters[c].keypoints);
+  EXPECT_EQ(cv::norm(ForegroundDepthGrey(frame, foreground), ForegroundDepthGrey(frame, options),
+                     cv::NORM_INF),
+            0.0);
   const cv::Mat wrong_size(10, 10, CV_8UC1, cv::Scalar(255));
-  EXPECT_THROW(ClusterLandmarks(frame, d.depth, d.intensity, options, nullptr, wrong_size), InputError);
+  EXPECT_THROW(ClusterLandmarks(frame, d.depth, d.intensity, options, nullptr, wrong_size),
+               InputError);
   EXPECT_THROW(ForegroundDepthGrey(frame, wrong_size), InputError);
   EXPECT_THROW(ForegroundDepthGrey(frame, cv::Mat(foreground.size(), CV_32FC1)), InputError);
 }
@@ -474,13 +527,15 @@ TEST(DepthClusters, NeverSpanTwoObjectsSeparatedByADepthStep) {
 TEST(DepthClusters, RegionsWithFewKeypointsAreWeakClustersNotLandmarks) {
   synthetic::TrajectoryOptions to;
   to.frames = 300;
-  const synthetic::SimulatedFrame simulated = RenderFrame(RubbleScene(), synthetic::LoopTrajectory(6.0, to)[40].T_world_body,
-                                  synthetic::SensorModel::kKinect);
+  const synthetic::SimulatedFrame simulated =
+      RenderFrame(RubbleScene(), synthetic::LoopTrajectory(6.0, to)[40].T_world_body,
+                  synthetic::SensorModel::kKinect);
   const Frame& frame = simulated.frame;
   const DepthClusterOptions options;
   const Detected d = DetectFeatures(frame, options);
   ClusteringReport report;
-  const std::vector<LandmarkCluster> clusters = ClusterLandmarks(frame, d.depth, d.intensity, options, &report);
+  const std::vector<LandmarkCluster> clusters =
+      ClusterLandmarks(frame, d.depth, d.intensity, options, &report);
   ExpectReportAddsUp(report, clusters, d);
   int weak = 0;
   for (const LandmarkCluster& c : clusters) {
@@ -499,7 +554,8 @@ TEST(DepthClusters, RegionsWithFewKeypointsAreWeakClustersNotLandmarks) {
   // Without weak clusters: the same landmarks, in the same order.
   DepthClusterOptions landmarks_only = options;
   landmarks_only.min_weak_cluster_keypoints = 0;
-  const std::vector<LandmarkCluster> landmarks = ClusterLandmarks(frame, d.depth, d.intensity, landmarks_only);
+  const std::vector<LandmarkCluster> landmarks =
+      ClusterLandmarks(frame, d.depth, d.intensity, landmarks_only);
   ASSERT_EQ(static_cast<int>(landmarks.size()), LandmarkCount(clusters));
   std::size_t next = 0;
   for (const LandmarkCluster& c : clusters) {
@@ -519,11 +575,13 @@ TEST(DepthClusters, LandmarkGeometryMatchesItsKeypoints) {
   ASSERT_FALSE(clusters.empty());
   for (const LandmarkCluster& c : clusters) {
     ASSERT_GE(c.boundary.size(), 3U);
-    // Every landmark keypoint lies inside (or on) the boundary; the centroid is the keypoints' mean.
+    // Every landmark keypoint lies inside (or on) the boundary; the centroid is the keypoints'
+    // mean.
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
     for (int k : c.keypoints) {
       const Keypoint& kp = d.intensity.keypoints[k];
-      EXPECT_GE(cv::pointPolygonTest(c.boundary, cv::Point2f(kp.pixel.x(), kp.pixel.y()), true), -1e-3);
+      EXPECT_GE(cv::pointPolygonTest(c.boundary, cv::Point2f(kp.pixel.x(), kp.pixel.y()), true),
+                -1e-3);
       ASSERT_TRUE(kp.has_depth);
       mean += kp.point_camera;
     }
@@ -532,7 +590,7 @@ TEST(DepthClusters, LandmarkGeometryMatchesItsKeypoints) {
     EXPECT_GT(c.centroid_camera.z(), 0.9);
     EXPECT_LT(c.centroid_camera.z(), 2.2);  // on a box, not on the wall at 3 m
     EXPECT_TRUE((c.extent.array() >= 0.0).all());
-    EXPECT_LT(c.extent.maxCoeff(), 0.6);    // within one box (the larger is 0.5 m)
+    EXPECT_LT(c.extent.maxCoeff(), 0.6);  // within one box (the larger is 0.5 m)
   }
 }
 
@@ -546,7 +604,8 @@ TEST(DepthClusters, MembersHaveMinConnectionsAndReportAddsUp) {
     options.connectivity = ClusterConnectivity::kSegments;  // the contract of the segment test
     options.min_connections = min_connections;
     ClusteringReport report;
-    const std::vector<LandmarkCluster> clusters = ClusterLandmarks(frame, d.depth, d.intensity, options, &report);
+    const std::vector<LandmarkCluster> clusters =
+        ClusterLandmarks(frame, d.depth, d.intensity, options, &report);
     ExpectReportAddsUp(report, clusters, d);
     // Public output: every member reaches at least min_connections other members of its cluster
     // (at other pixels) along depth-continuous segments; its links are among those.
@@ -558,10 +617,12 @@ TEST(DepthClusters, MembersHaveMinConnectionsAndReportAddsUp) {
         for (int o : c.depth_members) {
           Eigen::Vector2f b;
           const float zb = clusters::DepthUnder(view, d.depth.keypoints[o].pixel, &b);
-          if ((a - b).norm() > DepthClusterOptions{}.merge_radius_px && CheckSegment(view, a, za, b, zb, {}).Linked())
+          if ((a - b).norm() > DepthClusterOptions{}.merge_radius_px &&
+              CheckSegment(view, a, za, b, zb, {}).Linked())
             reached.insert({b.x(), b.y()});
         }
-        EXPECT_GE(static_cast<int>(reached.size()), min_connections) << "member " << m << " of cluster " << c.id;
+        EXPECT_GE(static_cast<int>(reached.size()), min_connections)
+            << "member " << m << " of cluster " << c.id;
       }
   }
   // The link graph itself: every clustered node has >= min_connections links, all inside its
@@ -573,18 +634,21 @@ TEST(DepthClusters, MembersHaveMinConnectionsAndReportAddsUp) {
     if (z > 0.0F) nodes.push_back({static_cast<int>(k), at, z, {}});
   }
   nodes = clusters::MergeCloseNodes(nodes, 4.0F, 0.01F);
-  const clusters::LinkGraph graph = clusters::LinkDepthKeypoints(nodes, view, clusters::LinkOptions{});
+  const clusters::LinkGraph graph =
+      clusters::LinkDepthKeypoints(nodes, view, clusters::LinkOptions{});
   ASSERT_FALSE(graph.clusters.empty());
   for (const std::vector<int>& cluster : graph.clusters)
     for (int i : cluster) {
       EXPECT_GE(graph.links[i].size(), 2U);
       for (int j : graph.links[i]) {
         EXPECT_TRUE(std::binary_search(cluster.begin(), cluster.end(), j));
-        EXPECT_TRUE(std::binary_search(graph.links[j].begin(), graph.links[j].end(), i)) << "links are mutual";
+        EXPECT_TRUE(std::binary_search(graph.links[j].begin(), graph.links[j].end(), i))
+            << "links are mutual";
       }
     }
-  std::printf("link graph: %zu nodes, %d segments tested, %d continuous, %d pruned, %zu clusters\n", nodes.size(),
-              graph.segments_tested, graph.segments_linked, graph.pruned, graph.clusters.size());
+  std::printf("link graph: %zu nodes, %d segments tested, %d continuous, %d pruned, %zu clusters\n",
+              nodes.size(), graph.segments_tested, graph.segments_linked, graph.pruned,
+              graph.clusters.size());
 }
 
 TEST(DepthClusters, BackgroundSubtractionRemovesKeypointsBeyondMaxDepth) {
@@ -607,42 +671,51 @@ TEST(DepthClusters, BackgroundSubtractionRemovesKeypointsBeyondMaxDepth) {
   }
   ASSERT_GT(beyond, 10) << "the test needs depth keypoints on the wall";
   ClusteringReport report;
-  const std::vector<LandmarkCluster> clusters = ClusterLandmarks(frame, d.depth, d.intensity, options, &report);
+  const std::vector<LandmarkCluster> clusters =
+      ClusterLandmarks(frame, d.depth, d.intensity, options, &report);
   EXPECT_EQ(report.background_removed, beyond);
   ExpectReportAddsUp(report, clusters, d);
   ASSERT_FALSE(clusters.empty());
   for (const LandmarkCluster& c : clusters) {
-    for (int m : c.depth_members) EXPECT_LE(clusters::DepthUnder(all, d.depth.keypoints[m].pixel), 2.5F);
-    for (int k : c.keypoints) EXPECT_NE(ObjectAt(truth, d.intensity.keypoints[k].pixel), 1) << "wall keypoint kept";
+    for (int m : c.depth_members)
+      EXPECT_LE(clusters::DepthUnder(all, d.depth.keypoints[m].pixel), 2.5F);
+    for (int k : c.keypoints)
+      EXPECT_NE(ObjectAt(truth, d.intensity.keypoints[k].pixel), 1) << "wall keypoint kept";
   }
   // The mask: nothing of the wall, all of the boxes; the grey image paints the wall far (white)
   // and the nearer box darker than the farther one.
   const cv::Mat foreground = DepthForegroundMask(frame, options);
   EXPECT_EQ(cv::countNonZero(foreground & (truth.object_ids == 1)), 0);
-  EXPECT_EQ(cv::countNonZero(foreground & (truth.object_ids > 1)), cv::countNonZero(truth.object_ids > 1));
+  EXPECT_EQ(cv::countNonZero(foreground & (truth.object_ids > 1)),
+            cv::countNonZero(truth.object_ids > 1));
   const cv::Mat grey = ForegroundDepthGrey(frame, options);
-  EXPECT_EQ(cv::countNonZero((grey == 255) & (truth.object_ids == 1)), cv::countNonZero(truth.object_ids == 1));
+  EXPECT_EQ(cv::countNonZero((grey == 255) & (truth.object_ids == 1)),
+            cv::countNonZero(truth.object_ids == 1));
   EXPECT_LT(cv::mean(grey, truth.object_ids == 2)[0], cv::mean(grey, truth.object_ids == 3)[0]);
 }
 
 TEST(DepthClusters, SupportPlaneIsBackground) {
   // Boxes standing on a floor, seen from above: the floor is in the working range and touches every
   // box; removed as the support plane, it leaves the boxes bounded by background.
-  const synthetic::SimulatedFrame simulated = RenderFrame(BoxesOnFloorScene(), synthetic::LookPose({0.0, 0.0, 1.0}, 0.0, 50.0 * M_PI / 180.0));
+  const synthetic::SimulatedFrame simulated = RenderFrame(
+      BoxesOnFloorScene(), synthetic::LookPose({0.0, 0.0, 1.0}, 0.0, 50.0 * M_PI / 180.0));
   const Frame& frame = simulated.frame;
   const FrameTruth& truth = simulated.truth;
   const cv::Mat floor = truth.object_ids == 1, boxes = truth.object_ids > 1;
   ASSERT_GT(cv::countNonZero(floor), 100000);
   const cv::Mat foreground = DepthForegroundMask(frame);
-  EXPECT_LT(cv::countNonZero(foreground & floor), cv::countNonZero(floor) / 100) << "floor left in the foreground";
-  EXPECT_GT(cv::countNonZero(foreground & boxes), cv::countNonZero(boxes) * 95 / 100) << "boxes removed";
+  EXPECT_LT(cv::countNonZero(foreground & floor), cv::countNonZero(floor) / 100)
+      << "floor left in the foreground";
+  EXPECT_GT(cv::countNonZero(foreground & boxes), cv::countNonZero(boxes) * 95 / 100)
+      << "boxes removed";
 
   const Detected d = DetectFeatures(frame);
   ClusteringReport report;
-  const std::vector<LandmarkCluster> clusters = ClusterLandmarks(frame, d.depth, d.intensity, {}, &report);
+  const std::vector<LandmarkCluster> clusters =
+      ClusterLandmarks(frame, d.depth, d.intensity, {}, &report);
   ExpectReportAddsUp(report, clusters, d);
-  std::printf("boxes on a floor: %d clusters, kept %d dropped %d\n", report.clusters, report.keypoints_kept,
-              report.keypoints_dropped);
+  std::printf("boxes on a floor: %d clusters, kept %d dropped %d\n", report.clusters,
+              report.keypoints_kept, report.keypoints_dropped);
   ASSERT_GE(clusters.size(), 2U);
   for (const LandmarkCluster& c : clusters) {
     const std::set<int> ids = KeypointObjects(truth, c, d.intensity);
@@ -652,7 +725,8 @@ TEST(DepthClusters, SupportPlaneIsBackground) {
   // Without the plane rule the floor links the boxes' bases together.
   DepthClusterOptions keep_floor;
   keep_floor.remove_support_plane = false;
-  EXPECT_GT(cv::countNonZero(DepthForegroundMask(frame, keep_floor) & floor), cv::countNonZero(floor) * 9 / 10);
+  EXPECT_GT(cv::countNonZero(DepthForegroundMask(frame, keep_floor) & floor),
+            cv::countNonZero(floor) * 9 / 10);
 }
 
 TEST(DepthClusters, SupportPlaneIsTheFloorNotALargerSlabFace) {
@@ -666,15 +740,19 @@ TEST(DepthClusters, SupportPlaneIsTheFloorNotALargerSlabFace) {
        "size": [0.05, 1.0, 1.0]}
     ]})",
                                                            "slab_on_floor");
-  const synthetic::SimulatedFrame simulated = RenderFrame(scene, synthetic::LookPose({0.0, 0.0, 1.0}, 0.0, 30.0 * M_PI / 180.0));
+  const synthetic::SimulatedFrame simulated =
+      RenderFrame(scene, synthetic::LookPose({0.0, 0.0, 1.0}, 0.0, 30.0 * M_PI / 180.0));
   const Frame& frame = simulated.frame;
   const FrameTruth& truth = simulated.truth;
   const cv::Mat floor = truth.object_ids == 1, slab = truth.object_ids == 2;
-  ASSERT_GT(cv::countNonZero(slab), cv::countNonZero(floor)) << "the slab must be the largest plane";
+  ASSERT_GT(cv::countNonZero(slab), cv::countNonZero(floor))
+      << "the slab must be the largest plane";
   ASSERT_GT(cv::countNonZero(floor), 20000);
   const cv::Mat foreground = DepthForegroundMask(frame);
-  EXPECT_LT(cv::countNonZero(foreground & floor), cv::countNonZero(floor) / 50) << "floor left in the foreground";
-  EXPECT_GT(cv::countNonZero(foreground & slab), cv::countNonZero(slab) * 95 / 100) << "slab removed";
+  EXPECT_LT(cv::countNonZero(foreground & floor), cv::countNonZero(floor) / 50)
+      << "floor left in the foreground";
+  EXPECT_GT(cv::countNonZero(foreground & slab), cv::countNonZero(slab) * 95 / 100)
+      << "slab removed";
   // Without the test the slab's face is taken for the support plane.
   DepthClusterOptions largest_plane;
   largest_plane.support_plane_max_behind_fraction = 1.0F;
@@ -688,12 +766,13 @@ TEST(DepthClusters, SupportPlaneIsTheFloorNotALargerSlabFace) {
 
 TEST(DepthClusters, ABoxIsOneClusterAcrossItsConvexEdges) {
   // The boxes on the floor seen from above show their tops and one or two sides each; the edges
-  // between the faces of a box are convex: with region_crease_concave_only they do not bound regions. Truth:
-  // the object ids. Each box is one cluster, pure; cut at every crease, the faces are separate
-  // regions and the faces without depth keypoints of their own lose their keypoints.
-  for (synthetic::SensorModel model : {synthetic::SensorModel::kNone, synthetic::SensorModel::kKinect}) {
-    const synthetic::SimulatedFrame simulated =
-        RenderFrame(BoxesOnFloorScene(), synthetic::LookPose({0.0, 0.0, 1.0}, 0.0, 50.0 * M_PI / 180.0), model);
+  // between the faces of a box are convex: with region_crease_concave_only they do not bound
+  // regions. Truth: the object ids. Each box is one cluster, pure; cut at every crease, the faces
+  // are separate regions and the faces without depth keypoints of their own lose their keypoints.
+  for (synthetic::SensorModel model :
+       {synthetic::SensorModel::kNone, synthetic::SensorModel::kKinect}) {
+    const synthetic::SimulatedFrame simulated = RenderFrame(
+        BoxesOnFloorScene(), synthetic::LookPose({0.0, 0.0, 1.0}, 0.0, 50.0 * M_PI / 180.0), model);
     const Frame& frame = simulated.frame;
     const FrameTruth& truth = simulated.truth;
     const Detected d = DetectFeatures(frame);
@@ -702,9 +781,12 @@ TEST(DepthClusters, ABoxIsOneClusterAcrossItsConvexEdges) {
       std::map<int, std::pair<int, int>> count;
       for (const LandmarkCluster& c : ClusterLandmarks(frame, d.depth, d.intensity, options)) {
         std::map<int, int> on;
-        for (int k : c.keypoints) ++on[ObjectAt(truth, d.intensity.keypoints[static_cast<std::size_t>(k)].pixel)];
+        for (int k : c.keypoints)
+          ++on[ObjectAt(truth, d.intensity.keypoints[static_cast<std::size_t>(k)].pixel)];
         EXPECT_EQ(on.size(), 1U) << "cluster " << c.id << " spans " << on.size() << " objects";
-        const int box = std::max_element(on.begin(), on.end(), [](auto& a, auto& b) { return a.second < b.second; })->first;
+        const int box = std::max_element(on.begin(), on.end(), [](auto& a, auto& b) {
+                          return a.second < b.second;
+                        })->first;
         ++count[box].first;
         count[box].second += static_cast<int>(c.keypoints.size());
       }
@@ -717,10 +799,12 @@ TEST(DepthClusters, ABoxIsOneClusterAcrossItsConvexEdges) {
     std::map<int, std::pair<int, int>> all = per_box(every_crease);
     int kept_concave = 0, kept_all = 0;
     for (int box = 2; box <= 4; ++box) {
-      std::printf("%s box %d: %d cluster(s), %d keypoints; every crease: %d cluster(s), %d keypoints\n",
-                  synthetic::ToString(model).c_str(), box, concave[box].first, concave[box].second, all[box].first,
-                  all[box].second);
-      // At most one cluster per box (box 4 on exact depth has none either way: too few depth keypoints).
+      std::printf(
+          "%s box %d: %d cluster(s), %d keypoints; every crease: %d cluster(s), %d keypoints\n",
+          synthetic::ToString(model), box, concave[box].first, concave[box].second, all[box].first,
+          all[box].second);
+      // At most one cluster per box (box 4 on exact depth has none either way: too few depth
+      // keypoints).
       EXPECT_LE(concave[box].first, 1) << "box " << box;
       EXPECT_GE(concave[box].second, all[box].second) << "box " << box;
       kept_concave += concave[box].second;
@@ -730,7 +814,8 @@ TEST(DepthClusters, ABoxIsOneClusterAcrossItsConvexEdges) {
   }
 }
 
-// ---- bad input -----------------------------------------------------------------------------------
+// ---- bad input
+// -----------------------------------------------------------------------------------
 
 std::string ErrorOf(const Frame& frame, const FeatureSet& depth, const FeatureSet& intensity,
                     const DepthClusterOptions& options = {}) {
@@ -767,7 +852,8 @@ TEST(DepthClusterInput, BadInputThrowsWithAMessageNamingTheProblem) {
   EXPECT_NE(ErrorOf(wrong_type, none, none).find("CV_32FC1"), std::string::npos);
   Frame wrong_size = SmallFrame();
   wrong_size.depth = cv::Mat(20, 30, CV_32FC1, cv::Scalar(1.0F));
-  EXPECT_NE(ErrorOf(wrong_size, none, none).find("depth is 30x20 but the image is 60x40"), std::string::npos);
+  EXPECT_NE(ErrorOf(wrong_size, none, none).find("depth is 30x20 but the image is 60x40"),
+            std::string::npos);
   Frame wrong_mask = SmallFrame();
   wrong_mask.valid = cv::Mat(40, 61, CV_8UC1, cv::Scalar(255));
   EXPECT_NE(ErrorOf(wrong_mask, none, none).find("validity mask"), std::string::npos);
@@ -777,13 +863,15 @@ TEST(DepthClusterInput, BadInputThrowsWithAMessageNamingTheProblem) {
   EXPECT_NE(ErrorOf(SmallFrame(), none, outside).find("intensity keypoint 1"), std::string::npos);
   FeatureSet rows = KeypointsAt({{10, 10}, {20, 10}});
   rows.descriptors = cv::Mat(3, 128, CV_32F, cv::Scalar(0));
-  EXPECT_NE(ErrorOf(SmallFrame(), rows, none).find("2 keypoints but 3 descriptor rows"), std::string::npos);
+  EXPECT_NE(ErrorOf(SmallFrame(), rows, none).find("2 keypoints but 3 descriptor rows"),
+            std::string::npos);
   DepthClusterOptions bad_range;
   bad_range.min_depth_m = 5.0F;
   EXPECT_NE(ErrorOf(SmallFrame(), none, none, bad_range).find("min_depth_m"), std::string::npos);
   DepthClusterOptions bad_window;
   bad_window.window_initial_px = 1000.0F;
-  EXPECT_NE(ErrorOf(SmallFrame(), none, none, bad_window).find("window_initial_px"), std::string::npos);
+  EXPECT_NE(ErrorOf(SmallFrame(), none, none, bad_window).find("window_initial_px"),
+            std::string::npos);
   EXPECT_THROW(DepthForegroundMask(wrong_type), InputError);
 }
 
@@ -821,14 +909,16 @@ TEST(DepthClusterInput, HandPlacedKeypointsOnTwoPlanes) {
   frame.image = cv::Mat(120, 200, CV_8UC1, cv::Scalar(100));
   frame.depth = cv::Mat(120, 200, CV_32FC1, cv::Scalar(1.0F));
   frame.depth.colRange(100, 200).setTo(2.0F);
-  const FeatureSet depth = KeypointsAt({{20, 20}, {70, 20}, {45, 70}, {120, 20}, {170, 20}, {145, 70}});
+  const FeatureSet depth =
+      KeypointsAt({{20, 20}, {70, 20}, {45, 70}, {120, 20}, {170, 20}, {145, 70}});
   const FeatureSet intensity =
       KeypointsAt({{45, 35}, {40, 45}, {50, 50}, {145, 35}, {140, 45}, {150, 50}, {100, 110}});
   DepthClusterOptions options;
   options.remove_support_plane = false;
   options.min_cluster_keypoints = 3;  // three intensity keypoints a cluster (the seed's minimum)
   ClusteringReport report;
-  const std::vector<LandmarkCluster> clusters = ClusterLandmarks(frame, depth, intensity, options, &report);
+  const std::vector<LandmarkCluster> clusters =
+      ClusterLandmarks(frame, depth, intensity, options, &report);
   ASSERT_EQ(clusters.size(), 2U);
   EXPECT_EQ(clusters[0].depth_members, (std::vector<int>{0, 1, 2}));
   EXPECT_EQ(clusters[1].depth_members, (std::vector<int>{3, 4, 5}));
@@ -839,21 +929,23 @@ TEST(DepthClusterInput, HandPlacedKeypointsOnTwoPlanes) {
   EXPECT_NEAR(clusters[1].centroid_camera.z(), 2.0, 1e-6);
 }
 
-// ---- the rubble scene ------------------------------------------------------------------------------
+// ---- the rubble scene
+// ------------------------------------------------------------------------------
 
 struct RubbleStats {
   int frames = 0;
   int intensity = 0;
   int clusters = 0;
-  int pure = 0;           // every landmark keypoint on one object (at its rounded pixel)
+  int pure = 0;             // every landmark keypoint on one object (at its rounded pixel)
   int pure_within_2px = 0;  // one object within 2 px of every landmark keypoint
   int kept = 0;
   int dropped = 0;
-  int on_majority = 0;    // landmark keypoints on their cluster's most frequent object
+  int on_majority = 0;     // landmark keypoints on their cluster's most frequent object
   std::vector<double> ms;  // ClusterLandmarks per frame
 
-  void Add(const FrameTruth& truth, const Detected& d, const std::vector<LandmarkCluster>& landmarks,
-           const ClusteringReport& report, double milliseconds) {
+  void Add(const FrameTruth& truth, const Detected& d,
+           const std::vector<LandmarkCluster>& landmarks, const ClusteringReport& report,
+           double milliseconds) {
     ++frames;
     intensity += static_cast<int>(d.intensity.size());
     clusters += report.clusters;
@@ -875,34 +967,44 @@ struct RubbleStats {
       pure_within_2px += shared ? 1 : 0;
     }
   }
-  double KeptOnMainObject() const { return kept > 0 ? static_cast<double>(on_majority) / kept : 0.0; }
+  double KeptOnMainObject() const {
+    return kept > 0 ? static_cast<double>(on_majority) / kept : 0.0;
+  }
   double Purity() const { return clusters > 0 ? static_cast<double>(pure) / clusters : 0.0; }
-  double PurityWithin2px() const { return clusters > 0 ? static_cast<double>(pure_within_2px) / clusters : 0.0; }
+  double PurityWithin2px() const {
+    return clusters > 0 ? static_cast<double>(pure_within_2px) / clusters : 0.0;
+  }
   double MedianMs() {
     std::sort(ms.begin(), ms.end());
     return ms.empty() ? 0.0 : ms[ms.size() / 2];
   }
   void Print(const char* name) {
-    std::printf("%s: %d frames 640x480, %d clusters (%.1f per frame), purity %.3f (%d/%d), within 2 px %.3f, "
-                "keypoints on their cluster's main object %.3f; kept %d dropped %d of %d; "
-                "ClusterLandmarks median %.1f ms per frame\n",
-                name, frames, clusters, static_cast<double>(clusters) / std::max(frames, 1), Purity(), pure, clusters,
-                PurityWithin2px(), kept > 0 ? static_cast<double>(on_majority) / kept : 0.0, kept, dropped, intensity,
-                MedianMs());
+    std::printf(
+        "%s: %d frames 640x480, %d clusters (%.1f per frame), purity %.3f (%d/%d), within 2 px "
+        "%.3f, "
+        "keypoints on their cluster's main object %.3f; kept %d dropped %d of %d; "
+        "ClusterLandmarks median %.1f ms per frame\n",
+        name, frames, clusters, static_cast<double>(clusters) / std::max(frames, 1), Purity(), pure,
+        clusters, PurityWithin2px(), kept > 0 ? static_cast<double>(on_majority) / kept : 0.0, kept,
+        dropped, intensity, MedianMs());
   }
 };
 
-RubbleStats RunRubble(const Trajectory& poses, synthetic::SensorModel model, const DepthClusterOptions& options = {}) {
+RubbleStats RunRubble(const Trajectory& poses, synthetic::SensorModel model,
+                      const DepthClusterOptions& options = {}) {
   RubbleStats stats;
   for (const StampedPose& pose : poses) {
-    const synthetic::SimulatedFrame simulated = RenderFrame(RubbleScene(), pose.T_world_body, model);
+    const synthetic::SimulatedFrame simulated =
+        RenderFrame(RubbleScene(), pose.T_world_body, model);
     const Frame& frame = simulated.frame;
     const FrameTruth& truth = simulated.truth;
     const Detected d = DetectFeatures(frame);
     ClusteringReport report;
     const auto start = std::chrono::steady_clock::now();
-    const std::vector<LandmarkCluster> landmarks = ClusterLandmarks(frame, d.depth, d.intensity, options, &report);
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    const std::vector<LandmarkCluster> landmarks =
+        ClusterLandmarks(frame, d.depth, d.intensity, options, &report);
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     ExpectReportAddsUp(report, landmarks, d);
     stats.Add(truth, d, landmarks, report, ms);
   }
@@ -910,10 +1012,10 @@ RubbleStats RunRubble(const Trajectory& poses, synthetic::SensorModel model, con
 }
 
 // Eight views round the default rubble scene (the loop trajectory every 30 frames: camera 1.05 m
-// high looking down 65 degrees at the rubble band), with exact depth. A cluster is pure when all its
-// keypoints lie on one object. Strictly, at their rounded pixel; the keypoints whose pixel is on a
-// neighbouring object sit on the contact line of two touching objects (a keypoint's position is
-// good to a pixel or two, and its descriptor spans both), so purity is also counted with one
+// high looking down 65 degrees at the rubble band), with exact depth. A cluster is pure when all
+// its keypoints lie on one object. Strictly, at their rounded pixel; the keypoints whose pixel is
+// on a neighbouring object sit on the contact line of two touching objects (a keypoint's position
+// is good to a pixel or two, and its descriptor spans both), so purity is also counted with one
 // object within 2 px of every keypoint.
 //
 // kSegments (the segment test of Eqs. 4-7 for every link) keeps small, pure clusters: the 0.9 bar
@@ -945,7 +1047,8 @@ TEST(DepthClusters, RubbleScenePurity) {
   EXPECT_GE(kinect.clusters, 4 * kinect.frames);
   EXPECT_GE(kinect.PurityWithin2px(), 0.85);
   EXPECT_GE(kinect.Purity(), 0.75);
-  for (synthetic::SensorModel model : {synthetic::SensorModel::kNone, synthetic::SensorModel::kKinect}) {
+  for (synthetic::SensorModel model :
+       {synthetic::SensorModel::kNone, synthetic::SensorModel::kKinect}) {
     RubbleStats regions = RunRubble(views, model);
     regions.Print(model == synthetic::SensorModel::kNone ? "rubble, exact depth, regions"
                                                          : "rubble, kinect depth, regions");
@@ -954,23 +1057,15 @@ TEST(DepthClusters, RubbleScenePurity) {
   }
 }
 
-TEST(DepthClusters, RubbleTraverseFrameAndTiming) {
+TEST(DepthClusters, RubbleTraverseFirstFrameHasClusters) {
   // The first frame of the default traverse (the harder view: debris heaps against the big boxes).
+  // The clustering's time per frame is measured by bench/ (docs/benchmarks.md, stage timings).
   synthetic::TrajectoryOptions options;
   options.frames = 1;
-  RubbleStats stats = RunRubble(synthetic::TraverseTrajectory(6.0, options), synthetic::SensorModel::kNone);
-  const synthetic::SimulatedFrame simulated = RenderFrame(RubbleScene(), synthetic::TraverseTrajectory(6.0, options).front().T_world_body);
-  const Frame& frame = simulated.frame;
-  const Detected d = DetectFeatures(frame);
-  for (int run = 0; run < 4; ++run) {
-    ClusteringReport report;
-    const auto start = std::chrono::steady_clock::now();
-    ClusterLandmarks(frame, d.depth, d.intensity, {}, &report);
-    stats.ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
-  }
+  RubbleStats stats =
+      RunRubble(synthetic::TraverseTrajectory(6.0, options), synthetic::SensorModel::kNone);
   stats.Print("rubble traverse frame 0, exact depth");
   EXPECT_GE(stats.clusters, 3);
-  EXPECT_LT(stats.MedianMs(), 250.0);  // generous: the machine is shared
 }
 
 }  // namespace

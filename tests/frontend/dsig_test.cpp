@@ -29,12 +29,15 @@ TEST(Dsig, SignatureIsInvariantToRigidMotion) {
   ASSERT_EQ(a.size(), 64u);
   ASSERT_EQ(b.size(), 64u);
   EXPECT_LT(SignatureEmd(a.data(), b.data(), 64), 1e-4);
-  for (std::size_t k = 1; k < a.size(); ++k) EXPECT_LE(a[k - 1], a[k]) << "bins are sorted distances";
+  for (std::size_t k = 1; k < a.size(); ++k)
+    EXPECT_LE(a[k - 1], a[k]) << "bins are sorted distances";
   // A different point of the same cloud has a clearly different signature.
   const std::vector<float> other = DistanceSignature(cloud[1], cloud);
   EXPECT_GT(SignatureEmd(a.data(), other.data(), 64), 10 * SignatureEmd(a.data(), b.data(), 64));
   // Too few neighbours: no signature.
-  EXPECT_TRUE(DistanceSignature(cloud[0], std::vector<Eigen::Vector3d>(cloud.begin(), cloud.begin() + 30)).empty());
+  EXPECT_TRUE(
+      DistanceSignature(cloud[0], std::vector<Eigen::Vector3d>(cloud.begin(), cloud.begin() + 30))
+          .empty());
 }
 
 Frame RubbleDepthFrame() {
@@ -43,8 +46,9 @@ Frame RubbleDepthFrame() {
   to.frames = 1;
   synthetic::SensorConfig sensor;
   sensor.model = synthetic::SensorModel::kNone;
-  return synthetic::SimulateFrame(scene, PinholeCamera{}, synthetic::TraverseTrajectory(6, to)[0].T_world_body,
-                                  0.0, sensor, 1)
+  return synthetic::SimulateFrame(scene, PinholeCamera{},
+                                  synthetic::TraverseTrajectory(6, to)[0].T_world_body, 0.0, sensor,
+                                  1)
       .frame;
 }
 
@@ -65,10 +69,12 @@ TEST(Dsig, ViewRolledBy180DegreesHasTheSameSignaturesAndIsRegistered) {
   // Twin of a keypoint at pixel (u, v): (W-1-u, H-1-v).
   int compared = 0;
   for (std::size_t i = 0; i < a.points.size(); i += 37) {
-    const Eigen::Vector2f twin(frame.camera.width - 1 - a.pixels[i].x(), frame.camera.height - 1 - a.pixels[i].y());
+    const Eigen::Vector2f twin(frame.camera.width - 1 - a.pixels[i].x(),
+                               frame.camera.height - 1 - a.pixels[i].y());
     for (std::size_t j = 0; j < b.points.size(); ++j) {
       if ((b.pixels[j] - twin).norm() > 1e-3F) continue;
-      EXPECT_LT(SignatureEmd(a.signatures.ptr<float>(static_cast<int>(i)), b.signatures.ptr<float>(static_cast<int>(j)), 64),
+      EXPECT_LT(SignatureEmd(a.signatures.ptr<float>(static_cast<int>(i)),
+                             b.signatures.ptr<float>(static_cast<int>(j)), 64),
                 1e-4);
       ++compared;
     }
@@ -85,7 +91,7 @@ TEST(Dsig, ViewRolledBy180DegreesHasTheSameSignaturesAndIsRegistered) {
   RigidRansacOptions ransac;
   ransac.inlier_threshold_m = 0.05;
   const RigidRansacResult r = EstimateRigidTransformRansac(pa, pb, ransac);
-  ASSERT_TRUE(r.ok) << r.failure;
+  ASSERT_TRUE(r.converged()) << r.message;
   // T_a_b = 180 degrees about the optical axis.
   const Pose3 truth = Pose3::FromRotationVector({0, 0, M_PI}, Eigen::Vector3d::Zero());
   EXPECT_LT((truth.inverse() * r.T_a_b).angle(), 1.0 * M_PI / 180);
@@ -108,10 +114,12 @@ TEST(Dsig, BadInputIsAClearError) {
   const PinholeCamera cam;
   EXPECT_THROW(ComputeDsig(cv::Mat(), cv::Mat(), cam), InputError);
   EXPECT_THROW(ComputeDsig(cv::Mat(480, 640, CV_16UC1), cv::Mat(), cam), InputError);
-  EXPECT_THROW(ComputeDsig(cv::Mat(480, 640, CV_32FC1, cv::Scalar(1)), cv::Mat(240, 320, CV_8UC1), cam),
-               InputError);
+  EXPECT_THROW(
+      ComputeDsig(cv::Mat(480, 640, CV_32FC1, cv::Scalar(1)), cv::Mat(240, 320, CV_8UC1), cam),
+      InputError);
   // A depth-less image has no features, and that is not an error.
-  EXPECT_TRUE(ComputeDsig(cv::Mat(480, 640, CV_32FC1, cv::Scalar(0)), cv::Mat(), cam).points.empty());
+  EXPECT_TRUE(
+      ComputeDsig(cv::Mat(480, 640, CV_32FC1, cv::Scalar(0)), cv::Mat(), cam).points.empty());
 }
 
 }  // namespace

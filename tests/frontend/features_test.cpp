@@ -1,8 +1,8 @@
 // Keypoints on intensity and depth grey images; cluster matching with the seed's three-match rule.
 
 #include <algorithm>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 #include <set>
 #include <utility>
@@ -13,9 +13,9 @@
 
 #include "cairn/datasets/synthetic/sensor_models.h"
 #include "cairn/datasets/synthetic/trajectories.h"
+#include "cairn/evaluation/landmark_recall.h"
 #include "cairn/frontend/cluster_matching.h"
 #include "cairn/frontend/features.h"
-#include "cairn/frontend/landmark_recall.h"
 #include "cairn/graph/error.h"
 
 namespace cairn {
@@ -76,7 +76,8 @@ TEST(DepthToGrey, MapsTheRangeLinearlyAndInvalidToZero) {
 TEST(FeatureDetector, SiftKeypointsCarryTheirDepthPoint) {
   const Frame frame = RubbleFrame(0);
   const FeatureDetector detector;
-  const FeatureSet f = detector.Detect(IntensityImage(frame), cv::Mat(), frame.depth, cv::Mat(), frame.camera);
+  const FeatureSet f =
+      detector.Detect(IntensityImage(frame), cv::Mat(), frame.depth, cv::Mat(), frame.camera);
   ASSERT_GT(f.size(), 200u) << "the textured rubble scene must give SIFT plenty of keypoints";
   EXPECT_EQ(f.descriptors.rows, static_cast<int>(f.size()));
   EXPECT_EQ(f.descriptors.cols, 128);
@@ -101,9 +102,9 @@ TEST(FeatureDetector, OrbAndAkazeGiveBinaryDescriptors) {
     o.max_features = 500;
     const FeatureSet f = FeatureDetector(o).Detect(IntensityImage(frame), cv::Mat(), frame.depth,
                                                    cv::Mat(), frame.camera);
-    EXPECT_GT(f.size(), 100u) << DetectorName(kind);
-    EXPECT_LE(f.size(), 500u) << DetectorName(kind);
-    EXPECT_TRUE(f.BinaryDescriptors()) << DetectorName(kind);
+    EXPECT_GT(f.size(), 100u) << ToString(kind);
+    EXPECT_LE(f.size(), 500u) << ToString(kind);
+    EXPECT_TRUE(f.BinaryDescriptors()) << ToString(kind);
   }
 }
 
@@ -118,14 +119,17 @@ TEST(FeatureDetector, SpreadBudgetReachesTheWeaklyTexturedHalf) {
   strongest.max_features = 300;
   FeatureOptions spread = strongest;
   spread.spread_cell_px = 80;
-  const FeatureSet a = FeatureDetector(strongest).Detect(image, cv::Mat(), cv::Mat(), cv::Mat(), cam);
+  const FeatureSet a =
+      FeatureDetector(strongest).Detect(image, cv::Mat(), cv::Mat(), cv::Mat(), cam);
   const FeatureSet b = FeatureDetector(spread).Detect(image, cv::Mat(), cv::Mat(), cv::Mat(), cam);
   ASSERT_EQ(b.size(), 300U);
   EXPECT_EQ(b.descriptors.rows, 300);
   FeatureOptions all = strongest;
   all.max_features = 0;
-  const int weak = RightHalf(FeatureDetector(all).Detect(image, cv::Mat(), cv::Mat(), cv::Mat(), cam));
-  std::printf("right half: %d keypoints; strongest 300: %d, spread: %d\n", weak, RightHalf(a), RightHalf(b));
+  const int weak =
+      RightHalf(FeatureDetector(all).Detect(image, cv::Mat(), cv::Mat(), cv::Mat(), cam));
+  std::printf("right half: %d keypoints; strongest 300: %d, spread: %d\n", weak, RightHalf(a),
+              RightHalf(b));
   ASSERT_GE(weak, 20) << "the weak half needs keypoints";
   EXPECT_LT(RightHalf(a), weak / 4) << "the strongest are on the strong half";
   EXPECT_GE(RightHalf(b), weak * 3 / 4) << "spread, the weak half gets most of its keypoints";
@@ -152,34 +156,42 @@ TEST(FeatureDetector, PriorityKeypointsComeFromTheMask) {
     FeatureOptions all;
     all.max_features = 0;
     all.detection_scale = scale;
-    const int weak = RightHalf(FeatureDetector(all).Detect(image, cv::Mat(), cv::Mat(), cv::Mat(), cam));
+    const int weak =
+        RightHalf(FeatureDetector(all).Detect(image, cv::Mat(), cv::Mat(), cv::Mat(), cam));
     ASSERT_GE(weak, 20) << "the weak half needs keypoints";
     FeatureOptions strongest = all;
     strongest.max_features = 300;
     FeatureOptions prioritised = strongest;
     prioritised.priority_features = weak / 2;
-    const FeatureSet a = FeatureDetector(strongest).Detect(image, cv::Mat(), cv::Mat(), cv::Mat(), cam);
-    const FeatureSet b = FeatureDetector(prioritised).Detect(image, cv::Mat(), cv::Mat(), cv::Mat(), cam, mask);
-    std::printf("scale %.1f: right half %d keypoints; strongest 300: %d, with %d priority ones: %d\n", scale,
-                weak, RightHalf(a), weak / 2, RightHalf(b));
+    const FeatureSet a =
+        FeatureDetector(strongest).Detect(image, cv::Mat(), cv::Mat(), cv::Mat(), cam);
+    const FeatureSet b =
+        FeatureDetector(prioritised).Detect(image, cv::Mat(), cv::Mat(), cv::Mat(), cam, mask);
+    std::printf(
+        "scale %.1f: right half %d keypoints; strongest 300: %d, with %d priority ones: %d\n",
+        scale, weak, RightHalf(a), weak / 2, RightHalf(b));
     ASSERT_EQ(a.size(), 300U);
     ASSERT_EQ(b.size(), 300U + weak / 2);
     EXPECT_EQ(b.descriptors.rows, static_cast<int>(b.size()));
     EXPECT_EQ(marked(b), weak / 2);
-    // The budget is kept as without priority (the same keypoints; OpenCV's cap orders them its own way).
+    // The budget is kept as without priority (the same keypoints; OpenCV's cap orders them its own
+    // way).
     auto pixels = [](const FeatureSet& f, std::size_t n) {
       std::set<std::pair<float, float>> set;
-      for (std::size_t i = 0; i < n; ++i) set.insert({f.keypoints[i].pixel.x(), f.keypoints[i].pixel.y()});
+      for (std::size_t i = 0; i < n; ++i)
+        set.insert({f.keypoints[i].pixel.x(), f.keypoints[i].pixel.y()});
       return set;
     };
     EXPECT_EQ(pixels(b, 300), pixels(a, 300));
     for (std::size_t i = 0; i < b.size(); ++i) {
       EXPECT_EQ(b.keypoints[i].priority, i >= 300) << i;
       // (a keypoint within half a pixel of the mask's edge may fall on either side of it)
-      if (i >= 300) EXPECT_GE(b.keypoints[i].pixel.x(), 319.0F) << "priority keypoints lie in the mask";
+      if (i >= 300)
+        EXPECT_GE(b.keypoints[i].pixel.x(), 319.0F) << "priority keypoints lie in the mask";
     }
     EXPECT_LT(RightHalf(a), weak / 4) << "the strongest are on the strong half";
-    const FeatureSet c = FeatureDetector(prioritised).Detect(image, cv::Mat(), cv::Mat(), cv::Mat(), cam);
+    const FeatureSet c =
+        FeatureDetector(prioritised).Detect(image, cv::Mat(), cv::Mat(), cv::Mat(), cam);
     EXPECT_EQ(c.size(), 300U) << "no mask, no priority";
     EXPECT_EQ(marked(c), 0);
     // Among candidates (FeatureOptions::priority_candidates, described in one pass): as many as
@@ -188,8 +200,10 @@ TEST(FeatureDetector, PriorityKeypointsComeFromTheMask) {
     every_candidate.priority_candidates = 100000;
     FeatureOptions few_candidates = prioritised;
     few_candidates.priority_candidates = 300;
-    const FeatureSet d = FeatureDetector(every_candidate).Detect(image, cv::Mat(), cv::Mat(), cv::Mat(), cam, mask);
-    const FeatureSet e = FeatureDetector(few_candidates).Detect(image, cv::Mat(), cv::Mat(), cv::Mat(), cam, mask);
+    const FeatureSet d =
+        FeatureDetector(every_candidate).Detect(image, cv::Mat(), cv::Mat(), cv::Mat(), cam, mask);
+    const FeatureSet e =
+        FeatureDetector(few_candidates).Detect(image, cv::Mat(), cv::Mat(), cv::Mat(), cam, mask);
     ASSERT_EQ(d.size(), b.size());
     EXPECT_EQ(d.descriptors.rows, static_cast<int>(d.size()));
     EXPECT_EQ(pixels(d, d.size()), pixels(b, b.size()));
@@ -203,7 +217,9 @@ TEST(FeatureDetector, PriorityKeypointsComeFromTheMask) {
   bad.priority_candidates = -1;
   EXPECT_THROW(FeatureDetector{bad}, InputError);
   const FeatureDetector detector;
-  EXPECT_THROW(detector.Detect(image, cv::Mat(), cv::Mat(), cv::Mat(), cam, cv::Mat(10, 10, CV_8UC1)), InputError);
+  EXPECT_THROW(
+      detector.Detect(image, cv::Mat(), cv::Mat(), cv::Mat(), cam, cv::Mat(10, 10, CV_8UC1)),
+      InputError);
 }
 
 TEST(KeypointRecall, CountsOnlyTheGivenSubset) {
@@ -218,13 +234,16 @@ TEST(KeypointRecall, CountsOnlyTheGivenSubset) {
   std::vector<int> half(fa.size() / 2);
   std::iota(half.begin(), half.end(), 0);
   const std::vector<KeypointMatch> matches = MatchKeypoints(fa, half, fb, {});
-  const RecallCounts all = EvaluateKeypointRecall(a, view_a.truth, fa, b, view_b.truth, fb, matches);
-  const RecallCounts subset = EvaluateKeypointRecall(a, view_a.truth, fa, b, view_b.truth, fb, matches, half);
+  const evaluation::RecallCounts all =
+      evaluation::EvaluateKeypointRecall(a, view_a.truth, fa, b, view_b.truth, fb, matches);
+  const evaluation::RecallCounts subset =
+      evaluation::EvaluateKeypointRecall(a, view_a.truth, fa, b, view_b.truth, fb, matches, half);
   EXPECT_GT(subset.in_overlap, 0);
   EXPECT_LT(subset.in_overlap, all.in_overlap);
   EXPECT_EQ(subset.matched_correctly, all.matched_correctly) << "the matches are all in the subset";
   EXPECT_GT(subset.Recall(), all.Recall());
-  EXPECT_THROW(EvaluateKeypointRecall(a, view_a.truth, fa, b, view_b.truth, fb, matches, {static_cast<int>(fa.size())}),
+  EXPECT_THROW(evaluation::EvaluateKeypointRecall(a, view_a.truth, fa, b, view_b.truth, fb, matches,
+                                                  {static_cast<int>(fa.size())}),
                InputError);
 }
 
@@ -239,8 +258,10 @@ TEST(FeatureDetector, BadImagesAreClearErrors) {
     EXPECT_NE(std::string(e.what()).find("depth image is 320x240"), std::string::npos) << e.what();
   }
   EXPECT_THROW(detector.Detect(cv::Mat(), cv::Mat(), cv::Mat(), cv::Mat(), cam), InputError);
-  EXPECT_THROW(detector.Detect(cv::Mat(480, 640, CV_32FC1), cv::Mat(), cv::Mat(), cv::Mat(), cam), InputError);
-  EXPECT_THROW(ParseDetectorKind("surf"), InputError);
+  EXPECT_THROW(detector.Detect(cv::Mat(480, 640, CV_32FC1), cv::Mat(), cv::Mat(), cv::Mat(), cam),
+               InputError);
+  EXPECT_FALSE(DetectorKindFromString("surf"));
+  EXPECT_EQ(DetectorKindFromString("orb"), DetectorKind::kOrb);
   // A black image has no keypoints, and that is not an error.
   EXPECT_TRUE(detector.Detect(grey, cv::Mat(), cv::Mat(), cv::Mat(), cam).empty());
 }
@@ -295,8 +316,10 @@ TEST(ClusterMatching, DescriptorTypesMustAgree) {
   const Frame a = RubbleFrame(0);
   FeatureOptions orb;
   orb.detector = DetectorKind::kOrb;
-  const FeatureSet sift = FeatureDetector().Detect(IntensityImage(a), cv::Mat(), a.depth, cv::Mat(), a.camera);
-  const FeatureSet binary = FeatureDetector(orb).Detect(IntensityImage(a), cv::Mat(), a.depth, cv::Mat(), a.camera);
+  const FeatureSet sift =
+      FeatureDetector().Detect(IntensityImage(a), cv::Mat(), a.depth, cv::Mat(), a.camera);
+  const FeatureSet binary =
+      FeatureDetector(orb).Detect(IntensityImage(a), cv::Mat(), a.depth, cv::Mat(), a.camera);
   EXPECT_THROW(MatchKeypoints(sift, {}, binary, {}), InputError);
   EXPECT_THROW(DescriptorIndex(sift, {0, 1, 2}).Match(binary, {0, 1}), InputError);
 }
@@ -333,7 +356,8 @@ TEST(DescriptorIndex, ReusedForManyViewsMatchesLikeMatchKeypoints) {
   for (const KeypointMatch& m : reference) pairs.insert({m.a, m.b});
   int common = 0;
   for (const KeypointMatch& m : cross) common += pairs.count({m.a, m.b}) > 0 ? 1 : 0;
-  EXPECT_GE(common, static_cast<int>(0.9 * static_cast<double>(std::min(cross.size(), reference.size()))));
+  EXPECT_GE(common,
+            static_cast<int>(0.9 * static_cast<double>(std::min(cross.size(), reference.size()))));
   // Explicit subsets: empty is nothing, out of range is an error.
   EXPECT_TRUE(index.Match(fa, {}).empty());
   EXPECT_EQ(DescriptorIndex(fa, {}).size(), 0u);

@@ -9,9 +9,9 @@
 
 #include "cairn/datasets/synthetic/sensor_models.h"
 #include "cairn/datasets/synthetic/trajectories.h"
+#include "cairn/evaluation/landmark_recall.h"
 #include "cairn/frontend/cluster_matching.h"
 #include "cairn/frontend/features.h"
-#include "cairn/frontend/landmark_recall.h"
 #include "cairn/graph/error.h"
 
 namespace cairn {
@@ -41,8 +41,8 @@ std::vector<LandmarkCluster> GridClusters(const FeatureSet& f, const PinholeCame
     if (!f.keypoints[i].has_depth) continue;
     const int cx = std::min(2, static_cast<int>(3 * f.keypoints[i].pixel.x() / camera.width));
     const int cy = std::min(2, static_cast<int>(3 * f.keypoints[i].pixel.y() / camera.height));
-    clusters[static_cast<std::size_t>(labels[static_cast<std::size_t>(3 * cy + cx)])].keypoints.push_back(
-        static_cast<int>(i));
+    clusters[static_cast<std::size_t>(labels[static_cast<std::size_t>(3 * cy + cx)])]
+        .keypoints.push_back(static_cast<int>(i));
   }
   for (std::size_t c = 0; c < clusters.size(); ++c) clusters[c].id = static_cast<int>(c);
   return clusters;
@@ -57,7 +57,8 @@ struct TwoViews {
 
 TwoViews LoopViews(std::size_t ia, std::size_t ib) {
   synthetic::SimulatedFrame a = LoopFrame(ia), b = LoopFrame(ib);
-  TwoViews v{std::move(a.frame), std::move(b.frame), std::move(a.truth), std::move(b.truth), {}, {}, {}};
+  TwoViews v{
+      std::move(a.frame), std::move(b.frame), std::move(a.truth), std::move(b.truth), {}, {}, {}};
   const FeatureDetector detector;
   v.fa = detector.Detect(IntensityImage(v.a), cv::Mat(), v.a.depth, cv::Mat(), v.a.camera);
   v.fb = detector.Detect(IntensityImage(v.b), cv::Mat(), v.b.depth, cv::Mat(), v.b.camera);
@@ -69,7 +70,8 @@ TwoViews LoopViews(std::size_t ia, std::size_t ib) {
 int TrueCell(const TwoViews& v, int a) {
   const Eigen::Vector3d p_b = v.T_b_a * v.fa.keypoints[static_cast<std::size_t>(a)].point_camera;
   const Eigen::Vector2d uv = v.b.camera.Project(p_b);
-  if (p_b.z() <= 0 || uv.x() < 0 || uv.y() < 0 || uv.x() >= v.b.camera.width || uv.y() >= v.b.camera.height)
+  if (p_b.z() <= 0 || uv.x() < 0 || uv.y() < 0 || uv.x() >= v.b.camera.width ||
+      uv.y() >= v.b.camera.height)
     return -1;
   return 3 * std::min(2, static_cast<int>(3 * uv.y() / v.b.camera.height)) +
          std::min(2, static_cast<int>(3 * uv.x() / v.b.camera.width));
@@ -93,11 +95,14 @@ TEST(GuidedClusterMatching, EveryMatchLiesWhereTheMotionPutsItAndNoneIsLost) {
     EXPECT_GE(m.matches.size(), 3u);
     for (const KeypointMatch& k : m.matches) {
       // Within the window and the depth tolerance of the true projection (the motion is the truth).
-      const Eigen::Vector3d p_b = v.T_b_a * v.fa.keypoints[static_cast<std::size_t>(k.a)].point_camera;
+      const Eigen::Vector3d p_b =
+          v.T_b_a * v.fa.keypoints[static_cast<std::size_t>(k.a)].point_camera;
       const Eigen::Vector3d q_b = v.fb.keypoints[static_cast<std::size_t>(k.b)].point_camera;
-      EXPECT_LE((v.b.camera.Project(p_b) - v.b.camera.Project(q_b)).norm(), options.window_px + 1e-3);
-      EXPECT_LE(std::abs(p_b.z() - q_b.z()),
-                options.depth_tolerance_m + options.depth_tolerance_per_m2 * p_b.z() * p_b.z() + 1e-9);
+      EXPECT_LE((v.b.camera.Project(p_b) - v.b.camera.Project(q_b)).norm(),
+                options.window_px + 1e-3);
+      EXPECT_LE(
+          std::abs(p_b.z() - q_b.z()),
+          options.depth_tolerance_m + options.depth_tolerance_per_m2 * p_b.z() * p_b.z() + 1e-9);
     }
   }
   // Most votes of a guided association come from keypoints whose true projection lies in the
@@ -114,7 +119,8 @@ TEST(GuidedClusterMatching, EveryMatchLiesWhereTheMotionPutsItAndNoneIsLost) {
   for (const ClusterMatch& m : appearance.clusters) {
     int consistent = 0;
     for (const KeypointMatch& k : m.matches) {
-      const Eigen::Vector3d p_b = v.T_b_a * v.fa.keypoints[static_cast<std::size_t>(k.a)].point_camera;
+      const Eigen::Vector3d p_b =
+          v.T_b_a * v.fa.keypoints[static_cast<std::size_t>(k.a)].point_camera;
       consistent += (v.b.camera.Project(p_b) -
                      v.b.camera.Project(v.fb.keypoints[static_cast<std::size_t>(k.b)].point_camera))
                                 .norm() <= 2.0
@@ -123,7 +129,8 @@ TEST(GuidedClusterMatching, EveryMatchLiesWhereTheMotionPutsItAndNoneIsLost) {
     }
     if (consistent < 10) continue;
     bool kept = false;
-    for (const ClusterMatch& g : guided.clusters) kept |= g.cluster_a == m.cluster_a && g.cluster_b == m.cluster_b;
+    for (const ClusterMatch& g : guided.clusters)
+      kept |= g.cluster_a == m.cluster_a && g.cluster_b == m.cluster_b;
     EXPECT_TRUE(kept) << "cluster " << m.cluster_a << " lost its confirmed partner " << m.cluster_b;
   }
 }
@@ -146,21 +153,25 @@ TEST(GuidedClusterMatching, AnAssociationThatDisagreesWithTheMotionIsDropped) {
   // paired in reverse order.
   ClusterMatch off_by_a_square{4, 4, {}};
   for (std::size_t i = 0; i < 6 && i < ca[4].keypoints.size() && i < cb[4].keypoints.size(); ++i)
-    off_by_a_square.matches.push_back({ca[4].keypoints[i], cb[4].keypoints[cb[4].keypoints.size() - 1 - i], 1.0F});
+    off_by_a_square.matches.push_back(
+        {ca[4].keypoints[i], cb[4].keypoints[cb[4].keypoints.size() - 1 - i], 1.0F});
   wrong.clusters.push_back(off_by_a_square);
-  const ClusterMatchResult guided = MatchClustersWithMotion(v.fa, ca, v.fb, cb, v.T_b_a, v.b.camera, wrong);
+  const ClusterMatchResult guided =
+      MatchClustersWithMotion(v.fa, ca, v.fb, cb, v.T_b_a, v.b.camera, wrong);
   bool centre_kept = false;
   for (const ClusterMatch& m : guided.clusters) {
     EXPECT_FALSE(m.cluster_a == 0 && m.cluster_b == 8);
     // Kept as it was (its own matches), not found again by the guided search.
-    centre_kept |= m.cluster_a == 4 && m.cluster_b == 4 && m.matches.size() == off_by_a_square.matches.size() &&
+    centre_kept |= m.cluster_a == 4 && m.cluster_b == 4 &&
+                   m.matches.size() == off_by_a_square.matches.size() &&
                    m.matches.front().b == off_by_a_square.matches.front().b;
   }
   EXPECT_TRUE(centre_kept) << "the motion moves the centre cell onto itself";
   // With a motion 1.5 m off sideways (every keypoint moves by more than a cell's width), nothing
   // lands where its partner is, nor on its partner's cell: no association at all.
   const Pose3 off = Pose3(Eigen::Quaterniond::Identity(), Eigen::Vector3d(1.5, 0, 0)) * v.T_b_a;
-  const ClusterMatchResult lost = MatchClustersWithMotion(v.fa, ca, v.fb, cb, off, v.b.camera, MatchClusters(v.fa, ca, v.fb, cb));
+  const ClusterMatchResult lost = MatchClustersWithMotion(v.fa, ca, v.fb, cb, off, v.b.camera,
+                                                          MatchClusters(v.fa, ca, v.fb, cb));
   EXPECT_TRUE(lost.clusters.empty());
 }
 
@@ -175,7 +186,9 @@ TEST(GuidedClusterMatching, TwoClustersOfOneObjectMayShareItsClusterInTheOtherVi
   right_half.id = 9;
   std::vector<int> left_half;
   for (int k : ca[4].keypoints)
-    (v.fa.keypoints[static_cast<std::size_t>(k)].pixel.x() < 0.5F * v.a.camera.width ? left_half : right_half.keypoints)
+    (v.fa.keypoints[static_cast<std::size_t>(k)].pixel.x() < 0.5F * v.a.camera.width
+         ? left_half
+         : right_half.keypoints)
         .push_back(k);
   ca[4].keypoints = left_half;
   ca.push_back(right_half);
@@ -189,12 +202,14 @@ TEST(GuidedClusterMatching, TwoClustersOfOneObjectMayShareItsClusterInTheOtherVi
     return a;
   };
   EXPECT_EQ(partners_of_centre(appearance).size(), 1u) << "the appearance pass is one to one";
-  const ClusterMatchResult shared = MatchClustersWithMotion(v.fa, ca, v.fb, cb, v.T_b_a, v.b.camera, appearance);
+  const ClusterMatchResult shared =
+      MatchClustersWithMotion(v.fa, ca, v.fb, cb, v.T_b_a, v.b.camera, appearance);
   EXPECT_EQ(partners_of_centre(shared), (std::set<int>{4, 9}));
   // A keypoint of b supports one association only.
   std::set<int> used_b;
   for (const ClusterMatch& m : shared.clusters)
-    for (const KeypointMatch& k : m.matches) EXPECT_TRUE(used_b.insert(k.b).second) << "keypoint " << k.b;
+    for (const KeypointMatch& k : m.matches)
+      EXPECT_TRUE(used_b.insert(k.b).second) << "keypoint " << k.b;
   GuidedClusterMatchOptions one_to_one;
   one_to_one.share_clusters_of_b = false;
   const ClusterMatchResult single =
@@ -213,19 +228,24 @@ TEST(GuidedClusterMatching, WeakClustersArePartnersOfLandmarksNeverOfEachOther) 
   for (LandmarkCluster& c : cb) c.weak = true;
   const ClusterMatchResult with_weak_b = MatchClusters(v.fa, ca, v.fb, cb);
   EXPECT_EQ(with_weak_b.clusters.size(), landmarks.clusters.size());
-  EXPECT_FALSE(
-      MatchClustersWithMotion(v.fa, ca, v.fb, cb, v.T_b_a, v.b.camera, with_weak_b).clusters.empty());
+  EXPECT_FALSE(MatchClustersWithMotion(v.fa, ca, v.fb, cb, v.T_b_a, v.b.camera, with_weak_b)
+                   .clusters.empty());
   // Weak on both sides: no landmark, no association, in either pass.
   for (LandmarkCluster& c : ca) c.weak = true;
   const ClusterMatchResult none = MatchClusters(v.fa, ca, v.fb, cb);
   EXPECT_TRUE(none.clusters.empty());
-  EXPECT_TRUE(MatchClustersWithMotion(v.fa, ca, v.fb, cb, v.T_b_a, v.b.camera, none).clusters.empty());
+  EXPECT_TRUE(
+      MatchClustersWithMotion(v.fa, ca, v.fb, cb, v.T_b_a, v.b.camera, none).clusters.empty());
   // The recall counts the landmarks of a only.
-  const RecallCounts recall = EvaluateClusterRecall(v.a, v.truth_a, v.fa, ca, v.b, v.truth_b, v.fb, cb, landmarks);
+  const evaluation::RecallCounts recall = evaluation::EvaluateClusterRecall(
+      v.a, v.truth_a, v.fa, ca, v.b, v.truth_b, v.fb, cb, landmarks);
   EXPECT_EQ(recall.in_overlap, 0);
   EXPECT_EQ(recall.matched_correctly + recall.matched_wrongly, 0);
   ca[4].weak = false;
-  EXPECT_EQ(EvaluateClusterRecall(v.a, v.truth_a, v.fa, ca, v.b, v.truth_b, v.fb, cb, landmarks).in_overlap, 1);
+  EXPECT_EQ(evaluation::EvaluateClusterRecall(v.a, v.truth_a, v.fa, ca, v.b, v.truth_b, v.fb, cb,
+                                              landmarks)
+                .in_overlap,
+            1);
   EXPECT_EQ(LandmarkCount(ca), 1);
 }
 
@@ -239,9 +259,11 @@ TEST(GuidedClusterMatching, BadClustersAreClearErrors) {
   one[0].keypoints = {0};
   ClusterMatchResult foreign;
   foreign.clusters.push_back({0, 5, {}});
-  EXPECT_THROW(MatchClustersWithMotion(v.fa, one, v.fb, one, v.T_b_a, v.b.camera, foreign), InputError);
+  EXPECT_THROW(MatchClustersWithMotion(v.fa, one, v.fb, one, v.T_b_a, v.b.camera, foreign),
+               InputError);
   // No clusters: no association, not an error.
-  EXPECT_TRUE(MatchClustersWithMotion(v.fa, {}, v.fb, {}, v.T_b_a, v.b.camera, {}).clusters.empty());
+  EXPECT_TRUE(
+      MatchClustersWithMotion(v.fa, {}, v.fb, {}, v.T_b_a, v.b.camera, {}).clusters.empty());
 }
 
 }  // namespace

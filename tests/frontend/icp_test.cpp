@@ -108,7 +108,7 @@ TEST(Icp, ConvergesOnBoxCornerFromPerturbedStart) {
   const Scene scene = MakeBoxScene(T_target_source, 2000, 20000, 0.001, 1);
   const IcpResult result =
       AlignPointToPlane(scene.source, scene.target, PerturbedGuess(T_target_source));
-  ASSERT_TRUE(result.converged) << result.failure;
+  ASSERT_TRUE(result.converged()) << result.message;
   EXPECT_FALSE(result.degenerate);
   const double translation_error_m =
       (result.T_target_source.translation - T_target_source.translation).norm();
@@ -139,7 +139,7 @@ TEST(Icp, SinglePlaneIsDegenerate) {
   const std::vector<Eigen::Vector3d> source =
       Transform(T_target_source.inverse(), SamplePlane(2000, 0.001, rng));
   const IcpResult result = AlignPointToPlane(source, target, PerturbedGuess(T_target_source));
-  ASSERT_TRUE(result.converged) << result.failure;
+  ASSERT_TRUE(result.converged()) << result.message;
   EXPECT_TRUE(result.degenerate);
   // Three unconstrained directions (what is left is the normals' noise) and three constrained ones.
   const Vector6d& eigenvalues = result.normalized_eigenvalues;
@@ -148,7 +148,7 @@ TEST(Icp, SinglePlaneIsDegenerate) {
 
   // In the source-frame tangent, the plane's in-plane translations and the rotation about its
   // normal get no information; the motion along the normal and the tilts do.
-  const Eigen::Matrix3d R_source_target = result.T_target_source.rotationMatrix().transpose();
+  const Eigen::Matrix3d R_source_target = result.T_target_source.rotation_matrix().transpose();
   auto information_along = [&](const Eigen::Vector3d& dt, const Eigen::Vector3d& omega) {
     Vector6d v;
     v << dt, omega;
@@ -169,6 +169,16 @@ TEST(Icp, SinglePlaneIsDegenerate) {
             1e-4 * along_normal);
   EXPECT_GT(information_along(zero, x_source), 1e-3 * along_normal);
   EXPECT_TRUE(IsSymmetricPsd(result.information));
+  // The weakest direction lies in the open subspace: no motion along the normal, no tilt.
+  const Vector6d& weakest = result.weakest_direction;
+  EXPECT_NEAR(weakest.norm(), 1.0, 1e-9);
+  EXPECT_LT(std::abs(weakest.head<3>().dot(normal_source)), 0.05);
+  EXPECT_LT(std::abs(weakest.tail<3>().dot(x_source)), 0.05);
+  EXPECT_LT(std::abs(weakest.tail<3>().dot(y_source)), 0.05);
+  const std::string direction = DescribeDirection(weakest);
+  EXPECT_TRUE(direction.rfind("translation along (", 0) == 0 ||
+              direction.rfind("rotation about (", 0) == 0)
+      << direction;
 
   // What the plane does constrain is recovered: the source points lie on z = 1.
   double sum_sq = 0.0;
@@ -180,6 +190,15 @@ TEST(Icp, SinglePlaneIsDegenerate) {
 }
 
 // Without noise the normals are exact and J^T J itself has three zero eigenvalues.
+TEST(Icp, DescribeDirectionNamesTheLargerPart) {
+  Vector6d translation_x;
+  translation_x << -0.9, 0.1, 0.0, 0.0, 0.0, 0.1;
+  EXPECT_EQ(DescribeDirection(translation_x), "translation along (0.99, -0.11, 0.00)");
+  Vector6d rotation_z;
+  rotation_z << 0.0, 0.1, 0.0, 0.0, 0.0, 0.99;
+  EXPECT_EQ(DescribeDirection(rotation_z), "rotation about (0.00, 0.00, 1.00)");
+}
+
 TEST(Icp, NoiseFreePlaneHasAZeroHessianInPlane) {
   std::mt19937 rng(8);
   const std::vector<Eigen::Vector3d> target = SamplePlane(5000, 0.0, rng);
@@ -187,7 +206,7 @@ TEST(Icp, NoiseFreePlaneHasAZeroHessianInPlane) {
   const Pose3 guess = Pose3::FromRotationVector(Eigen::Vector3d(0.01, -0.02, 0.03),
                                                 Eigen::Vector3d(0.01, 0.02, 0.01));
   const IcpResult result = AlignPointToPlane(source, target, guess);
-  ASSERT_TRUE(result.converged) << result.failure;
+  ASSERT_TRUE(result.converged()) << result.message;
   EXPECT_TRUE(result.degenerate);
   EXPECT_LT(result.hessian_eigenvalues(2), 1e-9 * result.hessian_eigenvalues(5));
   EXPECT_GT(result.hessian_eigenvalues(3), 1e-2 * result.hessian_eigenvalues(5));
@@ -212,7 +231,7 @@ TEST(Icp, InformationMatchesMonteCarloSpread) {
     const Scene scene = MakeBoxScene(T_target_source, 1000, 6000, kNoise, 100 + draw);
     const IcpResult result =
         AlignPointToPlane(scene.source, scene.target, PerturbedGuess(T_target_source), options);
-    ASSERT_TRUE(result.converged) << result.failure;
+    ASSERT_TRUE(result.converged()) << result.message;
     const Vector6d e = RightTangentError(result.T_target_source, T_target_source);
     empirical_covariance += e * e.transpose() / kDraws;
     predicted_covariance += result.information.inverse() / kDraws;
@@ -252,9 +271,9 @@ TEST(Icp, InformationIsForTheRightPerturbation) {
   const IcpResult original = AlignPointToPlane(scene.source, scene.target, T_target_source);
   const IcpResult in_moved =
       AlignPointToPlane(moved, scene.target, T_target_source * T_source_moved);
-  ASSERT_TRUE(original.converged && in_moved.converged);
+  ASSERT_TRUE(original.converged() && in_moved.converged());
   ASSERT_EQ(original.correspondences, in_moved.correspondences);
-  const Eigen::Matrix3d R = T_source_moved.rotationMatrix();
+  const Eigen::Matrix3d R = T_source_moved.rotation_matrix();
   Matrix6d adjoint = Matrix6d::Zero();
   adjoint.topLeftCorner<3, 3>() = R;
   adjoint.topRightCorner<3, 3>() = Skew(T_source_moved.translation) * R;
@@ -275,7 +294,7 @@ TEST(Icp, InformationScalesWithInverseSigmaSquared) {
       AlignPointToPlane(scene.source, scene.target, T_target_source, floor_2mm);
   const IcpResult measured =
       AlignPointToPlane(scene.source, scene.target, T_target_source, from_residuals);
-  ASSERT_TRUE(floored.converged && measured.converged);
+  ASSERT_TRUE(floored.converged() && measured.converged());
   ASSERT_LT(floored.rmse_m, floor_2mm.min_sigma_m);
   EXPECT_TRUE(IsSymmetricPsd(floored.information));
   const Matrix6d hessian = floored.information * std::pow(floor_2mm.min_sigma_m, 2);
@@ -294,14 +313,14 @@ TEST(Icp, EmptyCloudsDoNotConverge) {
         std::make_pair(&empty, &empty)}) {
     IcpResult result;
     ASSERT_NO_THROW(result = AlignPointToPlane(*source, *target, Pose3::Identity()));
-    EXPECT_FALSE(result.converged);
-    EXPECT_FALSE(result.failure.empty());
+    EXPECT_FALSE(result.converged());
+    EXPECT_FALSE(result.message.empty());
     EXPECT_EQ(result.correspondences, 0);
   }
   const std::vector<Eigen::Vector3d> nans(10, Eigen::Vector3d::Constant(std::nan("")));
   const IcpResult result = AlignPointToPlane(nans, cloud, Pose3::Identity());
-  EXPECT_FALSE(result.converged);
-  EXPECT_EQ(result.failure, "source cloud has no finite points");
+  EXPECT_FALSE(result.converged());
+  EXPECT_EQ(result.message, "source cloud has no finite points");
 }
 
 TEST(Icp, NonFinitePointsAreSkipped) {
@@ -321,7 +340,7 @@ TEST(Icp, NonFinitePointsAreSkipped) {
   const Pose3 guess = PerturbedGuess(T_target_source);
   const IcpResult expected = AlignPointToPlane(clean.source, clean.target, guess);
   const IcpResult result = AlignPointToPlane(with_holes.source, with_holes.target, guess);
-  ASSERT_TRUE(result.converged) << result.failure;
+  ASSERT_TRUE(result.converged()) << result.message;
   EXPECT_EQ(result.T_target_source.matrix(), expected.T_target_source.matrix());
   EXPECT_EQ(result.correspondences, expected.correspondences);
 }
@@ -333,17 +352,17 @@ TEST(Icp, GuessOutsideTheAssociationDistanceFails) {
       Pose3(Eigen::Quaterniond::Identity(), Eigen::Vector3d(0, 0, 5.0)) * T_target_source;
   IcpResult result;
   ASSERT_NO_THROW(result = AlignPointToPlane(scene.source, scene.target, far_away));
-  EXPECT_FALSE(result.converged);
-  EXPECT_NE(result.failure.find("correspondences"), std::string::npos) << result.failure;
+  EXPECT_FALSE(result.converged());
+  EXPECT_NE(result.message.find("correspondences"), std::string::npos) << result.message;
 }
 
 // Everything the two calls report, to `tolerance` (1e-9 of the information's scale).
 void ExpectSameResult(const IcpResult& actual, const IcpResult& expected, double tolerance) {
-  EXPECT_EQ(actual.converged, expected.converged);
+  EXPECT_EQ(actual.converged(), expected.converged());
   EXPECT_EQ(actual.iterations, expected.iterations);
   EXPECT_EQ(actual.correspondences, expected.correspondences);
   EXPECT_EQ(actual.degenerate, expected.degenerate);
-  EXPECT_EQ(actual.failure, expected.failure);
+  EXPECT_EQ(actual.message, expected.message);
   EXPECT_LT((actual.T_target_source.translation - expected.T_target_source.translation).norm(),
             tolerance);
   EXPECT_LT((expected.T_target_source.inverse() * actual.T_target_source).angle(), tolerance);
@@ -361,7 +380,7 @@ TEST(Icp, PreparedTargetGivesTheResultOfThePointVector) {
   EXPECT_EQ(target.size(), box.target.size());
   EXPECT_EQ(target.normal_neighbours(), IcpOptions().normal_neighbours);
   const IcpResult expected = AlignPointToPlane(box.source, box.target, guess);
-  ASSERT_TRUE(expected.converged) << expected.failure;
+  ASSERT_TRUE(expected.converged()) << expected.message;
   // Once with the normals still to compute and once with them cached.
   ExpectSameResult(AlignPointToPlane(box.source, target, guess), expected, 1e-9);
   ExpectSameResult(AlignPointToPlane(box.source, target, guess), expected, 1e-9);
@@ -397,7 +416,7 @@ TEST(Icp, OnePreparedTargetServesManySources) {
         Transform(T_frame.inverse(), SampleBoxCorner(1500 + 250 * frame, 0.001, rng));
     const Pose3 guess = PerturbedGuess(T_frame);
     const IcpResult result = AlignPointToPlane(source, target, guess);
-    ASSERT_TRUE(result.converged) << "frame " << frame << ": " << result.failure;
+    ASSERT_TRUE(result.converged()) << "frame " << frame << ": " << result.message;
     EXPECT_LT((result.T_target_source.translation - T_frame.translation).norm(), 0.001);
     EXPECT_LT((T_frame.inverse() * result.T_target_source).angle(), 0.05 * kDegToRad);
     ExpectSameResult(result, AlignPointToPlane(source, target_points, guess), 1e-9);
@@ -435,12 +454,12 @@ TEST(Icp, PreparedTargetEdgeCases) {
   EXPECT_EQ(moved.size(), 500u);
   EXPECT_TRUE(target.empty());  // NOLINT(bugprone-use-after-move): moved-from is empty
   const IcpResult from_moved = AlignPointToPlane(points, target, Pose3::Identity());
-  EXPECT_FALSE(from_moved.converged);
-  EXPECT_EQ(from_moved.failure, "target cloud has no finite points");
+  EXPECT_FALSE(from_moved.converged());
+  EXPECT_EQ(from_moved.message, "target cloud has no finite points");
   const IcpResult empty_target =
       AlignPointToPlane(points, PointToPlaneTarget({}), Pose3::Identity());
-  EXPECT_EQ(empty_target.failure, "target cloud has no finite points");
-  EXPECT_EQ(AlignPointToPlane({}, moved, Pose3::Identity()).failure,
+  EXPECT_EQ(empty_target.message, "target cloud has no finite points");
+  EXPECT_EQ(AlignPointToPlane({}, moved, Pose3::Identity()).message,
             "source cloud has no finite points");
 }
 
@@ -454,7 +473,7 @@ TEST(Icp, SubsampledSourceKeepsAccuracy) {
   options.max_source_points = 2000;
   const Pose3 guess = PerturbedGuess(T_target_source);
   const IcpResult result = AlignPointToPlane(scene.source, target, guess, options);
-  ASSERT_TRUE(result.converged) << result.failure;
+  ASSERT_TRUE(result.converged()) << result.message;
   EXPECT_FALSE(result.degenerate);
   const double translation_error_m =
       (result.T_target_source.translation - T_target_source.translation).norm();
@@ -472,7 +491,7 @@ TEST(Icp, SubsampledSourceKeepsAccuracy) {
 
   // Fewer points used, less information: about a quarter of the full cloud's.
   const IcpResult full = AlignPointToPlane(scene.source, target, guess);
-  ASSERT_TRUE(full.converged);
+  ASSERT_TRUE(full.converged());
   const double information_ratio = result.information.trace() / full.information.trace();
   EXPECT_GT(information_ratio, 0.2);
   EXPECT_LT(information_ratio, 0.3);
@@ -522,13 +541,13 @@ TEST(Icp, PartialOverlapIsNotPulledToTheTargetBorder) {
   IcpOptions options;
   options.boundary_ratio = 0.3;  // the grid sampling the test is meant for
   const IcpResult result = AlignPointToPlane(source, target, guess, options);
-  ASSERT_TRUE(result.converged) << result.failure;
+  ASSERT_TRUE(result.converged()) << result.message;
   EXPECT_FALSE(result.degenerate);
   const Vector6d error = RightTangentError(result.T_target_source, T_target_source);
   IcpOptions all_points = options;
   all_points.boundary_ratio = 0.0;
   const IcpResult with_border = AlignPointToPlane(source, target, guess, all_points);
-  ASSERT_TRUE(with_border.converged) << with_border.failure;
+  ASSERT_TRUE(with_border.converged()) << with_border.message;
   const Vector6d error_with_border =
       RightTangentError(with_border.T_target_source, T_target_source);
   std::printf("[ Icp ] 70 %% overlap: %.3f mm, %.4f deg (border points kept: %.3f mm, %.4f deg)\n",

@@ -72,7 +72,7 @@ TEST(RigidRansac, ExactPairsGiveTheTransformThatMapsBIntoA) {
   const Pose3 T_a_b = TrueTransform();
   const PairSet pairs = MakePairs(T_a_b, 20, 0.0, 0.0, 3);
   const RigidRansacResult result = EstimateRigidTransformRansac(pairs.a, pairs.b);
-  ASSERT_TRUE(result.ok) << result.failure;
+  ASSERT_TRUE(result.converged()) << result.message;
   EXPECT_LT(RotationErrorDeg(result.T_a_b, T_a_b), 1e-5);
   EXPECT_LT((result.T_a_b.translation - T_a_b.translation).norm(), 1e-9);
   EXPECT_EQ(result.inliers.size(), 20u);
@@ -86,7 +86,7 @@ TEST(RigidRansac, RecoversTransformFromHalfOutliers) {
   ASSERT_LT(pairs.true_inliers.size(), 120u);
 
   const RigidRansacResult result = EstimateRigidTransformRansac(pairs.a, pairs.b);
-  ASSERT_TRUE(result.ok) << result.failure;
+  ASSERT_TRUE(result.converged()) << result.message;
   const double rotation_error_deg = RotationErrorDeg(result.T_a_b, T_a_b);
   const double translation_error_m = (result.T_a_b.translation - T_a_b.translation).norm();
   EXPECT_LT(rotation_error_deg, 0.2);
@@ -99,10 +99,11 @@ TEST(RigidRansac, RecoversTransformFromHalfOutliers) {
   EXPECT_GT(result.iterations, 0);
   RecordProperty("rotation_error_deg", std::to_string(rotation_error_deg));
   RecordProperty("translation_error_mm", std::to_string(1e3 * translation_error_m));
-  std::printf("[ RigidRansac ] rotation error %.4f deg, translation error %.3f mm, %zu inliers "
-              "(%zu true), %d iterations, rmse %.2f mm\n",
-              rotation_error_deg, 1e3 * translation_error_m, result.inliers.size(),
-              pairs.true_inliers.size(), result.iterations, 1e3 * result.inlier_rmse_m);
+  std::printf(
+      "[ RigidRansac ] rotation error %.4f deg, translation error %.3f mm, %zu inliers "
+      "(%zu true), %d iterations, rmse %.2f mm\n",
+      rotation_error_deg, 1e3 * translation_error_m, result.inliers.size(),
+      pairs.true_inliers.size(), result.iterations, 1e3 * result.inlier_rmse_m);
 }
 
 TEST(RigidRansac, SameSeedGivesTheSameResult) {
@@ -111,7 +112,7 @@ TEST(RigidRansac, SameSeedGivesTheSameResult) {
   options.random_seed = 99;
   const RigidRansacResult first = EstimateRigidTransformRansac(pairs.a, pairs.b, options);
   const RigidRansacResult second = EstimateRigidTransformRansac(pairs.a, pairs.b, options);
-  ASSERT_TRUE(first.ok) << first.failure;
+  ASSERT_TRUE(first.converged()) << first.message;
   EXPECT_EQ(first.inliers, second.inliers);
   EXPECT_EQ(first.iterations, second.iterations);
   EXPECT_EQ(first.T_a_b.matrix(), second.T_a_b.matrix());
@@ -121,9 +122,9 @@ TEST(RigidRansac, TooFewPairsFail) {
   const std::vector<Eigen::Vector3d> a = {{0, 0, 0}, {1, 0, 0}};
   RigidRansacResult result;
   ASSERT_NO_THROW(result = EstimateRigidTransformRansac(a, a));
-  EXPECT_FALSE(result.ok);
-  EXPECT_EQ(result.failure, "2 pairs, need at least 3 non-collinear");
-  EXPECT_FALSE(EstimateRigidTransformRansac({}, {}).ok);
+  EXPECT_FALSE(result.converged());
+  EXPECT_EQ(result.message, "2 pairs, need at least 3 non-collinear");
+  EXPECT_FALSE(EstimateRigidTransformRansac({}, {}).converged());
 }
 
 TEST(RigidRansac, CollinearPointsFail) {
@@ -134,8 +135,8 @@ TEST(RigidRansac, CollinearPointsFail) {
   for (const auto& p : line) moved.push_back(T_a_b * p);
   RigidRansacResult result;
   ASSERT_NO_THROW(result = EstimateRigidTransformRansac(moved, line));
-  EXPECT_FALSE(result.ok);
-  EXPECT_NE(result.failure.find("collinear"), std::string::npos) << result.failure;
+  EXPECT_FALSE(result.converged());
+  EXPECT_NE(result.message.find("collinear"), std::string::npos) << result.message;
 
   // A noisy line passes the exact test but its inliers do not spread off the line.
   std::mt19937 rng(5);
@@ -143,16 +144,16 @@ TEST(RigidRansac, CollinearPointsFail) {
   for (auto& p : noisy_line) p += Gaussian(rng, 0.001);
   for (auto& p : noisy_moved) p += Gaussian(rng, 0.001);
   ASSERT_NO_THROW(result = EstimateRigidTransformRansac(noisy_moved, noisy_line));
-  EXPECT_FALSE(result.ok);
-  EXPECT_NE(result.failure.find("collinear"), std::string::npos) << result.failure;
+  EXPECT_FALSE(result.converged());
+  EXPECT_NE(result.message.find("collinear"), std::string::npos) << result.message;
 }
 
 TEST(RigidRansac, IdenticalPointsFail) {
   const std::vector<Eigen::Vector3d> same(10, Eigen::Vector3d(0.1, 0.2, 0.3));
   RigidRansacResult result;
   ASSERT_NO_THROW(result = EstimateRigidTransformRansac(same, same));
-  EXPECT_FALSE(result.ok);
-  EXPECT_NE(result.failure.find("identical"), std::string::npos) << result.failure;
+  EXPECT_FALSE(result.converged());
+  EXPECT_NE(result.message.find("identical"), std::string::npos) << result.message;
 }
 
 TEST(RigidRansac, NonFinitePointsFail) {
@@ -160,11 +161,11 @@ TEST(RigidRansac, NonFinitePointsFail) {
   pairs.b[17].y() = std::numeric_limits<double>::quiet_NaN();
   RigidRansacResult result;
   ASSERT_NO_THROW(result = EstimateRigidTransformRansac(pairs.a, pairs.b));
-  EXPECT_FALSE(result.ok);
-  EXPECT_EQ(result.failure, "pair 17 has a non-finite point");
+  EXPECT_FALSE(result.converged());
+  EXPECT_EQ(result.message, "pair 17 has a non-finite point");
   pairs.b[17].y() = 0.0;
   pairs.a[3].x() = std::numeric_limits<double>::infinity();
-  EXPECT_FALSE(EstimateRigidTransformRansac(pairs.a, pairs.b).ok);
+  EXPECT_FALSE(EstimateRigidTransformRansac(pairs.a, pairs.b).converged());
 }
 
 TEST(RigidRansac, UnrelatedPairsReportTooFewInliers) {
@@ -178,8 +179,8 @@ TEST(RigidRansac, UnrelatedPairsReportTooFewInliers) {
   options.inlier_threshold_m = 0.005;
   RigidRansacResult result;
   ASSERT_NO_THROW(result = EstimateRigidTransformRansac(a, b, options));
-  EXPECT_FALSE(result.ok);
-  EXPECT_NE(result.failure.find("too few inliers"), std::string::npos) << result.failure;
+  EXPECT_FALSE(result.converged());
+  EXPECT_NE(result.message.find("too few inliers"), std::string::npos) << result.message;
 }
 
 TEST(RigidRansac, SizeMismatchAndBadOptionsThrow) {

@@ -25,38 +25,43 @@ struct PlaneImages {
   std::vector<cv::Mat> images;
   cv::Mat depth;
 };
-PlaneImages RenderPlane(const ProjectorCalibration& cal, const Eigen::Vector3d& n, double d, double A = 30.0,
-                        double B = 150.0) {
+PlaneImages RenderPlane(const ProjectorCalibration& cal, const Eigen::Vector3d& n, double d,
+                        double A = 30.0, double B = 150.0) {
   const int W = cal.camera.width, H = cal.camera.height;
   PlaneImages out;
   out.depth = cv::Mat::zeros(H, W, CV_32FC1);
-  for (std::size_t i = 0; i < 3 * cal.periods.size(); ++i) out.images.emplace_back(H, W, CV_32FC1, cv::Scalar(A));
+  for (std::size_t i = 0; i < 3 * cal.periods.size(); ++i)
+    out.images.emplace_back(H, W, CV_32FC1, cv::Scalar(A));
   const Pose3 T_pc = cal.T_camera_projector.inverse();
   for (int v = 0; v < H; ++v)
     for (int u = 0; u < W; ++u) {
-      const Eigen::Vector3d r((u - cal.camera.cx) / cal.camera.fx, (v - cal.camera.cy) / cal.camera.fy, 1.0);
+      const Eigen::Vector3d r((u - cal.camera.cx) / cal.camera.fx,
+                              (v - cal.camera.cy) / cal.camera.fy, 1.0);
       const double z = d / n.dot(r);
       const Eigen::Vector3d Pp = T_pc * (r * z);
       const double up = cal.projector.fx * Pp.x() / Pp.z() + cal.projector.cx;
       const double vp = cal.projector.fy * Pp.y() / Pp.z() + cal.projector.cy;
-      if (up < -0.5 || up > cal.projector.width - 0.5 || vp < -0.5 || vp > cal.projector.height - 0.5) continue;
+      if (up < -0.5 || up > cal.projector.width - 0.5 || vp < -0.5 ||
+          vp > cal.projector.height - 0.5)
+        continue;
       out.depth.at<float>(v, u) = static_cast<float>(z);
       for (std::size_t g = 0; g < cal.periods.size(); ++g)
         for (int k = 1; k <= 3; ++k)
           out.images[3 * g + k - 1].at<float>(v, u) = static_cast<float>(
-              A + B * (0.5 + 0.5 * std::cos(kTwoPi * up / cal.periods[g] + (k - 2) * kTwoPi / 3.0)));
+              A +
+              B * (0.5 + 0.5 * std::cos(kTwoPi * up / cal.periods[g] + (k - 2) * kTwoPi / 3.0)));
     }
   return out;
 }
 
 TEST(StructuredLightDecode, ThreeStepEquationsAreExactOnNoiseFreePatterns) {
   const int W = 200, H = 50;
-  cv::Mat i1(H, W, CV_32FC1), i2(H, W, CV_32FC1), i3(H, W, CV_32FC1), tex(H, W, CV_32FC1), mod(H, W, CV_32FC1),
-      phase(H, W, CV_32FC1);
+  cv::Mat i1(H, W, CV_32FC1), i2(H, W, CV_32FC1), i3(H, W, CV_32FC1), tex(H, W, CV_32FC1),
+      mod(H, W, CV_32FC1), phase(H, W, CV_32FC1);
   for (int v = 0; v < H; ++v)
     for (int u = 0; u < W; ++u) {
-      const double t = 40.0 + u * 0.5 + v;           // I'
-      const double m = 5.0 + 0.3 * u + 0.2 * v;      // I''
+      const double t = 40.0 + u * 0.5 + v;       // I'
+      const double m = 5.0 + 0.3 * u + 0.2 * v;  // I''
       double phi = -kPi + kTwoPi * (u + 0.37 * v + 0.5) / W;
       phi = std::remainder(phi, kTwoPi);
       i1.at<float>(v, u) = static_cast<float>(t + m * std::cos(phi - kTwoPi / 3.0));
@@ -74,11 +79,14 @@ TEST(StructuredLightDecode, ThreeStepEquationsAreExactOnNoiseFreePatterns) {
       EXPECT_GT(w, -kPi);
       EXPECT_LE(w, kPi);
       max_phase = std::max(max_phase, std::abs(std::remainder(w - phase.at<float>(v, u), kTwoPi)));
-      max_tex = std::max<double>(max_tex, std::abs(p.texture.at<float>(v, u) - tex.at<float>(v, u)) / tex.at<float>(v, u));
-      max_mod = std::max<double>(max_mod, std::abs(p.modulation.at<float>(v, u) - mod.at<float>(v, u)) / mod.at<float>(v, u));
+      max_tex = std::max<double>(
+          max_tex, std::abs(p.texture.at<float>(v, u) - tex.at<float>(v, u)) / tex.at<float>(v, u));
+      max_mod =
+          std::max<double>(max_mod, std::abs(p.modulation.at<float>(v, u) - mod.at<float>(v, u)) /
+                                        mod.at<float>(v, u));
     }
   EXPECT_LT(max_phase, 1e-5);
-  EXPECT_LT(max_tex, 1e-6);   // float rounding of the inputs only
+  EXPECT_LT(max_tex, 1e-6);  // float rounding of the inputs only
   EXPECT_LT(max_mod, 1e-5);
   // 8-bit inputs are accepted too and give the same I' on constant images.
   cv::Mat c8(4, 4, CV_8UC1, cv::Scalar(100));
@@ -93,7 +101,7 @@ TEST(StructuredLightDecode, DefaultRigIsValidAndCoversTheWorkingRange) {
   ASSERT_TRUE(cal.IsValid(&why)) << why;
   EXPECT_EQ(cal.periods.size(), 5u);
   // The optical axes cross at 1.05 m.
-  const Eigen::Vector3d axis = cal.T_camera_projector.rotationMatrix().col(2);
+  const Eigen::Vector3d axis = cal.T_camera_projector.rotation_matrix().col(2);
   const double s = -cal.T_camera_projector.translation.x() / axis.x();
   EXPECT_NEAR(cal.T_camera_projector.translation.z() + s * axis.z(), 1.05, 1e-9);
   // Fronto-parallel walls at 0.7 and 1.4 m: most camera pixels are lit.
@@ -125,9 +133,12 @@ TEST(StructuredLightDecode, TriangulationIsExactOnAnAnalyticPlane) {
         ++valid;
         max_err = std::max(max_err, std::abs(double(r.depth.at<float>(v, u)) - z));
         // The unwrapped phase is the absolute phase of the finest period.
-        const Eigen::Vector3d Pp = cal.T_camera_projector.inverse() * cal.camera.Backproject(u, v, z);
+        const Eigen::Vector3d Pp =
+            cal.T_camera_projector.inverse() * cal.camera.Backproject(u, v, z);
         const double up = cal.projector.fx * Pp.x() / Pp.z() + cal.projector.cx;
-        max_up_err = std::max(max_up_err, std::abs(r.unwrapped_phase.at<float>(v, u) * cal.periods.back() / kTwoPi - up));
+        max_up_err = std::max(
+            max_up_err,
+            std::abs(r.unwrapped_phase.at<float>(v, u) * cal.periods.back() / kTwoPi - up));
       }
     // Only the very edge of the projector image may be lost (its u_p is -0.5 / W - 0.5 exactly).
     EXPECT_GE(valid, truth - 2 * p.depth.rows) << n.transpose();
@@ -184,7 +195,8 @@ TEST(StructuredLightDecode, LowModulationSaturationAndUnwrapInconsistencyAreInva
   }
   // Saturation: one image clips at 255.
   p.images[4](bright).setTo(255.0);
-  // A mixed/specular pixel: the coarse phase disagrees with the finer ones by pi at the middle level.
+  // A mixed/specular pixel: the coarse phase disagrees with the finer ones by pi at the middle
+  // level.
   {
     const cv::Mat i1 = p.images[0](mixed), i2 = p.images[1](mixed), i3 = p.images[2](mixed);
     const ThreeStepPhase ph = ComputeThreeStepPhase(i1.clone(), i2.clone(), i3.clone());
@@ -194,14 +206,17 @@ TEST(StructuredLightDecode, LowModulationSaturationAndUnwrapInconsistencyAreInva
         const double phi = ph.wrapped_phase.at<float>(v, u) + kPi * cal.periods[1] / cal.periods[0];
         const double t = ph.texture.at<float>(v, u), m = ph.modulation.at<float>(v, u);
         for (int k = 1; k <= 3; ++k)
-          p.images[k - 1](mixed).at<float>(v, u) = static_cast<float>(t + m * std::cos(phi + (k - 2) * kTwoPi / 3.0));
+          p.images[k - 1](mixed).at<float>(v, u) =
+              static_cast<float>(t + m * std::cos(phi + (k - 2) * kTwoPi / 3.0));
       }
   }
   const DecodedFringes r = DecodeFringes(p.images, cal);
   EXPECT_EQ(cv::countNonZero(r.valid(dark)), 0);
   EXPECT_EQ(cv::countNonZero(r.valid(bright)), 0);
   EXPECT_EQ(cv::countNonZero(r.valid(mixed)), 0);
-  EXPECT_EQ(cv::countNonZero(r.depth(dark)) + cv::countNonZero(r.depth(bright)) + cv::countNonZero(r.depth(mixed)), 0);
+  EXPECT_EQ(cv::countNonZero(r.depth(dark)) + cv::countNonZero(r.depth(bright)) +
+                cv::countNonZero(r.depth(mixed)),
+            0);
   // Everything else on the plane stays valid.
   cv::Mat expected = p.depth > 0.0f;
   expected(dark).setTo(0);
@@ -228,7 +243,8 @@ TEST(StructuredLightDecode, SinglePeriodFallsBackToSpatialUnwrappingOnContinuous
     for (int u = 0; u < p.depth.cols; ++u)
       if (r.valid.at<unsigned char>(v, u)) {
         ++valid;
-        max_err = std::max(max_err, std::abs(double(r.depth.at<float>(v, u)) - p.depth.at<float>(v, u)));
+        max_err =
+            std::max(max_err, std::abs(double(r.depth.at<float>(v, u)) - p.depth.at<float>(v, u)));
       }
   EXPECT_GT(valid, 0.9 * cv::countNonZero(p.depth));
   EXPECT_LT(max_err, 1e-6);
@@ -254,16 +270,19 @@ TEST(StructuredLightDecode, BadInputThrows) {
   EXPECT_THAT(message([&] { DecodeFringes(eight, cal); }), HasSubstr("expected 15"));
   std::vector<cv::Mat> resized = p.images;
   resized[5] = cv::Mat(240, 320, CV_32FC1, cv::Scalar(0));
-  EXPECT_THAT(message([&] { DecodeFringes(resized, cal); }), HasSubstr("fringe image 5: size 320x240"));
+  EXPECT_THAT(message([&] { DecodeFringes(resized, cal); }),
+              HasSubstr("fringe image 5: size 320x240"));
   std::vector<cv::Mat> colour = p.images;
   colour[0] = cv::Mat(480, 640, CV_8UC3, cv::Scalar(0, 0, 0));
   EXPECT_THAT(message([&] { DecodeFringes(colour, cal); }), HasSubstr("single-channel"));
-  EXPECT_THAT(message([&] { ComputeThreeStepPhase(p.images[0], p.images[1], cv::Mat(3, 3, CV_32FC1)); }),
-              HasSubstr("sizes differ"));
+  EXPECT_THAT(
+      message([&] { ComputeThreeStepPhase(p.images[0], p.images[1], cv::Mat(3, 3, CV_32FC1)); }),
+      HasSubstr("sizes differ"));
 
   ProjectorCalibration bad = cal;
   bad.camera.fx = 0.0;
-  EXPECT_THAT(message([&] { DecodeFringes(p.images, bad); }), HasSubstr("camera: fx must be a positive"));
+  EXPECT_THAT(message([&] { DecodeFringes(p.images, bad); }),
+              HasSubstr("camera: fx must be a positive"));
   bad = cal;
   bad.projector.fy = -3.0;
   EXPECT_THAT(message([&] { DecodeFringes(p.images, bad); }), HasSubstr("projector: fy"));
@@ -272,7 +291,8 @@ TEST(StructuredLightDecode, BadInputThrows) {
   EXPECT_THAT(message([&] { DecodeFringes(p.images, bad); }), HasSubstr("periods[3]"));
   bad = cal;
   bad.periods = {600.0, 343.0, 98.0, 28.0, 8.0};
-  EXPECT_THAT(message([&] { DecodeFringes(p.images, bad); }), HasSubstr("must cover the projector width"));
+  EXPECT_THAT(message([&] { DecodeFringes(p.images, bad); }),
+              HasSubstr("must cover the projector width"));
   bad = cal;
   bad.periods = {};
   EXPECT_THAT(message([&] { DecodeFringes(p.images, bad); }), HasSubstr("periods"));
@@ -296,7 +316,8 @@ TEST(StructuredLightCalibrationJson, RoundTripsAndNamesBadFields) {
   EXPECT_DOUBLE_EQ(back.projector.fx, cal.projector.fx);
   EXPECT_EQ(back.periods, cal.periods);
   EXPECT_TRUE(back.T_camera_projector.translation.isApprox(cal.T_camera_projector.translation));
-  EXPECT_LT(back.T_camera_projector.rotation.angularDistance(cal.T_camera_projector.rotation), 1e-12);
+  EXPECT_LT(back.T_camera_projector.rotation.angularDistance(cal.T_camera_projector.rotation),
+            1e-12);
   // Embedded as the "projector" block of a camera.json.
   const std::string doc = "{\"fx\": 1, \"projector\": " + text + "}";
   EXPECT_EQ(ProjectorCalibrationFromJson(doc, "camera.json").periods, cal.periods);
@@ -313,13 +334,16 @@ TEST(StructuredLightCalibrationJson, RoundTripsAndNamesBadFields) {
   EXPECT_THAT(message("{\"fx\": 1}"), HasSubstr("camera.json: projector: missing"));
   std::string no_fx = text;
   no_fx.replace(no_fx.find("\"fx\""), 4, "\"fz\"");
-  EXPECT_THAT(message("{\"projector\": " + no_fx + "}"), HasSubstr("camera.json: projector.camera.fx: missing"));
+  EXPECT_THAT(message("{\"projector\": " + no_fx + "}"),
+              HasSubstr("camera.json: projector.camera.fx: missing"));
   std::string negative = text;
   negative.replace(negative.find("\"fx\": 600.0"), 11, "\"fx\": -600.0");
-  EXPECT_THAT(message("{\"projector\": " + negative + "}"), HasSubstr("projector.camera: fx must be a positive"));
+  EXPECT_THAT(message("{\"projector\": " + negative + "}"),
+              HasSubstr("projector.camera: fx must be a positive"));
   std::string periods = text;
   periods.replace(periods.find("1200.0"), 6, "\"abc\"");
-  EXPECT_THAT(message("{\"projector\": " + periods + "}"), HasSubstr("projector.periods[0]: expected a number"));
+  EXPECT_THAT(message("{\"projector\": " + periods + "}"),
+              HasSubstr("projector.periods[0]: expected a number"));
 
   const auto dir = std::filesystem::temp_directory_path() / "cairn_sl_json_test";
   std::filesystem::create_directories(dir);

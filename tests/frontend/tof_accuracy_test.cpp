@@ -16,7 +16,7 @@ TEST(TofAccuracy, LangeModelShape) {
   EXPECT_NEAR(TofRangeSigma(100.0, m), m.k / 10.0, 1e-12);
   EXPECT_NEAR(TofRangeSigma(400.0, m) / TofRangeSigma(100.0, m), 0.5, 1e-12);
   // Received amplitude ~ 1/d^2 indoors -> sigma grows linearly with distance (seed Eq. (8)).
-  const double a1 = 1.0e4;          // amplitude at 1 m
+  const double a1 = 1.0e4;  // amplitude at 1 m
   const double s1 = TofRangeSigma(a1, m);
   const double s3 = TofRangeSigma(a1 / 9.0, m);  // same surface at 3 m
   EXPECT_NEAR(s3 / s1, 3.0, 1e-9);
@@ -158,7 +158,7 @@ TEST(IntegrationTimeController, FollowsTheSeedUpdateAndClamps) {
   IntegrationTimeController ctl(o);
   EXPECT_DOUBLE_EQ(ctl.Update(150.0), 5.0 - 0.01 * 50.0);  // c1 = c0 - Vp (I - Ia)
   EXPECT_DOUBLE_EQ(ctl.LastDeviation(), 50.0);
-  EXPECT_DOUBLE_EQ(ctl.Update(1.0e6), 1.0);   // clamped at min (saturated scene)
+  EXPECT_DOUBLE_EQ(ctl.Update(1.0e6), 1.0);    // clamped at min (saturated scene)
   EXPECT_DOUBLE_EQ(ctl.Update(-1.0e6), 10.0);  // clamped at max
   EXPECT_THROW(ctl.Update(std::numeric_limits<double>::quiet_NaN()), InputError);
   o.gain = 0.0;

@@ -157,7 +157,8 @@ TEST(TumRgbdSource, Fr1XyzDepthScaleAgreesWithGroundTruthMotion) {
     const Frame b = source.Load(ib, &truth_b);
     ASSERT_TRUE(truth_a.T_world_camera && truth_b.T_world_camera);
     // The poses attached by the source (nearest GT to the colour stamp).
-    const DepthCheck attached = CompareDepth(a, b, *truth_a.T_world_camera, *truth_b.T_world_camera);
+    const DepthCheck attached =
+        CompareDepth(a, b, *truth_a.T_world_camera, *truth_b.T_world_camera);
     // GT interpolated at the depth stamps (the depth image's own time).
     const DepthCheck at_depth =
         CompareDepth(a, b, Interpolate(gt, source.Entries()[ia].depth_timestamp),
@@ -238,8 +239,8 @@ class TumBadInput : public ::testing::Test {
   fs::path dir_;
 };
 
-#define EXPECT_CONTAINS(haystack, needle)                                        \
-  EXPECT_NE(std::string(haystack).find(needle), std::string::npos)                \
+#define EXPECT_CONTAINS(haystack, needle)                          \
+  EXPECT_NE(std::string(haystack).find(needle), std::string::npos) \
       << "expected '" << (needle) << "' in '" << (haystack) << "'"
 
 TEST_F(TumBadInput, GoodFolderLoads) {
@@ -249,9 +250,9 @@ TEST_F(TumBadInput, GoodFolderLoads) {
   const Frame f = *source.Next();
   EXPECT_DOUBLE_EQ(f.timestamp, 1.0);
   EXPECT_EQ(f.image.type(), CV_8UC3);
-  EXPECT_FLOAT_EQ(f.depth.at<float>(1, 1), 1.0f);   // 5000 / 5000 per metre
+  EXPECT_FLOAT_EQ(f.depth.at<float>(1, 1), 1.0f);  // 5000 / 5000 per metre
   EXPECT_FLOAT_EQ(f.depth.at<float>(0, 1), 2.0f);
-  EXPECT_FLOAT_EQ(f.depth.at<float>(0, 0), 0.0f);   // 0 stays "no data"
+  EXPECT_FLOAT_EQ(f.depth.at<float>(0, 0), 0.0f);  // 0 stays "no data"
   EXPECT_EQ(source.LastTruth(), nullptr) << "no groundtruth.txt, no synthetic extras";
   TumRgbdOptions scale;
   scale.depth_scale = 1000.0;
@@ -355,8 +356,7 @@ TEST_F(TumBadInput, MalformedListLines) {
   WriteText("rgb.txt", "1.0 rgb/1.000000.png extra\n");
   EXPECT_CONTAINS(ErrorOf([&] { TumRgbdSource{dir_.string()}; }), Path("rgb.txt") + ":1:");
   WriteText("associations.txt", "1.0 rgb/1.000000.png 1.005\n");
-  EXPECT_CONTAINS(ErrorOf([&] { TumRgbdSource{dir_.string()}; }),
-                  Path("associations.txt") + ":1:");
+  EXPECT_CONTAINS(ErrorOf([&] { TumRgbdSource{dir_.string()}; }), Path("associations.txt") + ":1:");
 }
 
 TEST_F(TumBadInput, MissingList) {
@@ -396,8 +396,9 @@ TEST_F(TumBadInput, IntrinsicsGuessFromFolderNameAndHeader) {
     TumRgbdSource s(dir_.string());  // no camera.json, no freiburg name
     EXPECT_EQ(s.IntrinsicsSource().rfind("ros-default", 0), 0u) << s.IntrinsicsSource();
   }
-  WriteText("rgb.txt", "# color images\n# file: 'rgbd_dataset_freiburg3_long_office.bag'\n"
-                       "1.000000 rgb/1.000000.png\n");
+  WriteText("rgb.txt",
+            "# color images\n# file: 'rgbd_dataset_freiburg3_long_office.bag'\n"
+            "1.000000 rgb/1.000000.png\n");
   {
     TumRgbdSource s(dir_.string());
     EXPECT_EQ(s.IntrinsicsSource().rfind("fr3", 0), 0u) << s.IntrinsicsSource();

@@ -11,11 +11,9 @@
 
 #include "cairn/datasets/synthetic/sensor_models.h"
 #include "cairn/datasets/synthetic/trajectories.h"
+#include "cairn/evaluation/recall_observer.h"
 #include "cairn/frontend/depth_clusters.h"
 #include "cairn/frontend/frame_detail_observer.h"
-#include "cairn/frontend/recall_observer.h"
-#include "cairn/datasets/synthetic/sensor_models.h"
-#include "cairn/datasets/synthetic/trajectories.h"
 #include "cairn/frontend/visual_odometry.h"
 #include "cairn/graph/error.h"
 
@@ -27,10 +25,12 @@ const synthetic::Scene& DefaultScene() {
   return scene;
 }
 
-synthetic::SimulatedFrame SyntheticFrame(const StampedPose& pose, synthetic::SensorModel model, std::uint64_t seed) {
+synthetic::SimulatedFrame SyntheticFrame(const StampedPose& pose, synthetic::SensorModel model,
+                                         std::uint64_t seed) {
   synthetic::SensorConfig sensor;
   sensor.model = model;
-  return synthetic::SimulateFrame(DefaultScene(), PinholeCamera{}, pose.T_world_body, pose.timestamp, sensor, seed);
+  return synthetic::SimulateFrame(DefaultScene(), PinholeCamera{}, pose.T_world_body,
+                                  pose.timestamp, sensor, seed);
 }
 
 // The simulated frame's sensor data through the odometry (its truth stays beside it).
@@ -46,8 +46,8 @@ double PathLength(const Trajectory& t) {
 }
 
 // Runs the odometry over `truth` and returns the final position error, in the first pose's frame.
-double FinalPositionError(const Trajectory& truth, synthetic::SensorModel model, OdometryOptions options,
-                          int* fallbacks, int* keyframes) {
+double FinalPositionError(const Trajectory& truth, synthetic::SensorModel model,
+                          OdometryOptions options, int* fallbacks, int* keyframes) {
   VisualOdometry odometry(options);
   Pose3 T_world_camera;
   *fallbacks = 0;
@@ -67,7 +67,8 @@ TEST(VisualOdometry, KinectTraverseDriftsLessThanTwoPercentOfThePath) {
   to.speed = 0.10;  // faster than the seed's robot, so that keyframes change within the test
   const Trajectory truth = synthetic::TraverseTrajectory(6, to);
   int fallbacks = 0, keyframes = 0;
-  const double error = FinalPositionError(truth, synthetic::SensorModel::kKinect, {}, &fallbacks, &keyframes);
+  const double error =
+      FinalPositionError(truth, synthetic::SensorModel::kKinect, {}, &fallbacks, &keyframes);
   const double length = PathLength(truth);
   EXPECT_LT(error, 0.02 * length) << "error " << error << " m over " << length << " m";
   EXPECT_EQ(fallbacks, 0);
@@ -112,7 +113,8 @@ TEST(VisualOdometry, StaticCameraStaysOnOneKeyframe) {
   for (int i = 0; i < 5; ++i) {
     StampedPose p = pose;
     p.timestamp = i / 30.0;
-    const OdometryFrameResult r = Process(odometry, SyntheticFrame(p, synthetic::SensorModel::kNone, 1));
+    const OdometryFrameResult r =
+        Process(odometry, SyntheticFrame(p, synthetic::SensorModel::kNone, 1));
     EXPECT_EQ(r.keyframe_id, 0);
     EXPECT_LT(r.T_world_camera.translation.norm(), 1e-3);
     EXPECT_TRUE(r.fallback_reason.empty()) << r.fallback_reason;
@@ -126,10 +128,12 @@ TEST(VisualOdometry, FewMatchesStartANewKeyframeWithAConstraintFromThePreviousOn
   to.speed = 0.2;
   const Trajectory truth = synthetic::TraverseTrajectory(6, to);
   OdometryOptions options;
-  options.keyframe_min_matches = 100000;  // every registered frame falls below: always a new keyframe
+  options.keyframe_min_matches =
+      100000;  // every registered frame falls below: always a new keyframe
   VisualOdometry odometry(options);
   for (std::size_t i = 0; i < truth.size(); ++i) {
-    const OdometryFrameResult r = Process(odometry, SyntheticFrame(truth[i], synthetic::SensorModel::kNone, 1));
+    const OdometryFrameResult r =
+        Process(odometry, SyntheticFrame(truth[i], synthetic::SensorModel::kNone, 1));
     EXPECT_TRUE(r.is_keyframe);
     EXPECT_EQ(r.keyframe_id, static_cast<int>(i));
   }
@@ -177,13 +181,15 @@ TEST(VisualOdometry, DarkTraverseIsTrackedByDsig) {
   VisualOdometry odometry;  // SIFT mode, dSig fallback on
   Pose3 T_world_camera;
   for (std::size_t i = 0; i < truth.size(); ++i) {
-    synthetic::SimulatedFrame dark = SyntheticFrame(truth[i], synthetic::SensorModel::kKinect, 7 + i);
+    synthetic::SimulatedFrame dark =
+        SyntheticFrame(truth[i], synthetic::SensorModel::kKinect, 7 + i);
     dark.frame.image.setTo(cv::Scalar::all(0));  // no light: only the range image is left
     const OdometryFrameResult r = Process(odometry, dark);
     if (i > 0) {
       EXPECT_TRUE(r.used_dsig) << "frame " << i;
       EXPECT_NE(r.registration, Registration::kConstantVelocity) << r.fallback_reason;
-      EXPECT_NE(r.fallback_reason.find("registered by dSig"), std::string::npos) << r.fallback_reason;
+      EXPECT_NE(r.fallback_reason.find("registered by dSig"), std::string::npos)
+          << r.fallback_reason;
     }
     T_world_camera = r.T_world_camera;
   }
@@ -207,7 +213,8 @@ TEST(VisualOdometry, ClustersOnKeyframesAndForObservers) {
   options.clusters_every_frame = true;
   VisualOdometry eager(options);
   for (std::size_t i = 0; i < truth.size(); ++i) {
-    const synthetic::SimulatedFrame frame = SyntheticFrame(truth[i], synthetic::SensorModel::kNone, 1);
+    const synthetic::SimulatedFrame frame =
+        SyntheticFrame(truth[i], synthetic::SensorModel::kNone, 1);
     const OdometryFrameResult a = lazy.Process(frame.frame);
     const OdometryFrameResult b = eager.Process(frame.frame);
     const OdometryFrameResult c = detailed.Process(frame.frame);
@@ -228,7 +235,8 @@ TEST(VisualOdometry, ClustersOnKeyframesAndForObservers) {
     // The detail has the frame's clusters and its matches to the keyframe.
     const OdometryFrameDetail& detail = detail_observer.Last();
     EXPECT_EQ(LandmarkCount(detail.clusters), b.clusters) << "frame " << i;
-    EXPECT_EQ(static_cast<int>(detail.clusters.size()), b.clusters + b.clustering.weak_clusters) << "frame " << i;
+    EXPECT_EQ(static_cast<int>(detail.clusters.size()), b.clusters + b.clustering.weak_clusters)
+        << "frame " << i;
     EXPECT_EQ(detail.clustering.keypoints_kept, b.clustering.keypoints_kept);
     if (i == 0) {
       EXPECT_EQ(detail.reference_keyframe, -1);
@@ -254,7 +262,7 @@ TEST(VisualOdometry, RecallObserverUsesTheTruthGivenBesideTheFrame) {
   const Trajectory truth = synthetic::TraverseTrajectory(6, to);
   OdometryOptions options;
   VisualOdometry plain(options), evaluated(options);
-  RecallObserver recall(options);
+  evaluation::RecallObserver recall(options);
   evaluated.AddObserver(&recall);
   for (std::size_t i = 0; i < truth.size(); ++i) {
     const synthetic::SimulatedFrame simulated =
@@ -363,17 +371,21 @@ TEST(VisualOdometry, PriorityKeypointsFeedTheClustersNotTheRegistration) {
   OdometryOptions without = with;
   without.features.priority_features = 0;
   VisualOdometry a(with), b(without);
-  FrameDetailObserver detail_a(with.ransac.inlier_threshold_m), detail_b(without.ransac.inlier_threshold_m);
+  FrameDetailObserver detail_a(with.ransac.inlier_threshold_m),
+      detail_b(without.ransac.inlier_threshold_m);
   a.AddObserver(&detail_a);
   b.AddObserver(&detail_b);
   int more_kept = 0;
   for (std::size_t i = 0; i < truth.size(); ++i) {
-    const synthetic::SimulatedFrame frame = SyntheticFrame(truth[i], synthetic::SensorModel::kKinect, 7 + i);
+    const synthetic::SimulatedFrame frame =
+        SyntheticFrame(truth[i], synthetic::SensorModel::kKinect, 7 + i);
     const OdometryFrameResult ra = Process(a, frame);
     const OdometryFrameResult rb = Process(b, frame);
-    EXPECT_NEAR(ra.keypoint_matches, rb.keypoint_matches, 0.02 * rb.keypoint_matches) << "frame " << i;
+    EXPECT_NEAR(ra.keypoint_matches, rb.keypoint_matches, 0.02 * rb.keypoint_matches)
+        << "frame " << i;
     EXPECT_NEAR(ra.inliers, rb.inliers, 0.02 * rb.inliers) << "frame " << i;
-    EXPECT_LT((ra.T_world_camera.translation - rb.T_world_camera.translation).norm(), 2e-4) << "frame " << i;
+    EXPECT_LT((ra.T_world_camera.translation - rb.T_world_camera.translation).norm(), 2e-4)
+        << "frame " << i;
     more_kept += ra.clustering.keypoints_kept > rb.clustering.keypoints_kept ? 1 : 0;
     const OdometryFrameDetail& detail = detail_a.Last();
     std::set<std::pair<float, float>> registered_with, registered_without;
@@ -387,13 +399,15 @@ TEST(VisualOdometry, PriorityKeypointsFeedTheClustersNotTheRegistration) {
     for (const Keypoint& k : detail.features.keypoints) {
       if (!k.priority) continue;
       ++priority;
-      const int u = static_cast<int>(std::lround(k.pixel.x())), v = static_cast<int>(std::lround(k.pixel.y()));
+      const int u = static_cast<int>(std::lround(k.pixel.x())),
+                v = static_cast<int>(std::lround(k.pixel.y()));
       EXPECT_NE(foreground.at<unsigned char>(v, u), 0) << "a priority keypoint off the foreground";
     }
     EXPECT_GT(priority, 100) << "frame " << i;
     EXPECT_LE(priority, with.features.priority_features);
   }
-  EXPECT_EQ(more_kept, static_cast<int>(truth.size())) << "the clusters keep more keypoints on every frame";
+  EXPECT_EQ(more_kept, static_cast<int>(truth.size()))
+      << "the clusters keep more keypoints on every frame";
 }
 
 TEST(VisualOdometry, BadFramesAreClearErrors) {

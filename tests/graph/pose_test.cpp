@@ -47,7 +47,7 @@ TEST(Pose3Test, FromRotationVectorAndAngle) {
   const Eigen::Vector3d w(0.1, -0.4, 0.8);
   const Pose3 a = Pose3::FromRotationVector(w, Eigen::Vector3d::Zero());
   const Eigen::Matrix3d expected = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
-  EXPECT_TRUE(a.rotationMatrix().isApprox(expected, kTol));
+  EXPECT_TRUE(a.rotation_matrix().isApprox(expected, kTol));
   EXPECT_NEAR(a.angle(), w.norm(), kTol);
   EXPECT_EQ(Pose3::FromRotationVector(Eigen::Vector3d::Zero(), Eigen::Vector3d(1, 2, 3)).angle(),
             0.0);
@@ -75,7 +75,7 @@ TEST(Pose2Test, ComposeAndInverseMatchMatrices) {
 
 TEST(Pose2Test, ToPose3IsRotationAboutZ) {
   const Pose2 a(1.0, -2.0, 0.7);
-  const Eigen::Matrix4d m = a.toPose3().matrix();
+  const Eigen::Matrix4d m = a.ToPose3().matrix();
   Eigen::Matrix4d expected = Eigen::Matrix4d::Identity();
   expected.topLeftCorner<3, 3>() = Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()).matrix();
   expected(0, 3) = 1.0;

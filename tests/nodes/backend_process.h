@@ -22,7 +22,6 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "cairn/store/graph_service.h"
 #include "cairn/dds/config.h"
 #include "cairn/dds/conversions.h"
 #include "cairn/dds/participant.h"
@@ -30,6 +29,7 @@
 #include "cairn/dds/topic.h"
 #include "cairn/dds/waitset.h"
 #include "cairn/dds/writer.h"
+#include "cairn/store/graph_service.h"
 
 extern char** environ;
 
@@ -389,14 +389,17 @@ inline bool AllAcknowledged(const dds::NodeStatusRecord& s, int n) {
 // discovery completes, hence the repetition). Returns the last status of `name` seen (starting
 // from `status`).
 inline dds::NodeStatusRecord ResendUntilAcknowledged(const TestBus& bus, const std::string& name,
-                                                     const Script& script, int n, dds::NodeStatusRecord status) {
+                                                     const Script& script, int n,
+                                                     dds::NodeStatusRecord status) {
   const auto done = [n](const dds::NodeStatusRecord& s) { return AllAcknowledged(s, n); };
   const auto deadline = std::chrono::steady_clock::now() + kTimeout;
   while (!done(status) && std::chrono::steady_clock::now() < deadline) {
     for (std::size_t j = 0; j < script.order.size(); ++j) {
       const auto& [is_keyframe, i] = script.order[j];
-      const SequenceNumber seq = is_keyframe ? script.keyframes[i].sequence : script.constraints[i].sequence;
-      const RobotId robot = is_keyframe ? script.keyframes[i].robot : script.constraints[i].producer;
+      const SequenceNumber seq =
+          is_keyframe ? script.keyframes[i].sequence : script.constraints[i].sequence;
+      const RobotId robot =
+          is_keyframe ? script.keyframes[i].robot : script.constraints[i].producer;
       if (seq > Ack(status, is_keyframe, robot)) SendStep(bus, script, j);
     }
     if (auto s = bus.WaitForStatus(name, done, std::chrono::seconds(2))) status = *s;

@@ -68,7 +68,8 @@ TEST(BackendNodeProcess, SigkilledAndRestartedOnItsStoreItLosesNothingAcknowledg
           << robot << ")";
 
   // The producer resends from the acknowledged point of each stream until all is acknowledged.
-  const dds::NodeStatusRecord status = test::ResendUntilAcknowledged(bus, "second", script, n, *replayed);
+  const dds::NodeStatusRecord status =
+      test::ResendUntilAcknowledged(bus, "second", script, n, *replayed);
   ASSERT_TRUE(test::AllAcknowledged(status, n)) << second.Log();
   EXPECT_EQ(status.rejected, 0u) << status.last_error;
   EXPECT_EQ(status.health, dds::Health::kOk) << status.last_error;

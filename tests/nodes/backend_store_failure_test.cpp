@@ -14,15 +14,15 @@
 
 #include <gmock/gmock.h>
 
-#include "cairn/store/graph_store.h"
 #include "cairn/nodes/backend_node.h"
+#include "cairn/store/graph_store.h"
 #include "nodes/backend_process.h"
 
 namespace cairn::nodes {
 namespace {
 
-using ::testing::HasSubstr;
 using test::Ack;
+using ::testing::HasSubstr;
 
 // Holds the write lock of a SQLite database (BEGIN EXCLUSIVE) while alive.
 class WriteLock {
@@ -48,7 +48,8 @@ class WriteLock {
 // A BackendNode in this process, run on its own thread until destroyed.
 class RunningNode {
  public:
-  explicit RunningNode(const BackendNodeOptions& options) : node_(options), thread_([this] { node_.Run(stop_); }) {}
+  explicit RunningNode(const BackendNodeOptions& options)
+      : node_(options), thread_([this] { node_.Run(stop_); }) {}
   ~RunningNode() {
     stop_ = true;
     node_.Wake();
@@ -73,14 +74,17 @@ BackendNodeOptions NodeOnStore(const std::filesystem::path& dir, const std::stri
 }
 
 // The (robot, keyframe) and (producer, sequence) keys of what `store` holds.
-std::pair<std::set<std::pair<RobotId, SequenceNumber>>, std::set<std::pair<RobotId, SequenceNumber>>>
+std::pair<std::set<std::pair<RobotId, SequenceNumber>>,
+          std::set<std::pair<RobotId, SequenceNumber>>>
 StoredSequences(const std::filesystem::path& store) {
   GraphStoreOptions read_only;
   read_only.read_only = true;
   std::set<std::pair<RobotId, SequenceNumber>> keyframes, constraints;
   for (const GraphRecord& record : GraphStore(store, read_only).Load().records) {
-    if (const auto* k = std::get_if<KeyframeRecord>(&record)) keyframes.insert({k->robot, k->sequence});
-    if (const auto* c = std::get_if<ConstraintRecord>(&record)) constraints.insert({c->producer, c->sequence});
+    if (const auto* k = std::get_if<KeyframeRecord>(&record))
+      keyframes.insert({k->robot, k->sequence});
+    if (const auto* c = std::get_if<ConstraintRecord>(&record))
+      constraints.insert({c->producer, c->sequence});
   }
   return {keyframes, constraints};
 }
@@ -102,8 +106,9 @@ TEST(BackendNodeStore, AFailingStoreStopsTheNodeAndItLosesNothingItAcknowledged)
     test::TestBus::AddProbes(reference, *baseline);
     test::SubmitScript(reference, script);
     for (std::size_t j = 0; j < half; ++j) test::SendStep(bus, script, j);
-    const auto stored = bus.WaitForStatus(
-        "first", [&](const dds::NodeStatusRecord& s) { return s.accepted == baseline->accepted + half; });
+    const auto stored = bus.WaitForStatus("first", [&](const dds::NodeStatusRecord& s) {
+      return s.accepted == baseline->accepted + half;
+    });
     ASSERT_TRUE(stored && stored->accepted == baseline->accepted + half);
     ASSERT_EQ(stored->health, dds::Health::kOk) << stored->last_error;
 
@@ -111,41 +116,47 @@ TEST(BackendNodeStore, AFailingStoreStopsTheNodeAndItLosesNothingItAcknowledged)
       const WriteLock lock(store);
       ASSERT_TRUE(lock.held());
       for (std::size_t j = half; j < total; ++j) test::SendStep(bus, script, j);
-      failed = bus.WaitForStatus("first",
-                                 [](const dds::NodeStatusRecord& s) { return s.health == dds::Health::kError; });
+      failed = bus.WaitForStatus(
+          "first", [](const dds::NodeStatusRecord& s) { return s.health == dds::Health::kError; });
       ASSERT_TRUE(failed && failed->health == dds::Health::kError);
     }
     EXPECT_THAT(failed->last_error, HasSubstr("store failed, no longer applying samples"));
     EXPECT_THAT(failed->last_error, HasSubstr(store.string()));
-    EXPECT_EQ(failed->accepted, baseline->accepted + half) << "no sample is applied past the failure";
+    EXPECT_EQ(failed->accepted, baseline->accepted + half)
+        << "no sample is applied past the failure";
     // The lock is gone, but the node stays stopped (it does not half-continue on a store it no
     // longer trusts): a second later nothing more is accepted or acknowledged.
-    const auto later = bus.WaitForStatus("first", [](const dds::NodeStatusRecord&) { return false; },
-                                         std::chrono::seconds(1));
+    const auto later = bus.WaitForStatus(
+        "first", [](const dds::NodeStatusRecord&) { return false; }, std::chrono::seconds(1));
     ASSERT_TRUE(later);
     EXPECT_EQ(later->accepted, failed->accepted);
     EXPECT_EQ(later->health, dds::Health::kError);
     for (bool keyframes : {true, false})
-      for (RobotId robot : {0, 1}) EXPECT_EQ(Ack(*later, keyframes, robot), Ack(*failed, keyframes, robot));
+      for (RobotId robot : {0, 1})
+        EXPECT_EQ(Ack(*later, keyframes, robot), Ack(*failed, keyframes, robot));
   }
 
   // Everything the failed node acknowledged is in the store.
   const auto [keyframes, constraints] = StoredSequences(store);
   for (RobotId robot : {0, 1}) {
     for (SequenceNumber seq = 1; seq <= Ack(*failed, true, robot); ++seq)
-      EXPECT_EQ(keyframes.count({robot, seq}), 1u) << "acknowledged keyframe " << seq << " of robot " << robot;
+      EXPECT_EQ(keyframes.count({robot, seq}), 1u)
+          << "acknowledged keyframe " << seq << " of robot " << robot;
     for (SequenceNumber seq = 1; seq <= Ack(*failed, false, robot); ++seq)
-      EXPECT_EQ(constraints.count({robot, seq}), 1u) << "acknowledged constraint " << seq << " of robot " << robot;
+      EXPECT_EQ(constraints.count({robot, seq}), 1u)
+          << "acknowledged constraint " << seq << " of robot " << robot;
   }
 
   // A node restarted on the store once the lock is gone continues where the first stopped.
   const RunningNode second(NodeOnStore(dir.path(), "second", store));
-  const auto replayed = bus.WaitForStatus("second", [](const dds::NodeStatusRecord&) { return true; });
+  const auto replayed =
+      bus.WaitForStatus("second", [](const dds::NodeStatusRecord&) { return true; });
   ASSERT_TRUE(replayed);
   for (bool keyframes_stream : {true, false})
     for (RobotId robot : {0, 1})
       EXPECT_GE(Ack(*replayed, keyframes_stream, robot), Ack(*failed, keyframes_stream, robot));
-  const dds::NodeStatusRecord status = test::ResendUntilAcknowledged(bus, "second", script, n, *replayed);
+  const dds::NodeStatusRecord status =
+      test::ResendUntilAcknowledged(bus, "second", script, n, *replayed);
   ASSERT_TRUE(test::AllAcknowledged(status, n)) << status.last_error;
   EXPECT_EQ(status.rejected, 0u) << status.last_error;
   EXPECT_EQ(status.health, dds::Health::kOk) << status.last_error;

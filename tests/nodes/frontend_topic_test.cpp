@@ -57,8 +57,9 @@ TEST(FrontendTopic, FramesFromTheRgbdTopicAreProcessedLikeFramesFromASource) {
   for (const StampedPose& p : truth) {
     synthetic::SensorConfig sensor;
     sensor.model = synthetic::SensorModel::kKinect;
-    frames.push_back(synthetic::SimulateFrame(scene, PinholeCamera{}, p.T_world_body, p.timestamp,
-                                              sensor, 11).frame);
+    frames.push_back(
+        synthetic::SimulateFrame(scene, PinholeCamera{}, p.T_world_body, p.timestamp, sensor, 11)
+            .frame);
   }
   // The reference sees what a topic frame carries: image, depth, camera and the stamp as sent
   // (no validity mask).

@@ -28,9 +28,9 @@ TEST(PipelineLongDemo, WritesTheWholeRunFolderWithAnAccurateTrajectory) {
       test::RunCairn("demo --frames 120 --domain 47 --out " + test::Quote(out.string()), dir);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, ::testing::HasSubstr("demo: 120 frames"));
-  for (const char* file : {"trajectory.txt", "keyframes.txt", "groundtruth.txt", "graph.g2o",
-                           "map.ply", "stats.json", "summary.json", "report.html", "report.md",
-                           "input/rgb.txt"})
+  for (const char* file :
+       {"trajectory.txt", "keyframes.txt", "groundtruth.txt", "graph.g2o", "map.ply", "stats.json",
+        "summary.json", "report.html", "report.md", "input/rgb.txt"})
     EXPECT_TRUE(fs::exists(out / file)) << file;
 
   std::ifstream is(out / "summary.json");

@@ -23,14 +23,16 @@ TEST(PipelineLongProcesses, FrontendAndBackendProcessesMatchTheInProcessRun) {
   const fs::path sequence = dir.path() / "sequence";
   const cairn::test::RunResult synth = cairn::test::RunCairn(
       // The loop in 40 frames: fast motion, so a keyframe every few frames (about 14).
-      "synth --trajectory loop --frames 40 --quiet --out " + cairn::test::Quote(sequence.string()), dir.path());
+      "synth --trajectory loop --frames 40 --quiet --out " + cairn::test::Quote(sequence.string()),
+      dir.path());
   ASSERT_EQ(synth.exit_code, 0) << synth.output;
 
   // (b) In process, on its own topics (another suffix) of the test's domain.
   const fs::path run_config = dir.path() / "run.json";
-  std::ofstream(run_config) << nlohmann::json{{"domain", test::TestDomain()},
-                                              {"topic_suffix", test::TopicSuffix() + "_run"}}
-                                   .dump();
+  std::ofstream(run_config) << nlohmann::json{
+      {"domain", test::TestDomain()},
+      {"topic_suffix", test::TopicSuffix() +
+                           "_run"}}.dump();
   const fs::path run = dir.path() / "run";
   const cairn::test::RunResult in_process = cairn::test::RunCairn(
       "run --quiet --source tum:" + cairn::test::Quote(sequence.string()) + " --config " +

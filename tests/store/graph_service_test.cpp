@@ -48,7 +48,8 @@ ConstraintRecord Between(RobotId robot, VertexId a, VertexId b, SequenceNumber s
 Pose3 Drifted(RobotId robot, VertexId k, int n) {
   Pose3 p = Truth(robot, k, n);
   p.translation += Eigen::Vector3d(0.01 * k, -0.02 * k, 0.005 * k);
-  p.rotation = p.rotation * Eigen::Quaterniond(Eigen::AngleAxisd(0.01 * k, Eigen::Vector3d::UnitX()));
+  p.rotation =
+      p.rotation * Eigen::Quaterniond(Eigen::AngleAxisd(0.01 * k, Eigen::Vector3d::UnitX()));
   return p;
 }
 
@@ -63,17 +64,16 @@ void FeedLoop(GraphService& service, RobotId robot, int n) {
                 SampleVerdict::kApplied);
     }
   }
-  ASSERT_EQ(service.Submit(Between(robot, n - 1, 0, ++constraint_seq, n, ConstraintKind::kLoop))
-                .verdict,
-            SampleVerdict::kApplied);
+  ASSERT_EQ(
+      service.Submit(Between(robot, n - 1, 0, ++constraint_seq, n, ConstraintKind::kLoop)).verdict,
+      SampleVerdict::kApplied);
 }
 
 double MaxPositionError(const OptimizedPoses& poses, int n) {
   double worst = 0.0;
   for (const OptimizedPose& p : poses.poses)
-    worst = std::max(worst, (p.T_world_keyframe.translation -
-                             Truth(p.robot, p.keyframe, n).translation)
-                                .norm());
+    worst = std::max(
+        worst, (p.T_world_keyframe.translation - Truth(p.robot, p.keyframe, n).translation).norm());
   return worst;
 }
 
@@ -145,23 +145,20 @@ TEST(GraphServiceTest, MalformedSamplesAreRejectedAndCountedWhileValidOnesApply)
   add("not finite", [&](ConstraintRecord& c) { c.T_from_to.translation.x() = nan; });
   add("not a unit quaternion", [](ConstraintRecord& c) { c.T_from_to.rotation.coeffs() *= 1.1; });
   add("information[15]: not finite", [&](ConstraintRecord& c) { c.information(2, 3) = nan; });
-  add("information: not positive semi-definite", [](ConstraintRecord& c) {
-    c.information(0, 0) = -5.0;
-  });
+  add("information: not positive semi-definite",
+      [](ConstraintRecord& c) { c.information(0, 0) = -5.0; });
   add("information: not symmetric",
       [](ConstraintRecord& c) { c.information(0, 1) = 30.0; });  // asymmetric
   add("information is zero", [](ConstraintRecord& c) { c.information.setZero(); });
-  add("unknown constraint kind", [](ConstraintRecord& c) {
-    c.kind = static_cast<ConstraintKind>(9);
-  });
+  add("unknown constraint kind",
+      [](ConstraintRecord& c) { c.kind = static_cast<ConstraintKind>(9); });
   add("to itself", [](ConstraintRecord& c) { c.to = c.from; });
   add("neither end is known", [](ConstraintRecord& c) {
     c.from.keyframe = 5;
     c.to.keyframe = 6;
   });
-  add("prior constraints are not supported", [](ConstraintRecord& c) {
-    c.kind = ConstraintKind::kPrior;
-  });
+  add("prior constraints are not supported",
+      [](ConstraintRecord& c) { c.kind = ConstraintKind::kPrior; });
   for (const Case& c : cases) {
     const SampleResult r = service.Submit(c.record);
     EXPECT_EQ(r.verdict, SampleVerdict::kRejected) << c.what;
@@ -226,7 +223,8 @@ class GraphServiceStoreTest : public ::testing::Test {
   std::filesystem::path dir_;
 };
 
-TEST_F(GraphServiceStoreTest, ARestartedServiceContinuesWhereItStoppedAndEndsLikeAnUninterruptedRun) {
+TEST_F(GraphServiceStoreTest,
+       ARestartedServiceContinuesWhereItStoppedAndEndsLikeAnUninterruptedRun) {
   const int n = 30;
   GraphServiceOptions with_store;
   with_store.store_file = dir_ / "graph.db";
@@ -269,12 +267,12 @@ TEST_F(GraphServiceStoreTest, ARestartedServiceContinuesWhereItStoppedAndEndsLik
   ASSERT_EQ(a.poses.size(), b.poses.size());
   for (std::size_t i = 0; i < a.poses.size(); ++i) {
     EXPECT_EQ(a.poses[i].keyframe, b.poses[i].keyframe);
-    EXPECT_LT((a.poses[i].T_world_keyframe.translation - b.poses[i].T_world_keyframe.translation)
-                  .norm(),
-              1e-7);
-    EXPECT_LT(a.poses[i].T_world_keyframe.rotation.angularDistance(
-                  b.poses[i].T_world_keyframe.rotation),
-              1e-7);
+    EXPECT_LT(
+        (a.poses[i].T_world_keyframe.translation - b.poses[i].T_world_keyframe.translation).norm(),
+        1e-7);
+    EXPECT_LT(
+        a.poses[i].T_world_keyframe.rotation.angularDistance(b.poses[i].T_world_keyframe.rotation),
+        1e-7);
   }
   EXPECT_GT(b.revision, 1);  // continued the stored revisions
 }

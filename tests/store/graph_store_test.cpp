@@ -187,7 +187,8 @@ std::vector<GraphRecord> ExtremeRecords() {
   for (int kind = 0; kind < 3; ++kind) {
     ConstraintRecord c;
     c.from = {-5 + kind, std::numeric_limits<VertexId>::min() + kind};
-    c.to = {std::numeric_limits<RobotId>::max() - kind, std::numeric_limits<VertexId>::max() - kind};
+    c.to = {std::numeric_limits<RobotId>::max() - kind,
+            std::numeric_limits<VertexId>::max() - kind};
     c.kind = static_cast<ConstraintKind>(kind);
     if (c.kind == ConstraintKind::kPrior) c.to = c.from;
     c.T_from_to.rotation = Eigen::Quaterniond(Eigen::Vector4d::Random().normalized());

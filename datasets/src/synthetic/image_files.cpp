@@ -37,7 +37,7 @@ struct CrcTables {
 };
 
 const CrcTables& Crc() {
-  static const CrcTables tables = [] {
+  static const CrcTables kTables = [] {
     CrcTables c{};
     for (std::uint32_t i = 0; i < 256; ++i) {
       std::uint32_t r = i;
@@ -49,7 +49,7 @@ const CrcTables& Crc() {
         c.t[s][i] = (c.t[s - 1][i] >> 8) ^ c.t[0][c.t[s - 1][i] & 0xFFu];
     return c;
   }();
-  return tables;
+  return kTables;
 }
 
 std::uint32_t Load32(const std::uint8_t* p) {
@@ -136,7 +136,7 @@ struct LengthCode {
 
 // Match length 3..258 -> length symbol (257..285) and extra bits.
 const std::array<LengthCode, 259>& LengthCodes() {
-  static const std::array<LengthCode, 259> table = [] {
+  static const std::array<LengthCode, 259> kTable = [] {
     std::array<LengthCode, 259> t{};
     constexpr int kBase[29] = {3,  4,  5,  6,  7,  8,  9,  10, 11,  13,  15,  17,  19,  23, 27,
                                31, 35, 43, 51, 59, 67, 83, 99, 115, 131, 163, 195, 227, 258};
@@ -151,7 +151,7 @@ const std::array<LengthCode, 259>& LengthCodes() {
     }
     return t;
   }();
-  return table;
+  return kTable;
 }
 
 // Huffman code lengths of at most max_bits for the frequencies (0 for unused symbols), n <= 286.

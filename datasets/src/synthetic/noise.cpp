@@ -28,8 +28,8 @@ NormalSampler::Tables MakeTables() {
 }
 
 const NormalSampler::Tables& SharedTables() {
-  static const NormalSampler::Tables tables = MakeTables();
-  return tables;
+  static const NormalSampler::Tables kTables = MakeTables();
+  return kTables;
 }
 
 }  // namespace

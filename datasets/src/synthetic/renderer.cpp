@@ -69,27 +69,38 @@ FaceTexture MakeFaceTexture(const Primitive& p, int face) {
                                  ? p.face_texture_seeds[face]
                                  : Hash3(p.object_id, face, 0xFACEu);
   t.seed = seed;
-  const Eigen::Vector3d base = face < static_cast<int>(p.face_colors.size()) ? p.face_colors[face]
-                                                                           : Eigen::Vector3d(0.5, 0.5, 0.5);
+  const Eigen::Vector3d base = face < static_cast<int>(p.face_colors.size())
+                                   ? p.face_colors[face]
+                                   : Eigen::Vector3d(0.5, 0.5, 0.5);
   t.c0 = base.cast<float>().cwiseMax(0.0f).cwiseMin(1.0f);
-  const float r0 = Unit(Hash3(1, 0, seed)), r1 = Unit(Hash3(2, 0, seed)), r2 = Unit(Hash3(3, 0, seed));
+  const float r0 = Unit(Hash3(1, 0, seed)), r1 = Unit(Hash3(2, 0, seed)),
+              r2 = Unit(Hash3(3, 0, seed));
   const float r3 = Unit(Hash3(4, 0, seed)), r4 = Unit(Hash3(5, 0, seed));
-  t.kind = r0 < 0.45f ? TextureKind::kNoise : (r0 < 0.7f ? TextureKind::kChecker : TextureKind::kSpeckle);
-  // The contrasting colour: a dark shade, a light tint or a second hue of very different brightness.
+  t.kind = r0 < 0.45f ? TextureKind::kNoise
+                      : (r0 < 0.7f ? TextureKind::kChecker : TextureKind::kSpeckle);
+  // The contrasting colour: a dark shade, a light tint or a second hue of very different
+  // brightness.
   if (r1 < 0.5f) {
     t.c1 = t.c0 * (0.08f + 0.2f * r2);
   } else if (r1 < 0.75f) {
     t.c1 = t.c0 + (Eigen::Vector3f::Ones() - t.c0) * (0.55f + 0.35f * r2);
   } else {
     const Eigen::Vector3f other(t.c0.y(), t.c0.z(), t.c0.x());  // rotated hue
-    t.c1 = Luma(t.c0) > 0.25f ? Eigen::Vector3f(other * 0.15f) : Eigen::Vector3f((other * 0.5f).array() + 0.45f);
+    t.c1 = Luma(t.c0) > 0.25f ? Eigen::Vector3f(other * 0.15f)
+                              : Eigen::Vector3f((other * 0.5f).array() + 0.45f);
   }
   t.c1 = t.c1.cwiseMin(1.0f);
   t.c2 = r3 < 0.5f ? Eigen::Vector3f(0.9f, 0.9f, 0.85f) : Eigen::Vector3f(0.02f, 0.02f, 0.025f);
   switch (t.kind) {
-    case TextureKind::kNoise: t.cell = 0.015 + 0.03 * r4; break;
-    case TextureKind::kChecker: t.cell = 0.015 + 0.04 * r4; break;
-    case TextureKind::kSpeckle: t.cell = 0.008 + 0.012 * r4; break;
+    case TextureKind::kNoise:
+      t.cell = 0.015 + 0.03 * r4;
+      break;
+    case TextureKind::kChecker:
+      t.cell = 0.015 + 0.04 * r4;
+      break;
+    case TextureKind::kSpeckle:
+      t.cell = 0.008 + 0.012 * r4;
+      break;
   }
   return t;
 }
@@ -116,7 +127,8 @@ Eigen::Vector3f EvalTexture(const FaceTexture& t, double s, double u) {
       const std::int64_t iy = FloorToInt(u / t.cell);
       const bool odd = ((ix + iy) & 1) != 0;
       // Some squares get a third shade so that the pattern is not self-similar everywhere.
-      const float r = Unit(Hash3(static_cast<std::int32_t>(ix), static_cast<std::int32_t>(iy), t.seed ^ 0xC4EC4u));
+      const float r = Unit(
+          Hash3(static_cast<std::int32_t>(ix), static_cast<std::int32_t>(iy), t.seed ^ 0xC4EC4u));
       color = odd ? t.c1 : t.c0;
       if (r < 0.15f) color = 0.5f * (t.c0 + t.c2);
       const float n = ValueNoise(s / (0.5 * t.cell), u / (0.5 * t.cell), t.seed + 7u);
@@ -155,9 +167,10 @@ struct LocalTriangle {
 
 std::vector<LocalTriangle> UnitBox() {
   std::vector<LocalTriangle> tris;
-  const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY(), Z = Eigen::Vector3d::UnitZ();
-  const std::array<std::array<Eigen::Vector3d, 3>, 6> axes{{{X, Y, Z}, {-X, Z, Y}, {Y, Z, X},
-                                                           {-Y, X, Z}, {Z, X, Y}, {-Z, Y, X}}};
+  const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY(),
+                        Z = Eigen::Vector3d::UnitZ();
+  const std::array<std::array<Eigen::Vector3d, 3>, 6> axes{
+      {{X, Y, Z}, {-X, Z, Y}, {Y, Z, X}, {-Y, X, Z}, {Z, X, Y}, {-Z, Y, X}}};
   for (int f = 0; f < 6; ++f) {
     const auto& [n, u, v] = axes[f];
     const Eigen::Vector3d c0 = 0.5 * (n - u - v), c1 = 0.5 * (n + u - v), c2 = 0.5 * (n + u + v),
@@ -172,7 +185,8 @@ std::vector<LocalTriangle> UnitCylinder(int segments) {
   std::vector<LocalTriangle> tris;
   for (int i = 0; i < segments; ++i) {
     const double a0 = 2 * M_PI * i / segments, a1 = 2 * M_PI * (i + 1) / segments;
-    const Eigen::Vector3d b0(0.5 * std::cos(a0), 0.5 * std::sin(a0), -0.5), b1(0.5 * std::cos(a1), 0.5 * std::sin(a1), -0.5);
+    const Eigen::Vector3d b0(0.5 * std::cos(a0), 0.5 * std::sin(a0), -0.5),
+        b1(0.5 * std::cos(a1), 0.5 * std::sin(a1), -0.5);
     const Eigen::Vector3d t0(b0.x(), b0.y(), 0.5), t1(b1.x(), b1.y(), 0.5);
     tris.push_back({{b0, b1, t1}, 0});
     tris.push_back({{b0, t1, t0}, 0});
@@ -196,7 +210,7 @@ struct PrimitiveFrame {
 };
 
 const std::array<std::uint8_t, 4097>& SrgbTable() {
-  static const std::array<std::uint8_t, 4097> table = [] {
+  static const std::array<std::uint8_t, 4097> kTable = [] {
     std::array<std::uint8_t, 4097> t{};
     for (int i = 0; i <= 4096; ++i) {
       const double c = i / 4096.0;
@@ -205,7 +219,7 @@ const std::array<std::uint8_t, 4097>& SrgbTable() {
     }
     return t;
   }();
-  return table;
+  return kTable;
 }
 
 }  // namespace
@@ -219,12 +233,13 @@ Eigen::Vector3f FaceAlbedo(const Primitive& primitive, int face, double s, doubl
   return EvalTexture(MakeFaceTexture(primitive, face), s, t);
 }
 
-RenderedView RenderView(const Scene& scene, const PinholeCamera& camera, const Pose3& T_world_camera) {
+RenderedView RenderView(const Scene& scene, const PinholeCamera& camera,
+                        const Pose3& T_world_camera) {
   return RenderView(scene, camera, T_world_camera, RenderOptions{});
 }
 
-RenderedView RenderView(const Scene& scene, const PinholeCamera& camera, const Pose3& T_world_camera,
-                        const RenderOptions& options) {
+RenderedView RenderView(const Scene& scene, const PinholeCamera& camera,
+                        const Pose3& T_world_camera, const RenderOptions& options) {
   std::string error;
   if (!camera.IsValid(&error)) throw InputError("RenderView: camera: " + error);
   if (!(options.near > 0.0)) throw InputError("RenderView: near must be positive");
@@ -235,11 +250,13 @@ RenderedView RenderView(const Scene& scene, const PinholeCamera& camera, const P
 
   static const std::vector<LocalTriangle> kBox = UnitBox();
   const std::vector<LocalTriangle> cylinder = UnitCylinder(options.cylinder_segments);
-  const std::vector<LocalTriangle> debris_cylinder = UnitCylinder(std::max(3, options.debris_cylinder_segments));
+  const std::vector<LocalTriangle> debris_cylinder =
+      UnitCylinder(std::max(3, options.debris_cylinder_segments));
   // Side planes of the view frustum through the camera centre (unit inward normals): a point p is
   // inside when -0.5 <= fx x / z + cx <= W - 0.5 and likewise for v.
-  std::array<Eigen::Vector3d, 4> frustum{Eigen::Vector3d(fx, 0, cx + 0.5), Eigen::Vector3d(-fx, 0, W - 0.5 - cx),
-                                         Eigen::Vector3d(0, fy, cy + 0.5), Eigen::Vector3d(0, -fy, H - 0.5 - cy)};
+  std::array<Eigen::Vector3d, 4> frustum{
+      Eigen::Vector3d(fx, 0, cx + 0.5), Eigen::Vector3d(-fx, 0, W - 0.5 - cx),
+      Eigen::Vector3d(0, fy, cy + 0.5), Eigen::Vector3d(0, -fy, H - 0.5 - cy)};
   for (auto& plane : frustum) plane.normalize();
 
   const Pose3 T_camera_world = T_world_camera.inverse();
@@ -247,8 +264,8 @@ RenderedView RenderView(const Scene& scene, const PinholeCamera& camera, const P
   std::vector<TriangleRecord> records;
   records.reserve(4096);
   // Scratch buffers kept per thread: fresh multi-megabyte allocations cost page faults every frame.
-  thread_local std::vector<float> zbuf;            // inverse depth, 0 = far
-  thread_local std::vector<std::int32_t> tri_at;   // triangle record per pixel, -1 = none
+  thread_local std::vector<float> zbuf;           // inverse depth, 0 = far
+  thread_local std::vector<std::int32_t> tri_at;  // triangle record per pixel, -1 = none
   zbuf.assign(static_cast<std::size_t>(W) * H, 0.0f);
   tri_at.assign(static_cast<std::size_t>(W) * H, -1);
 
@@ -261,11 +278,15 @@ RenderedView RenderView(const Scene& scene, const PinholeCamera& camera, const P
     double umin = 1e300, umax = -1e300, vmin = 1e300, vmax = -1e300;
     for (int i = 0; i < count; ++i) {
       q[i] = {fx * poly[i].x() / poly[i].z() + cx, fy * poly[i].y() / poly[i].z() + cy};
-      umin = std::min(umin, q[i].x()); umax = std::max(umax, q[i].x());
-      vmin = std::min(vmin, q[i].y()); vmax = std::max(vmax, q[i].y());
+      umin = std::min(umin, q[i].x());
+      umax = std::max(umax, q[i].x());
+      vmin = std::min(vmin, q[i].y());
+      vmax = std::max(vmax, q[i].y());
     }
-    const int x0 = std::max(0, static_cast<int>(std::ceil(umin))), x1 = std::min(W - 1, static_cast<int>(std::floor(umax)));
-    const int y0 = std::max(0, static_cast<int>(std::ceil(vmin))), y1 = std::min(H - 1, static_cast<int>(std::floor(vmax)));
+    const int x0 = std::max(0, static_cast<int>(std::ceil(umin))),
+              x1 = std::min(W - 1, static_cast<int>(std::floor(umax)));
+    const int y0 = std::max(0, static_cast<int>(std::ceil(vmin))),
+              y1 = std::min(H - 1, static_cast<int>(std::floor(vmax)));
     if (x0 > x1 || y0 > y1) return;
     double area = 0.0;
     for (int i = 0; i < count; ++i) {
@@ -290,9 +311,12 @@ RenderedView RenderView(const Scene& scene, const PinholeCamera& camera, const P
       bool empty = false;
       for (int i = 0; i < count && !empty; ++i) {
         const double w0 = eb[i] * y + ec[i];
-        if (ea[i] > 0) lo = std::max(lo, std::ceil(-w0 / ea[i] - kEps));
-        else if (ea[i] < 0) hi = std::min(hi, std::floor(-w0 / ea[i] + kEps));
-        else if (w0 < -kEps) empty = true;
+        if (ea[i] > 0)
+          lo = std::max(lo, std::ceil(-w0 / ea[i] - kEps));
+        else if (ea[i] < 0)
+          hi = std::min(hi, std::floor(-w0 / ea[i] + kEps));
+        else if (w0 < -kEps)
+          empty = true;
       }
       if (empty || lo > hi) continue;
       const int xa = static_cast<int>(lo), xb = static_cast<int>(hi);
@@ -312,7 +336,7 @@ RenderedView RenderView(const Scene& scene, const PinholeCamera& camera, const P
   for (std::size_t pi = 0; pi < scene.primitives.size(); ++pi) {
     const Primitive& prim = scene.primitives[pi];
     const Pose3 T_camera_local = T_camera_world * prim.T_world_primitive;
-    const Eigen::Matrix3d R = T_camera_local.rotationMatrix();
+    const Eigen::Matrix3d R = T_camera_local.rotation_matrix();
     const Eigen::Vector3d t = T_camera_local.translation;
     frames[pi].R_camera_local = R;
     frames[pi].R_local_camera = R.transpose();
@@ -323,7 +347,9 @@ RenderedView RenderView(const Scene& scene, const PinholeCamera& camera, const P
     bool outside = false;
     for (const Eigen::Vector3d& plane : frustum) outside = outside || plane.dot(t) < -radius;
     if (outside) continue;
-    const auto& tris = prim.kind == PrimitiveKind::kBox ? kBox : (prim.role == "debris" ? debris_cylinder : cylinder);
+    const auto& tris = prim.kind == PrimitiveKind::kBox
+                           ? kBox
+                           : (prim.role == "debris" ? debris_cylinder : cylinder);
     const Eigen::Vector3d scale = prim.size;
     for (const LocalTriangle& lt : tris) {
       Eigen::Vector3d p[3];
@@ -435,9 +461,20 @@ RenderedView RenderView(const Scene& scene, const PinholeCamera& camera, const P
       Eigen::Vector3d normal = rec.n;  // outward = towards the camera
       if (prim.kind == PrimitiveKind::kBox) {
         switch (rec.face) {
-          case 0: case 1: s = pl.y(); t = pl.z(); break;
-          case 2: case 3: s = pl.x(); t = pl.z(); break;
-          default: s = pl.x(); t = pl.y(); break;
+          case 0:
+          case 1:
+            s = pl.y();
+            t = pl.z();
+            break;
+          case 2:
+          case 3:
+            s = pl.x();
+            t = pl.z();
+            break;
+          default:
+            s = pl.x();
+            t = pl.y();
+            break;
         }
       } else if (rec.face == 0) {
         const double radius = 0.5 * prim.size.x();
@@ -457,10 +494,12 @@ RenderedView RenderView(const Scene& scene, const PinholeCamera& camera, const P
       if (tex.empty())
         for (int f = 0; f < prim.FaceCount(); ++f) tex.push_back(MakeFaceTexture(prim, f));
       const Eigen::Vector3f albedo = EvalTexture(tex[rec.face], s, t);
-      const float lambert = static_cast<float>(std::max(0.0, -normal.dot(light)));  // light travels along `light`
+      const float lambert =
+          static_cast<float>(std::max(0.0, -normal.dot(light)));  // light travels along `light`
       const float shade = ambient + (1.0f - ambient) * lambert;
       arow[x] = cv::Vec3f(albedo.x(), albedo.y(), albedo.z());
-      nrow[x] = cv::Vec3f(static_cast<float>(normal.x()), static_cast<float>(normal.y()), static_cast<float>(normal.z()));
+      nrow[x] = cv::Vec3f(static_cast<float>(normal.x()), static_cast<float>(normal.y()),
+                          static_cast<float>(normal.z()));
       cv::Vec3b& c = crow[x];
       for (int k = 0; k < 3; ++k) {
         const float v = std::min(1.0f, albedo[2 - k] * shade);

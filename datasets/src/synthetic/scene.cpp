@@ -62,12 +62,36 @@ Eigen::Vector3d HsvToLinear(double h, double s, double v) {
   const double p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
   double r = v, g = t, b = p;
   switch (sector) {
-    case 0: r = v; g = t; b = p; break;
-    case 1: r = q; g = v; b = p; break;
-    case 2: r = p; g = v; b = t; break;
-    case 3: r = p; g = q; b = v; break;
-    case 4: r = t; g = p; b = v; break;
-    default: r = v; g = p; b = q; break;
+    case 0:
+      r = v;
+      g = t;
+      b = p;
+      break;
+    case 1:
+      r = q;
+      g = v;
+      b = p;
+      break;
+    case 2:
+      r = p;
+      g = v;
+      b = t;
+      break;
+    case 3:
+      r = p;
+      g = q;
+      b = v;
+      break;
+    case 4:
+      r = t;
+      g = p;
+      b = v;
+      break;
+    default:
+      r = v;
+      g = p;
+      b = q;
+      break;
   }
   return {SrgbToLinear(r), SrgbToLinear(g), SrgbToLinear(b)};
 }
@@ -76,9 +100,15 @@ Eigen::Vector3d VividColor(Rng& rng) {
   return HsvToLinear(rng.Uniform(), rng.Uniform(0.55, 1.0), rng.Uniform(0.55, 1.0));
 }
 
-Eigen::Quaterniond RotZ(double a) { return Eigen::Quaterniond(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ())); }
-Eigen::Quaterniond RotY(double a) { return Eigen::Quaterniond(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY())); }
-Eigen::Quaterniond RotX(double a) { return Eigen::Quaterniond(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX())); }
+Eigen::Quaterniond RotZ(double a) {
+  return Eigen::Quaterniond(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()));
+}
+Eigen::Quaterniond RotY(double a) {
+  return Eigen::Quaterniond(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()));
+}
+Eigen::Quaterniond RotX(double a) {
+  return Eigen::Quaterniond(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX()));
+}
 
 // Colours and texture seeds for every face, derived from `rng`.
 void Decorate(Primitive& p, Rng& rng, const std::function<Eigen::Vector3d(Rng&)>& color) {
@@ -97,7 +127,8 @@ std::vector<Eigen::Vector3d> Footprint(const Primitive& p) {
   for (int i = -1; i <= 1; ++i)
     for (int j = -1; j <= 1; ++j)
       for (int k = -1; k <= 1; k += 2)
-        points.push_back(p.T_world_primitive * Eigen::Vector3d(i * half.x(), j * half.y(), k * half.z()));
+        points.push_back(p.T_world_primitive *
+                         Eigen::Vector3d(i * half.x(), j * half.y(), k * half.z()));
   return points;
 }
 
@@ -122,10 +153,14 @@ struct Layout {
     const double t = rng.Uniform(-h, h);
     const double o = rng.Uniform(0.02, kBandDepth);
     switch (side) {
-      case 0: return {t, -h + o};
-      case 1: return {h - o, t};
-      case 2: return {t, h - o};
-      default: return {-h + o, t};
+      case 0:
+        return {t, -h + o};
+      case 1:
+        return {h - o, t};
+      case 2:
+        return {t, h - o};
+      default:
+        return {-h + o, t};
     }
   }
   Eigen::Vector2d CentrePoint(Rng& rng) const {
@@ -139,8 +174,8 @@ struct Layout {
   }
 };
 
-Primitive MakeBox(const std::string& role, const Eigen::Vector3d& centre, const Eigen::Quaterniond& q,
-                  const Eigen::Vector3d& size) {
+Primitive MakeBox(const std::string& role, const Eigen::Vector3d& centre,
+                  const Eigen::Quaterniond& q, const Eigen::Vector3d& size) {
   Primitive p;
   p.kind = PrimitiveKind::kBox;
   p.role = role;
@@ -177,16 +212,30 @@ Scene GenerateRubbleScene(const SceneOptions& options) {
     scene.primitives.push_back(std::move(p));
   };
   auto vivid = [](Rng& r) { return VividColor(r); };
-  auto concrete = [](Rng& r) { return HsvToLinear(r.Uniform(0.05, 0.15), r.Uniform(0.1, 0.35), r.Uniform(0.45, 0.7)); };
-  auto plaster = [](Rng& r) { return HsvToLinear(r.Uniform(), r.Uniform(0.25, 0.6), r.Uniform(0.6, 0.9)); };
+  auto concrete = [](Rng& r) {
+    return HsvToLinear(r.Uniform(0.05, 0.15), r.Uniform(0.1, 0.35), r.Uniform(0.45, 0.7));
+  };
+  auto plaster = [](Rng& r) {
+    return HsvToLinear(r.Uniform(), r.Uniform(0.25, 0.6), r.Uniform(0.6, 0.9));
+  };
 
   // Floor and walls.
-  add(MakeBox("floor", {0, 0, -0.05}, Eigen::Quaterniond::Identity(), {2 * h + 0.2, 2 * h + 0.2, 0.1}), concrete);
+  add(MakeBox("floor", {0, 0, -0.05}, Eigen::Quaterniond::Identity(),
+              {2 * h + 0.2, 2 * h + 0.2, 0.1}),
+      concrete);
   const double wall_height = 2.5;
-  add(MakeBox("wall", {0, -h - 0.05, wall_height / 2}, Eigen::Quaterniond::Identity(), {2 * h + 0.2, 0.1, wall_height}), plaster);
-  add(MakeBox("wall", {h + 0.05, 0, wall_height / 2}, Eigen::Quaterniond::Identity(), {0.1, 2 * h + 0.2, wall_height}), plaster);
-  add(MakeBox("wall", {0, h + 0.05, wall_height / 2}, Eigen::Quaterniond::Identity(), {2 * h + 0.2, 0.1, wall_height}), plaster);
-  add(MakeBox("wall", {-h - 0.05, 0, wall_height / 2}, Eigen::Quaterniond::Identity(), {0.1, 2 * h + 0.2, wall_height}), plaster);
+  add(MakeBox("wall", {0, -h - 0.05, wall_height / 2}, Eigen::Quaterniond::Identity(),
+              {2 * h + 0.2, 0.1, wall_height}),
+      plaster);
+  add(MakeBox("wall", {h + 0.05, 0, wall_height / 2}, Eigen::Quaterniond::Identity(),
+              {0.1, 2 * h + 0.2, wall_height}),
+      plaster);
+  add(MakeBox("wall", {0, h + 0.05, wall_height / 2}, Eigen::Quaterniond::Identity(),
+              {2 * h + 0.2, 0.1, wall_height}),
+      plaster);
+  add(MakeBox("wall", {-h - 0.05, 0, wall_height / 2}, Eigen::Quaterniond::Identity(),
+              {0.1, 2 * h + 0.2, wall_height}),
+      plaster);
 
   constexpr int kTries = 60;
   // Slabs leaning on boxes: the slab's lower edge on the floor, its upper edge on the box.
@@ -201,7 +250,8 @@ Scene GenerateRubbleScene(const SceneOptions& options) {
       const double alpha = std::asin(std::min(0.95, box_h / length));
       Eigen::Vector2d base = centre ? layout.CentrePoint(rng) : layout.BandPoint(rng);
       Eigen::Vector2d dir2 = centre ? Eigen::Vector2d(1, 0) : layout.TowardsWall(base);
-      const double yaw = std::atan2(dir2.y(), dir2.x()) + (centre ? rng.Uniform(-M_PI, M_PI) : rng.Uniform(-0.6, 0.6));
+      const double yaw = std::atan2(dir2.y(), dir2.x()) +
+                         (centre ? rng.Uniform(-M_PI, M_PI) : rng.Uniform(-0.6, 0.6));
       const Eigen::Vector3d d(std::cos(yaw), std::sin(yaw), 0);
       const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
       const Eigen::Vector3d b(base.x(), base.y(), 0);
@@ -209,11 +259,13 @@ Scene GenerateRubbleScene(const SceneOptions& options) {
       const Eigen::Vector3d normal = -std::sin(alpha) * d + std::cos(alpha) * up;
       Primitive slab = MakeBox("slab", b + 0.5 * length * slope + 0.5 * thick * normal - 0.01 * up,
                                RotZ(yaw) * RotY(-alpha), {length, width, thick});
-      const Eigen::Vector3d box_centre = b + (length * std::cos(alpha) + 0.5 * box_size.x() - 0.06) * d +
-                                         0.5 * box_h * up;
-      Primitive support = MakeBox("box", box_centre, RotZ(yaw + rng.Uniform(-0.15, 0.15)), box_size);
-      const bool ok = centre ? (layout.InCentre(slab) && layout.InCentre(support))
-                             : (layout.InBand(slab, kBandMaxHeight) && layout.InBand(support, kBandMaxHeight));
+      const Eigen::Vector3d box_centre =
+          b + (length * std::cos(alpha) + 0.5 * box_size.x() - 0.06) * d + 0.5 * box_h * up;
+      Primitive support =
+          MakeBox("box", box_centre, RotZ(yaw + rng.Uniform(-0.15, 0.15)), box_size);
+      const bool ok =
+          centre ? (layout.InCentre(slab) && layout.InCentre(support))
+                 : (layout.InBand(slab, kBandMaxHeight) && layout.InBand(support, kBandMaxHeight));
       if (!ok) continue;
       add(support, vivid);
       add(slab, vivid);
@@ -224,19 +276,23 @@ Scene GenerateRubbleScene(const SceneOptions& options) {
   for (int i = 0; i < options.boxes; ++i) {
     const bool centre = rng.Uniform() < 0.4;
     for (int attempt = 0; attempt < kTries; ++attempt) {
-      Eigen::Vector3d size(rng.Uniform(0.12, centre ? 0.8 : 0.5), rng.Uniform(0.12, centre ? 0.8 : 0.5),
+      Eigen::Vector3d size(rng.Uniform(0.12, centre ? 0.8 : 0.5),
+                           rng.Uniform(0.12, centre ? 0.8 : 0.5),
                            centre ? rng.Uniform(0.15, 0.9) : rng.Uniform(0.08, 0.4));
       const Eigen::Vector2d q = centre ? layout.CentrePoint(rng) : layout.BandPoint(rng);
-      const Eigen::Quaterniond rot = RotZ(rng.Uniform(-M_PI, M_PI)) * RotX(rng.Uniform(-0.12, 0.12)) *
+      const Eigen::Quaterniond rot = RotZ(rng.Uniform(-M_PI, M_PI)) *
+                                     RotX(rng.Uniform(-0.12, 0.12)) *
                                      RotY(rng.Uniform(-0.12, 0.12));
       Primitive box = MakeBox("box", {q.x(), q.y(), 0.5 * size.z() - 0.02}, rot, size);
       if (!(centre ? layout.InCentre(box) : layout.InBand(box, kBandMaxHeight))) continue;
       add(box, vivid);
       if (centre && rng.Uniform() < 0.3) {  // a smaller box on top
-        const Eigen::Vector3d top(size.x() * rng.Uniform(0.4, 0.8), size.y() * rng.Uniform(0.4, 0.8),
-                                  rng.Uniform(0.1, 0.3));
-        Primitive stacked = MakeBox("box", box.T_world_primitive * Eigen::Vector3d(0, 0, 0.5 * size.z() + 0.5 * top.z() - 0.01),
-                                    rot * RotZ(rng.Uniform(-0.5, 0.5)), top);
+        const Eigen::Vector3d top(size.x() * rng.Uniform(0.4, 0.8),
+                                  size.y() * rng.Uniform(0.4, 0.8), rng.Uniform(0.1, 0.3));
+        Primitive stacked = MakeBox(
+            "box",
+            box.T_world_primitive * Eigen::Vector3d(0, 0, 0.5 * size.z() + 0.5 * top.z() - 0.01),
+            rot * RotZ(rng.Uniform(-0.5, 0.5)), top);
         if (layout.InCentre(stacked)) add(stacked, vivid);
       }
       break;
@@ -254,14 +310,17 @@ Scene GenerateRubbleScene(const SceneOptions& options) {
         const double dia = rng.Uniform(0.06, 0.3), len = rng.Uniform(0.3, 0.8);
         c.size = {dia, dia, len};
         const Eigen::Vector2d q = layout.BandPoint(rng);
-        c.T_world_primitive = Pose3(RotZ(rng.Uniform(-M_PI, M_PI)) * RotY(M_PI / 2), {q.x(), q.y(), 0.5 * dia - 0.005});
+        c.T_world_primitive = Pose3(RotZ(rng.Uniform(-M_PI, M_PI)) * RotY(M_PI / 2),
+                                    {q.x(), q.y(), 0.5 * dia - 0.005});
         ok = layout.InBand(c, kBandMaxHeight);
       } else {
         const bool centre = rng.Uniform() < 0.6;
-        const double dia = rng.Uniform(0.2, 0.6), height = centre ? rng.Uniform(0.4, 0.9) : rng.Uniform(0.15, 0.42);
+        const double dia = rng.Uniform(0.2, 0.6),
+                     height = centre ? rng.Uniform(0.4, 0.9) : rng.Uniform(0.15, 0.42);
         c.size = {dia, dia, height};
         const Eigen::Vector2d q = centre ? layout.CentrePoint(rng) : layout.BandPoint(rng);
-        c.T_world_primitive = Pose3(RotZ(rng.Uniform(-M_PI, M_PI)), {q.x(), q.y(), 0.5 * height - 0.005});
+        c.T_world_primitive =
+            Pose3(RotZ(rng.Uniform(-M_PI, M_PI)), {q.x(), q.y(), 0.5 * height - 0.005});
         ok = centre ? layout.InCentre(c) : layout.InBand(c, kBandMaxHeight);
       }
       if (!ok) continue;
@@ -325,15 +384,16 @@ double Number(const json& j, const std::string& name, const std::string& field) 
   return v;
 }
 
-std::int64_t Integer(const json& j, const std::string& name, const std::string& field, std::int64_t lo,
-                     std::int64_t hi) {
+std::int64_t Integer(const json& j, const std::string& name, const std::string& field,
+                     std::int64_t lo, std::int64_t hi) {
   if (!j.is_number_integer() && !j.is_number_unsigned()) Fail(name, field, "must be an integer");
   if (j.is_number_unsigned() && j.get<std::uint64_t>() > static_cast<std::uint64_t>(hi))
     Fail(name, field, "must be at most " + std::to_string(hi));
   const std::int64_t v = j.get<std::int64_t>();
   if (v < lo || v > hi)
-    Fail(name, field, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "] (got " +
-                          std::to_string(v) + ")");
+    Fail(name, field,
+         "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "] (got " +
+             std::to_string(v) + ")");
   return v;
 }
 
@@ -357,14 +417,19 @@ void CheckKeys(const json& j, const std::string& name, const std::string& where,
 Primitive ParsePrimitive(const json& j, const std::string& name, const std::string& where,
                          std::int32_t default_id) {
   if (!j.is_object()) Fail(name, where, "must be an object");
-  CheckKeys(j, name, where, {"kind", "role", "position", "rotation_vector", "quaternion", "size",
-                             "object_id", "face_colors", "texture_seeds"});
+  CheckKeys(j, name, where,
+            {"kind", "role", "position", "rotation_vector", "quaternion", "size", "object_id",
+             "face_colors", "texture_seeds"});
   Primitive p;
-  if (!j.contains("kind") || !j["kind"].is_string()) Fail(name, where + ".kind", "must be \"box\" or \"cylinder\"");
+  if (!j.contains("kind") || !j["kind"].is_string())
+    Fail(name, where + ".kind", "must be \"box\" or \"cylinder\"");
   const std::string kind = j["kind"].get<std::string>();
-  if (kind == "box") p.kind = PrimitiveKind::kBox;
-  else if (kind == "cylinder") p.kind = PrimitiveKind::kCylinder;
-  else Fail(name, where + ".kind", "must be \"box\" or \"cylinder\" (got \"" + kind + "\")");
+  if (kind == "box")
+    p.kind = PrimitiveKind::kBox;
+  else if (kind == "cylinder")
+    p.kind = PrimitiveKind::kCylinder;
+  else
+    Fail(name, where + ".kind", "must be \"box\" or \"cylinder\" (got \"" + kind + "\")");
   p.role = kind == "box" ? "box" : "cylinder";
   if (j.contains("role")) {
     if (!j["role"].is_string()) Fail(name, where + ".role", "must be a string");
@@ -392,26 +457,30 @@ Primitive ParsePrimitive(const json& j, const std::string& name, const std::stri
     Fail(name, where + ".size", "a cylinder needs equal x and y (its diameter)");
   p.object_id = default_id;
   if (j.contains("object_id"))
-    p.object_id = static_cast<std::int32_t>(Integer(j["object_id"], name, where + ".object_id", 1, 100000000));
+    p.object_id = static_cast<std::int32_t>(
+        Integer(j["object_id"], name, where + ".object_id", 1, 100000000));
   Rng rng(MixSeed(0xC0105, static_cast<std::uint64_t>(p.object_id)));
   Decorate(p, rng, [](Rng& r) { return VividColor(r); });
   if (j.contains("face_colors")) {
     const json& c = j["face_colors"];
     if (!c.is_array() || static_cast<int>(c.size()) != p.FaceCount())
-      Fail(name, where + ".face_colors", "must be an array of " + std::to_string(p.FaceCount()) + " [r, g, b]");
+      Fail(name, where + ".face_colors",
+           "must be an array of " + std::to_string(p.FaceCount()) + " [r, g, b]");
     for (int f = 0; f < p.FaceCount(); ++f) {
       const std::string field = where + ".face_colors[" + std::to_string(f) + "]";
       p.face_colors[f] = Vector(c[f], name, field, 3);
-      if (p.face_colors[f].minCoeff() < 0 || p.face_colors[f].maxCoeff() > 1) Fail(name, field, "must be in [0, 1]");
+      if (p.face_colors[f].minCoeff() < 0 || p.face_colors[f].maxCoeff() > 1)
+        Fail(name, field, "must be in [0, 1]");
     }
   }
   if (j.contains("texture_seeds")) {
     const json& s = j["texture_seeds"];
     if (!s.is_array() || static_cast<int>(s.size()) != p.FaceCount())
-      Fail(name, where + ".texture_seeds", "must be an array of " + std::to_string(p.FaceCount()) + " integers");
+      Fail(name, where + ".texture_seeds",
+           "must be an array of " + std::to_string(p.FaceCount()) + " integers");
     for (int f = 0; f < p.FaceCount(); ++f)
-      p.face_texture_seeds[f] = static_cast<std::uint32_t>(
-          Integer(s[f], name, where + ".texture_seeds[" + std::to_string(f) + "]", 0, 4294967295LL));
+      p.face_texture_seeds[f] = static_cast<std::uint32_t>(Integer(
+          s[f], name, where + ".texture_seeds[" + std::to_string(f) + "]", 0, 4294967295LL));
   }
   return p;
 }
@@ -443,7 +512,9 @@ Scene ParseSceneJson(const std::string& text, const std::string& name) {
     throw InputError(name + ": not valid JSON: " + e.what());
   }
   if (!root.is_object()) throw InputError(name + ": the scene must be a JSON object");
-  CheckKeys(root, name, "", {"generator", "primitives", "light_direction", "ambient", "seed", "room_size", "comment"});
+  CheckKeys(
+      root, name, "",
+      {"generator", "primitives", "light_direction", "ambient", "seed", "room_size", "comment"});
   if (!root.contains("generator") && !root.contains("primitives"))
     throw InputError(name + ": a scene needs \"generator\" or \"primitives\"");
   Scene scene;
@@ -454,22 +525,30 @@ Scene ParseSceneJson(const std::string& text, const std::string& name) {
     CheckKeys(g, name, "generator", {"seed", "room_size", "boxes", "cylinders", "slabs", "debris"});
     SceneOptions o;
     if (g.contains("seed")) {
-      if (!g["seed"].is_number_unsigned() && !(g["seed"].is_number_integer() && g["seed"].get<std::int64_t>() >= 0))
+      if (!g["seed"].is_number_unsigned() &&
+          !(g["seed"].is_number_integer() && g["seed"].get<std::int64_t>() >= 0))
         Fail(name, "generator.seed", "must be a non-negative integer");
       o.seed = g["seed"].get<std::uint64_t>();
     }
     if (g.contains("room_size")) {
       o.room_size = Number(g["room_size"], name, "generator.room_size");
-      if (o.room_size < 4.0 || o.room_size > 100.0) Fail(name, "generator.room_size", "must be in [4, 100] m");
+      if (o.room_size < 4.0 || o.room_size > 100.0)
+        Fail(name, "generator.room_size", "must be in [4, 100] m");
     }
-    if (g.contains("boxes")) o.boxes = static_cast<int>(Integer(g["boxes"], name, "generator.boxes", 0, 100000));
-    if (g.contains("cylinders")) o.cylinders = static_cast<int>(Integer(g["cylinders"], name, "generator.cylinders", 0, 100000));
-    if (g.contains("slabs")) o.slabs = static_cast<int>(Integer(g["slabs"], name, "generator.slabs", 0, 100000));
-    if (g.contains("debris")) o.debris = static_cast<int>(Integer(g["debris"], name, "generator.debris", 0, 100000));
+    if (g.contains("boxes"))
+      o.boxes = static_cast<int>(Integer(g["boxes"], name, "generator.boxes", 0, 100000));
+    if (g.contains("cylinders"))
+      o.cylinders =
+          static_cast<int>(Integer(g["cylinders"], name, "generator.cylinders", 0, 100000));
+    if (g.contains("slabs"))
+      o.slabs = static_cast<int>(Integer(g["slabs"], name, "generator.slabs", 0, 100000));
+    if (g.contains("debris"))
+      o.debris = static_cast<int>(Integer(g["debris"], name, "generator.debris", 0, 100000));
     scene = GenerateRubbleScene(o);
   }
   if (root.contains("seed")) {
-    if (!root["seed"].is_number_unsigned() && !(root["seed"].is_number_integer() && root["seed"].get<std::int64_t>() >= 0))
+    if (!root["seed"].is_number_unsigned() &&
+        !(root["seed"].is_number_integer() && root["seed"].get<std::int64_t>() >= 0))
       Fail(name, "seed", "must be a non-negative integer");
     scene.seed = root["seed"].get<std::uint64_t>();
   }
@@ -492,7 +571,8 @@ Scene ParseSceneJson(const std::string& text, const std::string& name) {
     std::int32_t next_id = 1;
     for (const auto& p : scene.primitives) next_id = std::max(next_id, p.object_id + 1);
     for (std::size_t i = 0; i < prims.size(); ++i) {
-      Primitive p = ParsePrimitive(prims[i], name, "primitives[" + std::to_string(i) + "]", next_id);
+      Primitive p =
+          ParsePrimitive(prims[i], name, "primitives[" + std::to_string(i) + "]", next_id);
       for (const auto& other : scene.primitives)
         if (other.object_id == p.object_id)
           Fail(name, "primitives[" + std::to_string(i) + "].object_id",
@@ -518,8 +598,9 @@ std::string SceneJsonText(const Scene& scene) {
   std::size_t first_explicit = 0;
   if (scene.generator) {
     const SceneOptions& o = *scene.generator;
-    root["generator"] = {{"seed", o.seed}, {"room_size", o.room_size}, {"boxes", o.boxes},
-                         {"cylinders", o.cylinders}, {"slabs", o.slabs}, {"debris", o.debris}};
+    root["generator"] = {{"seed", o.seed},   {"room_size", o.room_size},
+                         {"boxes", o.boxes}, {"cylinders", o.cylinders},
+                         {"slabs", o.slabs}, {"debris", o.debris}};
     first_explicit = std::min(scene.generated_primitives, scene.primitives.size());
   }
   root["seed"] = scene.seed;
@@ -529,7 +610,8 @@ std::string SceneJsonText(const Scene& scene) {
   root["ambient"] = scene.ambient;
   if (!scene.generator || first_explicit < scene.primitives.size()) {
     json prims = json::array();
-    for (std::size_t i = first_explicit; i < scene.primitives.size(); ++i) prims.push_back(PrimitiveJson(scene.primitives[i]));
+    for (std::size_t i = first_explicit; i < scene.primitives.size(); ++i)
+      prims.push_back(PrimitiveJson(scene.primitives[i]));
     root["primitives"] = prims;
   }
   return root.dump(2) + "\n";

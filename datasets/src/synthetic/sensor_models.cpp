@@ -11,20 +11,25 @@
 
 namespace cairn::synthetic {
 
-std::string ToString(SensorModel model) {
+const char* ToString(SensorModel model) {
   switch (model) {
-    case SensorModel::kNone: return "none";
-    case SensorModel::kKinect: return "kinect";
-    case SensorModel::kTof: return "tof";
-    case SensorModel::kStructuredLight: return "structured-light";
+    case SensorModel::kNone:
+      return "none";
+    case SensorModel::kKinect:
+      return "kinect";
+    case SensorModel::kTof:
+      return "tof";
+    case SensorModel::kStructuredLight:
+      return "structured-light";
   }
   return "none";
 }
 
-SensorModel ParseSensorModel(const std::string& name, const std::string& field) {
-  for (SensorModel m : {SensorModel::kNone, SensorModel::kKinect, SensorModel::kTof, SensorModel::kStructuredLight})
-    if (name == ToString(m)) return m;
-  throw InputError(field + ": '" + name + "' is not a sensor model (use none, kinect, tof or structured-light)");
+std::optional<SensorModel> SensorModelFromString(const std::string& text) {
+  for (SensorModel m :
+       {SensorModel::kNone, SensorModel::kKinect, SensorModel::kTof, SensorModel::kStructuredLight})
+    if (text == ToString(m)) return m;
+  return std::nullopt;
 }
 
 double KinectModel::GaussianCoefficient() const {
@@ -39,7 +44,8 @@ SensorDescription SensorConfig::Describe() const {
   d.depth_scale = 5000.0;
   d.parameters["color_noise_sigma"] = color_noise_sigma;
   switch (model) {
-    case SensorModel::kNone: break;
+    case SensorModel::kNone:
+      break;
     case SensorModel::kKinect:
       d.parameters["sigma_coefficient"] = kinect.sigma_coefficient;
       d.parameters["focal_length"] = kinect.focal_length;
@@ -102,7 +108,10 @@ cv::Mat KinectDepth(const RenderedView& view, const PinholeCamera& camera, const
           const int xx = x + dx;
           if (xx < 0 || xx >= W) continue;
           const float v = r2[xx];
-          if (!(v > 0)) { hole = true; break; }
+          if (!(v > 0)) {
+            hole = true;
+            break;
+          }
           lo = std::min(lo, v);
           hi = std::max(hi, v);
         }
@@ -111,7 +120,8 @@ cv::Mat KinectDepth(const RenderedView& view, const PinholeCamera& camera, const
       if (have_normals) {
         const cv::Vec3f nc = view.normal_camera.ptr<cv::Vec3f>(y)[x];
         const double rx = (x - camera.cx) / camera.fx, ry = (y - camera.cy) / camera.fy;
-        const double cos_inc = std::abs(nc[0] * rx + nc[1] * ry + nc[2]) / std::sqrt(rx * rx + ry * ry + 1.0);
+        const double cos_inc =
+            std::abs(nc[0] * rx + nc[1] * ry + nc[2]) / std::sqrt(rx * rx + ry * ry + 1.0);
         if (cos_inc < cos_max) continue;
       }
       const double zn = z + g * z * z * n;
@@ -127,8 +137,8 @@ cv::Mat KinectDepth(const RenderedView& view, const PinholeCamera& camera, const
   return out;
 }
 
-TofMeasurement TofDepth(const RenderedView& view, const PinholeCamera& camera, const TofModel& model,
-                        std::uint64_t seed) {
+TofMeasurement TofDepth(const RenderedView& view, const PinholeCamera& camera,
+                        const TofModel& model, std::uint64_t seed) {
   const int W = view.depth.cols, H = view.depth.rows;
   TofMeasurement m;
   m.depth = cv::Mat(H, W, CV_32FC1, cv::Scalar(0));
@@ -159,7 +169,8 @@ TofMeasurement TofDepth(const RenderedView& view, const PinholeCamera& camera, c
       }
       const double amplitude = gain * rho * cos_inc / (r * r);
       arow[x] = static_cast<float>(std::min(amplitude, model.saturation));
-      if (amplitude < model.min_amplitude || amplitude >= model.saturation || r > model.max_range) continue;
+      if (amplitude < model.min_amplitude || amplitude >= model.saturation || r > model.max_range)
+        continue;
       const double sigma = model.RangeSigma(amplitude);
       const double rm = r + sigma * n;
       if (!(rm > 0)) continue;
@@ -209,16 +220,19 @@ cv::Mat NoisyColor(const cv::Mat& color, double sigma, std::uint64_t seed) {
   return out;
 }
 
-SimulatedFrame SimulateFrame(const Scene& scene, const PinholeCamera& camera, const Pose3& T_world_camera,
-                             double timestamp, const SensorConfig& sensor, std::uint64_t seed, cv::Mat* visible) {
+SimulatedFrame SimulateFrame(const Scene& scene, const PinholeCamera& camera,
+                             const Pose3& T_world_camera, double timestamp,
+                             const SensorConfig& sensor, std::uint64_t seed, cv::Mat* visible) {
   if (sensor.model == SensorModel::kStructuredLight) {
     ProjectorCalibration rig = sensor.rig;
     rig.camera = camera;
-    SimulatedFrame out = SimulateStructuredLight(scene, rig, T_world_camera, sensor.structured_light_noise,
-                                                 MixSeed(seed, 0x5117), visible, sensor.decode);
+    SimulatedFrame out =
+        SimulateStructuredLight(scene, rig, T_world_camera, sensor.structured_light_noise,
+                                MixSeed(seed, 0x5117), visible, sensor.decode);
     Frame& frame = out.frame;
     frame.timestamp = timestamp;
-    if (frame.image.channels() == 3) frame.image = NoisyColor(frame.image, sensor.color_noise_sigma, MixSeed(seed, 2));
+    if (frame.image.channels() == 3)
+      frame.image = NoisyColor(frame.image, sensor.color_noise_sigma, MixSeed(seed, 2));
     return out;
   }
   const RenderedView view = RenderView(scene, camera, T_world_camera);
@@ -232,15 +246,20 @@ SimulatedFrame SimulateFrame(const Scene& scene, const PinholeCamera& camera, co
   frame.camera = camera;
   frame.image = NoisyColor(view.color, sensor.color_noise_sigma, MixSeed(seed, 2));
   switch (sensor.model) {
-    case SensorModel::kNone: frame.depth = view.depth.clone(); break;
-    case SensorModel::kKinect: frame.depth = KinectDepth(view, camera, sensor.kinect, MixSeed(seed, 1)); break;
+    case SensorModel::kNone:
+      frame.depth = view.depth.clone();
+      break;
+    case SensorModel::kKinect:
+      frame.depth = KinectDepth(view, camera, sensor.kinect, MixSeed(seed, 1));
+      break;
     case SensorModel::kTof: {
       TofMeasurement m = TofDepth(view, camera, sensor.tof, MixSeed(seed, 1));
       frame.depth = m.depth;
       frame.amplitude = m.amplitude;
       break;
     }
-    case SensorModel::kStructuredLight: break;
+    case SensorModel::kStructuredLight:
+      break;
   }
   frame.valid = frame.depth > 0.0f;
   return out;

@@ -13,8 +13,8 @@
 
 #include "cairn/datasets/synthetic/image_files.h"
 #include "cairn/frontend/camera_io.h"
-#include "cairn/datasets/synthetic/image_files.h"
 #include "cairn/frontend/tum_rgbd_writer.h"
+#include "cairn/graph/checked_output_file.h"
 #include "cairn/graph/error.h"
 
 namespace cairn::synthetic {
@@ -22,32 +22,17 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class TextFile {
- public:
-  explicit TextFile(std::string path) : path_(std::move(path)), out_(path_, std::ios::binary) {
-    if (!out_) throw InputError(path_ + ": cannot write");
-  }
-  std::ostream& stream() { return out_; }
-  void Close() {
-    out_.close();
-    if (!out_) throw InputError(path_ + ": error while writing");
-  }
-
- private:
-  std::string path_;
-  std::ofstream out_;
-};
-
 }  // namespace
 
 PinholeCamera SyntheticCamera(int width, int height, SensorModel model) {
   if (width <= 0 || height <= 0 || width > 16384 || height > 16384)
-    throw InputError("camera: width and height must be in [1, 16384] (got " + std::to_string(width) + "x" +
-                     std::to_string(height) + ")");
+    throw InputError("camera: width and height must be in [1, 16384] (got " +
+                     std::to_string(width) + "x" + std::to_string(height) + ")");
   PinholeCamera c;
   if (model == SensorModel::kStructuredLight) {
     c = DefaultStructuredLightRig().camera;
-    const double sx = static_cast<double>(width) / c.width, sy = static_cast<double>(height) / c.height;
+    const double sx = static_cast<double>(width) / c.width,
+                 sy = static_cast<double>(height) / c.height;
     c.fx *= sx;
     c.fy *= sy;
     c.cx = (c.cx + 0.5) * sx - 0.5;
@@ -68,8 +53,8 @@ std::string StampName(double timestamp) {
   return buffer;
 }
 
-SequenceStats WriteSequence(const std::string& dir, const Scene& scene, const Trajectory& trajectory,
-                            const SequenceOptions& options) {
+SequenceStats WriteSequence(const std::string& dir, const Scene& scene,
+                            const Trajectory& trajectory, const SequenceOptions& options) {
   if (trajectory.empty()) throw InputError("synth: the trajectory has no poses");
   std::string error;
   if (!options.camera.IsValid(&error)) throw InputError("synth: camera: " + error);
@@ -97,7 +82,7 @@ SequenceStats WriteSequence(const std::string& dir, const Scene& scene, const Tr
     ProjectorCalibration rig = options.sensor.rig;
     rig.camera = options.camera;
     j["projector"] = nlohmann::json::parse(ProjectorCalibrationToJson(rig));
-    TextFile out(root + "camera.json");
+    CheckedOutputFile out(root + "camera.json");
     out.stream() << j.dump(2) << "\n";
     out.Close();
   }
@@ -106,14 +91,20 @@ SequenceStats WriteSequence(const std::string& dir, const Scene& scene, const Tr
 
   TumRgbdWriterOptions layout;
   layout.rgb_header = "# color images\n# synthetic rubble scene (cairn synth)\n";
-  layout.depth_header = "# depth maps\n# synthetic rubble scene (cairn synth), 5000 units per metre\n";
-  layout.write_rgb = [](const std::string& path, const cv::Mat& image) { WritePng(path, image, PngFilter::kAverage); };
-  layout.write_depth = [](const std::string& path, const cv::Mat& image) { WritePng(path, image, PngFilter::kSub); };
+  layout.depth_header =
+      "# depth maps\n# synthetic rubble scene (cairn synth), 5000 units per metre\n";
+  layout.write_rgb = [](const std::string& path, const cv::Mat& image) {
+    WritePng(path, image, PngFilter::kAverage);
+  };
+  layout.write_depth = [](const std::string& path, const cv::Mat& image) {
+    WritePng(path, image, PngFilter::kSub);
+  };
   TumRgbdWriter tum(dir, layout);
-  std::unique_ptr<TextFile> fringe_txt;
+  std::unique_ptr<CheckedOutputFile> fringe_txt;
   if (sl) {
-    fringe_txt = std::make_unique<TextFile>(root + "fringe.txt");
-    fringe_txt->stream() << "# fringe images per frame: timestamp I1 I2 I3 per period (coarse to fine)\n";
+    fringe_txt = std::make_unique<CheckedOutputFile>(root + "fringe.txt");
+    fringe_txt->stream()
+        << "# fringe images per frame: timestamp I1 I2 I3 per period (coarse to fine)\n";
   }
   // Images go through image_files.h (5-10x faster than cv::imwrite), each with the PNG filter that
   // suits it best among the cheap ones (measured on the rubble frames): colour, average; depth,
@@ -124,8 +115,8 @@ SequenceStats WriteSequence(const std::string& dir, const Scene& scene, const Tr
     const auto t0 = Clock::now();
     cv::Mat visible;
     const SimulatedFrame simulated =
-        SimulateFrame(scene, options.camera, trajectory[i].T_world_body, trajectory[i].timestamp, options.sensor,
-                      MixSeed(options.noise_seed, i), sl ? &visible : nullptr);
+        SimulateFrame(scene, options.camera, trajectory[i].T_world_body, trajectory[i].timestamp,
+                      options.sensor, MixSeed(options.noise_seed, i), sl ? &visible : nullptr);
     const Frame& frame = simulated.frame;
     const auto t1 = Clock::now();
     const std::string stamp = StampName(trajectory[i].timestamp);
@@ -145,7 +136,8 @@ SequenceStats WriteSequence(const std::string& dir, const Scene& scene, const Tr
       }
       fringe_txt->stream() << "\n";
       if (!visible.empty())
-        WritePng(root + "projector_visible/" + stamp + ".png", visible, PngFilter::kUp, PngContent::kFlat);
+        WritePng(root + "projector_visible/" + stamp + ".png", visible, PngFilter::kUp,
+                 PngContent::kFlat);
     }
     truth.push_back({trajectory[i].timestamp, trajectory[i].T_world_body});
     const auto t2 = Clock::now();
@@ -167,9 +159,11 @@ SyntheticSource::SyntheticSource(Scene scene, Trajectory trajectory, SequenceOpt
 }
 
 SimulatedFrame SyntheticSource::FrameAt(std::size_t i) const {
-  if (i >= trajectory_.size()) throw InputError("SyntheticSource: frame " + std::to_string(i) + " out of range");
-  SimulatedFrame f = SimulateFrame(scene_, options_.camera, trajectory_[i].T_world_body, trajectory_[i].timestamp,
-                                   options_.sensor, MixSeed(options_.noise_seed, i));
+  if (i >= trajectory_.size())
+    throw InputError("SyntheticSource: frame " + std::to_string(i) + " out of range");
+  SimulatedFrame f =
+      SimulateFrame(scene_, options_.camera, trajectory_[i].T_world_body, trajectory_[i].timestamp,
+                    options_.sensor, MixSeed(options_.noise_seed, i));
   f.frame.source = "synthetic/" + StampName(trajectory_[i].timestamp);
   return f;
 }

@@ -19,29 +19,30 @@ namespace {
 
 void CheckCalibration(const ProjectorCalibration& calibration, const char* what) {
   std::string why;
-  if (!calibration.IsValid(&why)) throw InputError(std::string(what) + ": structured-light calibration: " + why);
+  if (!calibration.IsValid(&why))
+    throw InputError(std::string(what) + ": structured-light calibration: " + why);
   if (calibration.camera.HasDistortion())
-    throw InputError(std::string(what) +
-                     ": structured-light calibration: camera.distortion: the renderer is distortion-free");
+    throw InputError(
+        std::string(what) +
+        ": structured-light calibration: camera.distortion: the renderer is distortion-free");
 }
 
 // Per camera pixel: lit by the projector (255), and where lit the projector column and the cosine
 // of the incidence angle.
 struct Illumination {
-  cv::Mat lit;        // CV_8UC1
-  cv::Mat u_p;        // CV_64FC1
-  cv::Mat cos_inc;    // CV_64FC1
+  cv::Mat lit;      // CV_8UC1
+  cv::Mat u_p;      // CV_64FC1
+  cv::Mat cos_inc;  // CV_64FC1
 };
 
 // The projector's view is used only as a shadow map: depth, no shading.
-RenderedView ProjectorDepthView(const Scene& scene,
-                                           const ProjectorCalibration& calibration,
-                                           const Pose3& T_world_camera) {
+RenderedView ProjectorDepthView(const Scene& scene, const ProjectorCalibration& calibration,
+                                const Pose3& T_world_camera) {
   RenderOptions options;
   options.shade = false;
   options.range_and_ids = false;
-  return RenderView(scene, calibration.projector,
-                               T_world_camera * calibration.T_camera_projector, options);
+  return RenderView(scene, calibration.projector, T_world_camera * calibration.T_camera_projector,
+                    options);
 }
 
 Illumination Illuminate(const RenderedView& cam, const RenderedView& proj,
@@ -52,7 +53,7 @@ Illumination Illuminate(const RenderedView& cam, const RenderedView& proj,
   out.u_p = cv::Mat::zeros(H, W, CV_64FC1);
   out.cos_inc = cv::Mat::zeros(H, W, CV_64FC1);
   const Pose3 T_projector_camera = cal.T_camera_projector.inverse();
-  const Eigen::Matrix3d R = T_projector_camera.rotationMatrix();
+  const Eigen::Matrix3d R = T_projector_camera.rotation_matrix();
   const Eigen::Vector3d& t = T_projector_camera.translation;
   const Eigen::Vector3d projector_centre = cal.T_camera_projector.translation;
   const PinholeCamera& pc = cal.projector;
@@ -84,14 +85,15 @@ Illumination Illuminate(const RenderedView& cam, const RenderedView& proj,
       const double vp = pc.fy * Pp.y() * inv_z + pc.cy;
       if (!(up >= -0.5 && up < u_max && vp >= -0.5 && vp < v_max)) continue;
       const Eigen::Vector3d to_projector = projector_centre - Eigen::Vector3d(xn * z, ray_y * z, z);
-      const double cos_inc =
-          (normal[u][0] * to_projector.x() + normal[u][1] * to_projector.y() + normal[u][2] * to_projector.z()) /
-          to_projector.norm();
+      const double cos_inc = (normal[u][0] * to_projector.x() + normal[u][1] * to_projector.y() +
+                              normal[u][2] * to_projector.z()) /
+                             to_projector.norm();
       if (!(cos_inc > 0.0)) continue;
       // Nearest projector pixel: up, vp >= -0.5 here, so rounding is truncation of x + 0.5.
       const int iu = std::min(static_cast<int>(up + 0.5), pc.width - 1);
       const int iv = std::min(static_cast<int>(vp + 0.5), pc.height - 1);
-      const double zp = zbuf[static_cast<std::size_t>(iv) * zbuf_stride + static_cast<std::size_t>(iu)];
+      const double zp =
+          zbuf[static_cast<std::size_t>(iv) * zbuf_stride + static_cast<std::size_t>(iu)];
       if (zp > 0.0 && zp < Pp.z() - ProjectorShadowTolerance(Pp.z())) continue;  // shadowed
       lit[u] = 255;
       up_row[u] = up;
@@ -128,20 +130,25 @@ double OrderStatistic(std::vector<double>* values, std::size_t k) {
 }
 
 // One fringe image row of one group: I_k = base + half (1 + cos(phi + (k - 2) 2 pi / 3)) + sigma n,
-// where cos(phi -+ 2 pi / 3) = -cos(phi) / 2 +- sqrt(3) / 2 sin(phi) (weights wc, ws), so one sincos
-// per pixel and group serves the three shifts. Clamped to [0, 255]; 8-bit output is rounded. The
-// restrict qualifiers let the loop vectorise (an 8-bit output could otherwise alias the inputs).
+// where cos(phi -+ 2 pi / 3) = -cos(phi) / 2 +- sqrt(3) / 2 sin(phi) (weights wc, ws), so one
+// sincos per pixel and group serves the three shifts. Clamped to [0, 255]; 8-bit output is rounded.
+// The restrict qualifiers let the loop vectorise (an 8-bit output could otherwise alias the
+// inputs).
 template <typename Pixel>
-CAIRN_NO_TRAPPING_MATH void FringeRow(int W, const double* __restrict base, const double* __restrict half,
-                                      const double* __restrict cos_phi, const double* __restrict sin_phi,
-                                      const double* __restrict noise, double sigma, double wc, double ws,
-                                      Pixel* __restrict out) {
+CAIRN_NO_TRAPPING_MATH void FringeRow(int W, const double* __restrict base,
+                                      const double* __restrict half,
+                                      const double* __restrict cos_phi,
+                                      const double* __restrict sin_phi,
+                                      const double* __restrict noise, double sigma, double wc,
+                                      double ws, Pixel* __restrict out) {
   for (int u = 0; u < W; ++u) {
     double value = base[u] + half[u] * (1.0 + wc * cos_phi[u] + ws * sin_phi[u]) + sigma * noise[u];
-    value = value > 0.0 ? value : 0.0;  // std::max and std::min, written out (see CAIRN_NO_TRAPPING_MATH)
+    value = value > 0.0 ? value
+                        : 0.0;  // std::max and std::min, written out (see CAIRN_NO_TRAPPING_MATH)
     value = value < 255.0 ? value : 255.0;
     if constexpr (std::is_same_v<Pixel, unsigned char>)
-      out[u] = static_cast<unsigned char>(static_cast<int>(value + 0.5));  // value >= 0: round half up
+      out[u] =
+          static_cast<unsigned char>(static_cast<int>(value + 0.5));  // value >= 0: round half up
     else
       out[u] = static_cast<float>(value);
   }
@@ -149,13 +156,14 @@ CAIRN_NO_TRAPPING_MATH void FringeRow(int W, const double* __restrict base, cons
 
 // The three rows of one group (shifts -2 pi / 3, 0, +2 pi / 3).
 template <typename Pixel>
-void FringeGroupRows(int W, const double* base, const double* half, const double* cos_phi, const double* sin_phi,
-                     const double* noise, double sigma, Pixel* const out[3]) {
+void FringeGroupRows(int W, const double* base, const double* half, const double* cos_phi,
+                     const double* sin_phi, const double* noise, double sigma,
+                     Pixel* const out[3]) {
   constexpr double kHalfSqrt3 = 0.86602540378443864676;
   const double cos_weight[3] = {-0.5, 1.0, -0.5}, sin_weight[3] = {kHalfSqrt3, 0.0, -kHalfSqrt3};
   for (int k = 0; k < 3; ++k)
-    FringeRow(W, base, half, cos_phi, sin_phi, noise + static_cast<std::ptrdiff_t>(k) * W, sigma, cos_weight[k],
-              sin_weight[k], out[k]);
+    FringeRow(W, base, half, cos_phi, sin_phi, noise + static_cast<std::ptrdiff_t>(k) * W, sigma,
+              cos_weight[k], sin_weight[k], out[k]);
 }
 
 }  // namespace
@@ -164,25 +172,26 @@ cv::Mat ProjectorVisibility(const Scene& scene, const ProjectorCalibration& cali
                             const Pose3& T_world_camera) {
   CheckCalibration(calibration, "ProjectorVisibility");
   const auto cam = RenderView(scene, calibration.camera, T_world_camera);
-  const auto proj =
-      ProjectorDepthView(scene, calibration, T_world_camera);
+  const auto proj = ProjectorDepthView(scene, calibration, T_world_camera);
   return Illuminate(cam, proj, calibration).lit;
 }
 
 SimulatedFrame SimulateStructuredLight(const Scene& scene, const ProjectorCalibration& calibration,
-                                       const Pose3& T_world_camera, const StructuredLightNoise& noise,
-                                       std::uint64_t seed, cv::Mat* both_visible, const DecodeOptions& decode) {
+                                       const Pose3& T_world_camera,
+                                       const StructuredLightNoise& noise, std::uint64_t seed,
+                                       cv::Mat* both_visible, const DecodeOptions& decode) {
   CheckCalibration(calibration, "SimulateStructuredLight");
-  if (!(noise.grey_noise_std >= 0.0) || !std::isfinite(noise.grey_noise_std) || !std::isfinite(noise.ambient) ||
-      !std::isfinite(noise.projector_gain) || noise.ambient < 0.0 || noise.projector_gain < 0.0 ||
+  if (!(noise.grey_noise_std >= 0.0) || !std::isfinite(noise.grey_noise_std) ||
+      !std::isfinite(noise.ambient) || !std::isfinite(noise.projector_gain) ||
+      noise.ambient < 0.0 || noise.projector_gain < 0.0 ||
       !(noise.exposure_percentile >= 0.0 && noise.exposure_percentile <= 1.0) ||
       !(noise.exposure_target > 0.0 && noise.exposure_target <= 255.0))
-    throw InputError("SimulateStructuredLight: noise: grey_noise_std, ambient and projector_gain must be "
-                     "finite and non-negative, exposure_percentile in [0, 1], exposure_target in (0, 255]");
+    throw InputError(
+        "SimulateStructuredLight: noise: grey_noise_std, ambient and projector_gain must be "
+        "finite and non-negative, exposure_percentile in [0, 1], exposure_target in (0, 255]");
   const FringeDecoder decoder(calibration, decode);  // validates the options before the work
   const auto cam = RenderView(scene, calibration.camera, T_world_camera);
-  const auto proj =
-      ProjectorDepthView(scene, calibration, T_world_camera);
+  const auto proj = ProjectorDepthView(scene, calibration, T_world_camera);
   const Illumination light = Illuminate(cam, proj, calibration);
 
   const int W = calibration.camera.width, H = calibration.camera.height;
@@ -201,8 +210,8 @@ SimulatedFrame SimulateStructuredLight(const Scene& scene, const ProjectorCalibr
         }
     }
     if (!peaks.empty()) {
-      const double peak =
-          OrderStatistic(&peaks, static_cast<std::size_t>(noise.exposure_percentile * (peaks.size() - 1)));
+      const double peak = OrderStatistic(
+          &peaks, static_cast<std::size_t>(noise.exposure_percentile * (peaks.size() - 1)));
       if (peak > 0.0) exposure = std::clamp(noise.exposure_target / peak, 0.1, 10.0);
     }
   }
@@ -211,7 +220,8 @@ SimulatedFrame SimulateStructuredLight(const Scene& scene, const ProjectorCalibr
   std::vector<cv::Mat> images(3 * groups);
   for (auto& m : images) m.create(H, W, noise.quantize_8bit ? CV_8UC1 : CV_32FC1);
   // Row by row: the per-pixel terms once, then per group one sincos per pixel and 3 W deviates.
-  // Noise is drawn for every pixel, surface or not, so a pixel's noise does not depend on the scene.
+  // Noise is drawn for every pixel, surface or not, so a pixel's noise does not depend on the
+  // scene.
   NormalSampler gauss(seed);
   const double sigma = noise.grey_noise_std;
   const std::size_t w = static_cast<std::size_t>(W);
@@ -230,16 +240,20 @@ SimulatedFrame SimulateStructuredLight(const Scene& scene, const ProjectorCalibr
     }
     for (std::size_t g = 0; g < groups; ++g) {
       const double inv_period = 1.0 / calibration.periods[g];
-      for (int u = 0; u < W; ++u) internal::SinCosTurns(up[u] * inv_period, &cos_phi[u], &sin_phi[u]);
+      for (int u = 0; u < W; ++u)
+        internal::SinCosTurns(up[u] * inv_period, &cos_phi[u], &sin_phi[u]);
       if (sigma > 0.0) gauss.Fill(deviates.data(), deviates.size());
       if (noise.quantize_8bit) {
-        unsigned char* rows[3] = {images[3 * g].ptr<unsigned char>(v), images[3 * g + 1].ptr<unsigned char>(v),
+        unsigned char* rows[3] = {images[3 * g].ptr<unsigned char>(v),
+                                  images[3 * g + 1].ptr<unsigned char>(v),
                                   images[3 * g + 2].ptr<unsigned char>(v)};
-        FringeGroupRows(W, base.data(), half.data(), cos_phi.data(), sin_phi.data(), deviates.data(), sigma, rows);
+        FringeGroupRows(W, base.data(), half.data(), cos_phi.data(), sin_phi.data(),
+                        deviates.data(), sigma, rows);
       } else {
         float* rows[3] = {images[3 * g].ptr<float>(v), images[3 * g + 1].ptr<float>(v),
                           images[3 * g + 2].ptr<float>(v)};
-        FringeGroupRows(W, base.data(), half.data(), cos_phi.data(), sin_phi.data(), deviates.data(), sigma, rows);
+        FringeGroupRows(W, base.data(), half.data(), cos_phi.data(), sin_phi.data(),
+                        deviates.data(), sigma, rows);
       }
     }
   }

@@ -17,11 +17,14 @@ double Deg(double d) { return d * M_PI / 180.0; }
 void Check(double room_size, const TrajectoryOptions& o, bool need_frames) {
   if (!(o.fps > 0) || !std::isfinite(o.fps)) throw InputError("trajectory: fps must be positive");
   if (need_frames && o.frames == 0) throw InputError("trajectory: frames must be at least 1");
-  if (!(o.speed >= 0) || !std::isfinite(o.speed)) throw InputError("trajectory: speed must be >= 0");
-  if (!(o.loop_overlap >= 0) || o.loop_overlap > 1) throw InputError("trajectory: loop_overlap must be in [0, 1]");
+  if (!(o.speed >= 0) || !std::isfinite(o.speed))
+    throw InputError("trajectory: speed must be >= 0");
+  if (!(o.loop_overlap >= 0) || o.loop_overlap > 1)
+    throw InputError("trajectory: loop_overlap must be in [0, 1]");
   if (room_size / 2 - o.wall_distance < 0.5)
     throw InputError("trajectory: the room (" + std::to_string(room_size) +
-                     " m) is too small for a corridor " + std::to_string(o.wall_distance) + " m from the walls");
+                     " m) is too small for a corridor " + std::to_string(o.wall_distance) +
+                     " m from the walls");
 }
 
 double Stamp(const TrajectoryOptions& o, std::size_t i) {
@@ -33,7 +36,8 @@ double Room(double room_size) { return room_size > 0 ? room_size : 6.0; }
 }  // namespace
 
 Pose3 LookPose(const Eigen::Vector3d& position, double yaw, double pitch, double roll) {
-  const Eigen::Vector3d z(std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw), -std::sin(pitch));
+  const Eigen::Vector3d z(std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw),
+                          -std::sin(pitch));
   const Eigen::Vector3d x0(std::sin(yaw), -std::cos(yaw), 0.0);
   const Eigen::Vector3d y0 = z.cross(x0);
   // Roll about the optical axis.
@@ -77,7 +81,7 @@ Trajectory LoopTrajectory(double room_size, const TrajectoryOptions& o) {
   Check(room_size, o, true);
   const double a = room_size / 2 - o.wall_distance;
   const double rc = std::min(0.7, 0.5 * a);
-  const double hs = a - rc;                      // half of a side's straight part
+  const double hs = a - rc;  // half of a side's straight part
   const double arc = 0.5 * M_PI * rc;
   const double side = 2 * hs + arc;
   const double perimeter = 4 * side;
@@ -85,12 +89,14 @@ Trajectory LoopTrajectory(double room_size, const TrajectoryOptions& o) {
   Trajectory out;
   out.reserve(o.frames);
   for (std::size_t i = 0; i < o.frames; ++i) {
-    const double s = total * static_cast<double>(i) / static_cast<double>(o.frames) + hs;  // from the side's start
+    const double s = total * static_cast<double>(i) / static_cast<double>(o.frames) +
+                     hs;  // from the side's start
     const double sm = std::fmod(s, perimeter);
     const int k = std::min(3, static_cast<int>(sm / side));
     const double r = sm - k * side;
     const double phi_k = -M_PI / 2 + k * M_PI / 2;  // outward normal of side k
-    const Eigen::Vector2d n(std::cos(phi_k), std::sin(phi_k)), tan(-std::sin(phi_k), std::cos(phi_k));
+    const Eigen::Vector2d n(std::cos(phi_k), std::sin(phi_k)),
+        tan(-std::sin(phi_k), std::cos(phi_k));
     Eigen::Vector2d p;
     double phi = phi_k;
     if (r < 2 * hs) {
@@ -106,7 +112,8 @@ Trajectory LoopTrajectory(double room_size, const TrajectoryOptions& o) {
   return out;
 }
 
-Trajectory TumFileTrajectory(const std::string& path, double room_size, const TrajectoryOptions& o) {
+Trajectory TumFileTrajectory(const std::string& path, double room_size,
+                             const TrajectoryOptions& o) {
   if (!(o.fps >= 0) || !std::isfinite(o.fps)) throw InputError("trajectory: fps must be >= 0");
   TumReadOptions read;
   read.duplicates = DuplicateTimestamps::kKeepFirst;
@@ -132,12 +139,14 @@ Trajectory TumFileTrajectory(const std::string& path, double room_size, const Tr
   return out;
 }
 
-Trajectory MakeTrajectory(const std::string& spec, double room_size, const TrajectoryOptions& options) {
+Trajectory MakeTrajectory(const std::string& spec, double room_size,
+                          const TrajectoryOptions& options) {
   if (spec == "traverse") return TraverseTrajectory(room_size, options);
   if (spec == "loop") return LoopTrajectory(room_size, options);
   std::ifstream probe(spec);
   if (!probe)
-    throw InputError("--trajectory: '" + spec + "' is neither loop, traverse nor a readable TUM trajectory file");
+    throw InputError("--trajectory: '" + spec +
+                     "' is neither loop, traverse nor a readable TUM trajectory file");
   return TumFileTrajectory(spec, room_size, options);
 }
 

@@ -27,39 +27,47 @@ namespace {
 using clusters::DepthNode;
 using clusters::DepthView;
 
-std::string SizeText(const cv::Mat& m) { return std::to_string(m.cols) + "x" + std::to_string(m.rows); }
+std::string SizeText(const cv::Mat& m) {
+  return std::to_string(m.cols) + "x" + std::to_string(m.rows);
+}
 
-[[noreturn]] void Fail(const std::string& message) { throw InputError("depth clustering: " + message); }
+[[noreturn]] void Fail(const std::string& message) {
+  throw InputError("depth clustering: " + message);
+}
 
 void CheckSegmentOptions(const SegmentTestOptions& o) {
   if (!(o.sample_spacing_px > 0.0F)) Fail("options: segment.sample_spacing_px must be > 0");
   if (o.endpoint_margin_px < 0.0F) Fail("options: segment.endpoint_margin_px must be >= 0");
   if (!(o.crossing_angle_deg >= 0.0F && o.crossing_angle_deg <= 90.0F))
     Fail("options: segment.crossing_angle_deg must be in [0, 90]");
-  if (o.depth_threshold_m < 0.0F || o.depth_threshold_relative < 0.0F || o.step_threshold_m < 0.0F ||
-      o.step_threshold_relative < 0.0F || o.max_missing_fraction < 0.0F || o.rms_threshold_m < 0.0F ||
-      o.rms_threshold_relative < 0.0F)
+  if (o.depth_threshold_m < 0.0F || o.depth_threshold_relative < 0.0F ||
+      o.step_threshold_m < 0.0F || o.step_threshold_relative < 0.0F ||
+      o.max_missing_fraction < 0.0F || o.rms_threshold_m < 0.0F || o.rms_threshold_relative < 0.0F)
     Fail("options: segment depth and step thresholds and max_missing_fraction must be >= 0");
   if (o.min_violation_run < 1) Fail("options: segment.min_violation_run must be >= 1");
 }
 
 void CheckOptions(const DepthClusterOptions& o) {
   if (!(o.min_depth_m >= 0.0F && o.min_depth_m < o.max_depth_m))
-    Fail("options: need 0 <= min_depth_m < max_depth_m (got " + std::to_string(o.min_depth_m) + ", " +
-         std::to_string(o.max_depth_m) + ")");
+    Fail("options: need 0 <= min_depth_m < max_depth_m (got " + std::to_string(o.min_depth_m) +
+         ", " + std::to_string(o.max_depth_m) + ")");
   if (!(o.deriche_alpha > 0.0) || !(o.deriche_omega > 0.0))
     Fail("options: deriche_alpha and deriche_omega must be > 0");
   if (!(o.edge_low_step_m > 0.0F && o.edge_low_step_m <= o.edge_high_step_m))
     Fail("options: need 0 < edge_low_step_m <= edge_high_step_m");
-  if (!(o.window_initial_px > 0.0F && o.window_step_px > 0.0F && o.window_initial_px <= o.window_max_px))
-    Fail("options: need window_initial_px > 0, window_step_px > 0, window_initial_px <= window_max_px");
+  if (!(o.window_initial_px > 0.0F && o.window_step_px > 0.0F &&
+        o.window_initial_px <= o.window_max_px))
+    Fail(
+        "options: need window_initial_px > 0, window_step_px > 0, window_initial_px <= "
+        "window_max_px");
   if (o.links_per_keypoint < 1) Fail("options: links_per_keypoint must be >= 1");
   CheckSegmentOptions(o.segment);
   if (o.support_plane_distance_m < 0.0F || o.support_plane_distance_relative < 0.0F ||
       !(o.support_plane_min_fraction > 0.0F && o.support_plane_min_fraction <= 1.0F) ||
       !(o.support_plane_max_behind_fraction >= 0.0F && o.support_plane_max_behind_fraction <= 1.0F))
-    Fail("options: support plane distances must be >= 0, support_plane_min_fraction in (0, 1] and "
-         "support_plane_max_behind_fraction in [0, 1]");
+    Fail(
+        "options: support plane distances must be >= 0, support_plane_min_fraction in (0, 1] and "
+        "support_plane_max_behind_fraction in [0, 1]");
   if (o.merge_radius_px < 0.0F) Fail("options: merge_radius_px must be >= 0");
   if (o.min_connections < 0) Fail("options: min_connections must be >= 0");
   if (o.min_cluster_members < 1) Fail("options: min_cluster_members must be >= 1");
@@ -76,7 +84,8 @@ void CheckOptions(const DepthClusterOptions& o) {
 }
 
 void CheckFeatures(const FeatureSet& features, const char* name, const cv::Mat& image) {
-  if (!features.descriptors.empty() && features.descriptors.rows != static_cast<int>(features.size()))
+  if (!features.descriptors.empty() &&
+      features.descriptors.rows != static_cast<int>(features.size()))
     Fail(std::string(name) + " features: " + std::to_string(features.size()) + " keypoints but " +
          std::to_string(features.descriptors.rows) + " descriptor rows");
   for (std::size_t k = 0; k < features.size(); ++k) {
@@ -84,23 +93,26 @@ void CheckFeatures(const FeatureSet& features, const char* name, const cv::Mat& 
     // OpenCV's convention: pixel centres at integers, the image spans [-0.5, size - 0.5).
     if (!(p.x() >= -0.5F && p.y() >= -0.5F && p.x() < static_cast<float>(image.cols) - 0.5F &&
           p.y() < static_cast<float>(image.rows) - 0.5F))
-      Fail(std::string(name) + " keypoint " + std::to_string(k) + " at (" + std::to_string(p.x()) + ", " +
-           std::to_string(p.y()) + ") is outside the " + SizeText(image) + " image");
+      Fail(std::string(name) + " keypoint " + std::to_string(k) + " at (" + std::to_string(p.x()) +
+           ", " + std::to_string(p.y()) + ") is outside the " + SizeText(image) + " image");
   }
 }
 
-void CheckInputs(const Frame& frame, const FeatureSet& depth_features, const FeatureSet& intensity_features) {
-  if (frame.image.empty()) Fail("the frame has no image" + (frame.source.empty() ? "" : " (" + frame.source + ")"));
+void CheckInputs(const Frame& frame, const FeatureSet& depth_features,
+                 const FeatureSet& intensity_features) {
+  if (frame.image.empty())
+    Fail("the frame has no image" + (frame.source.empty() ? "" : " (" + frame.source + ")"));
   if (!frame.depth.empty()) {
-    if (frame.depth.type() != CV_32FC1) Fail("depth must be CV_32FC1 metres (got type " +
-                                             std::to_string(frame.depth.type()) + ")");
+    if (frame.depth.type() != CV_32FC1)
+      Fail("depth must be CV_32FC1 metres (got type " + std::to_string(frame.depth.type()) + ")");
     if (frame.depth.size() != frame.image.size())
       Fail("depth is " + SizeText(frame.depth) + " but the image is " + SizeText(frame.image));
   }
   if (!frame.valid.empty()) {
     if (frame.valid.type() != CV_8UC1) Fail("the validity mask must be CV_8UC1");
     if (frame.valid.size() != frame.image.size())
-      Fail("the validity mask is " + SizeText(frame.valid) + " but the image is " + SizeText(frame.image));
+      Fail("the validity mask is " + SizeText(frame.valid) + " but the image is " +
+           SizeText(frame.image));
   }
   CheckFeatures(depth_features, "depth", frame.image);
   CheckFeatures(intensity_features, "intensity", frame.image);
@@ -110,7 +122,8 @@ void CheckInputs(const Frame& frame, const FeatureSet& depth_features, const Fea
 void CheckForeground(const Frame& frame, const cv::Mat& foreground) {
   if (foreground.type() != CV_8UC1) Fail("the foreground mask must be CV_8UC1");
   if (foreground.size() != frame.image.size())
-    Fail("the foreground mask is " + SizeText(foreground) + " but the image is " + SizeText(frame.image));
+    Fail("the foreground mask is " + SizeText(foreground) + " but the image is " +
+         SizeText(frame.image));
 }
 
 clusters::DepthRegionOptions RegionOptionsFrom(const DepthClusterOptions& o) {
@@ -140,8 +153,8 @@ clusters::LinkOptions LinkOptionsFrom(const DepthClusterOptions& o) {
 
 // Step 1 on pixels: the binary foreground image, without the support plane when asked.
 cv::Mat Foreground(const Frame& frame, const DepthClusterOptions& options) {
-  cv::Mat foreground =
-      clusters::ForegroundMask(frame.depth, frame.ValidMask(), options.min_depth_m, options.max_depth_m);
+  cv::Mat foreground = clusters::ForegroundMask(frame.depth, frame.ValidMask(), options.min_depth_m,
+                                                options.max_depth_m);
   if (options.remove_support_plane) {
     clusters::SupportPlaneOptions plane_options;
     plane_options.distance_m = options.support_plane_distance_m;
@@ -156,8 +169,8 @@ cv::Mat Foreground(const Frame& frame, const DepthClusterOptions& options) {
 }
 
 // Step 1 on the depth keypoints.
-std::vector<DepthNode> ForegroundDepthKeypoints(const FeatureSet& depth_features, const DepthView& view,
-                                                int* removed) {
+std::vector<DepthNode> ForegroundDepthKeypoints(const FeatureSet& depth_features,
+                                                const DepthView& view, int* removed) {
   std::vector<DepthNode> nodes;
   std::map<std::pair<float, float>, std::size_t> node_at;  // depth pixel -> node
   for (std::size_t k = 0; k < depth_features.size(); ++k) {
@@ -179,9 +192,9 @@ std::vector<DepthNode> ForegroundDepthKeypoints(const FeatureSet& depth_features
 
 // A cluster during the 2D analysis (Sect. 3.2.2).
 struct ClusterShape {
-  std::vector<int> members;              // indices into the nodes
-  std::vector<cv::Point2f> boundary;     // convex hull of the members
-  cv::Rect2f box;                        // the boundary's bounding box, for a quick reject
+  std::vector<int> members;           // indices into the nodes
+  std::vector<cv::Point2f> boundary;  // convex hull of the members
+  cv::Rect2f box;                     // the boundary's bounding box, for a quick reject
 };
 
 ClusterShape ShapeOf(const std::vector<int>& members, const std::vector<DepthNode>& nodes,
@@ -205,8 +218,9 @@ constexpr float kNoMatch = std::numeric_limits<float>::infinity();
 // How well an intensity keypoint fits a cluster: the depth difference to the nearest-in-depth of
 // its `assignment_neighbours` nearest members that it reaches along a depth-continuous segment,
 // or kNoMatch when it is outside the boundary or reaches none.
-float FitToCluster(const ClusterShape& shape, const std::vector<DepthNode>& nodes, const DepthView& view,
-                   const Eigen::Vector2f& pixel, const Eigen::Vector2f& sample_pixel, float z,
+float FitToCluster(const ClusterShape& shape, const std::vector<DepthNode>& nodes,
+                   const DepthView& view, const Eigen::Vector2f& pixel,
+                   const Eigen::Vector2f& sample_pixel, float z,
                    const DepthClusterOptions& options) {
   const cv::Point2f p(pixel.x(), pixel.y());
   // The hull's vertices are keypoint positions; a keypoint on the boundary counts as inside.
@@ -221,7 +235,8 @@ float FitToCluster(const ClusterShape& shape, const std::vector<DepthNode>& node
   std::vector<std::pair<float, int>> by_distance;
   for (int m : shape.members) by_distance.emplace_back((nodes[m].pixel - pixel).squaredNorm(), m);
   const std::size_t k = std::min<std::size_t>(by_distance.size(), options.assignment_neighbours);
-  std::partial_sort(by_distance.begin(), by_distance.begin() + static_cast<std::ptrdiff_t>(k), by_distance.end());
+  std::partial_sort(by_distance.begin(), by_distance.begin() + static_cast<std::ptrdiff_t>(k),
+                    by_distance.end());
   float best = kNoMatch;
   for (std::size_t i = 0; i < k; ++i) {
     const DepthNode& member = nodes[by_distance[i].second];
@@ -246,8 +261,8 @@ cv::Mat ClearOfBoundaries(const DepthView& view, int clearance_px) {
   if (!view.edges.empty()) clear.setTo(0, view.edges);
   if (clearance_px > 0) {
     const int side = 2 * clearance_px + 1;
-    cv::erode(clear, clear, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(side, side)), cv::Point(-1, -1), 1,
-              cv::BORDER_CONSTANT, cv::Scalar(0));
+    cv::erode(clear, clear, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(side, side)),
+              cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(0));
   }
   return clear;
 }
@@ -263,7 +278,8 @@ KeypointDepths DepthsOf(const FeatureSet& features, const DepthView& view, int c
   for (std::size_t k = 0; k < features.size(); ++k) {
     const Eigen::Vector2f& p = features.keypoints[k].pixel;
     const int u = static_cast<int>(std::lround(p.x())), v = static_cast<int>(std::lround(p.y()));
-    if (u < 0 || v < 0 || u >= clear.cols || v >= clear.rows || clear.at<unsigned char>(v, u) == 0) continue;
+    if (u < 0 || v < 0 || u >= clear.cols || v >= clear.rows || clear.at<unsigned char>(v, u) == 0)
+      continue;
     depths.z[k] = clusters::DepthUnder(view, p, &depths.source[k]);
   }
   return depths;
@@ -271,7 +287,8 @@ KeypointDepths DepthsOf(const FeatureSet& features, const DepthView& view, int c
 
 // Sect. 3.2.2: the cluster of every intensity keypoint (-1 = dropped), among the clusters with
 // alive[c].
-std::vector<int> AssignKeypoints(const std::vector<ClusterShape>& shapes, const std::vector<bool>& alive,
+std::vector<int> AssignKeypoints(const std::vector<ClusterShape>& shapes,
+                                 const std::vector<bool>& alive,
                                  const std::vector<DepthNode>& nodes, const DepthView& view,
                                  const FeatureSet& intensity, const KeypointDepths& depths,
                                  const DepthClusterOptions& options) {
@@ -281,9 +298,8 @@ std::vector<int> AssignKeypoints(const std::vector<ClusterShape>& shapes, const 
     float best = kNoMatch;
     for (std::size_t c = 0; c < shapes.size(); ++c) {
       if (!alive[c]) continue;
-      const float fit =
-          FitToCluster(shapes[c], nodes, view, intensity.keypoints[k].pixel, depths.source[k], depths.z[k],
-                       options);
+      const float fit = FitToCluster(shapes[c], nodes, view, intensity.keypoints[k].pixel,
+                                     depths.source[k], depths.z[k], options);
       if (fit < best) {
         best = fit;
         owner[k] = static_cast<int>(c);
@@ -339,7 +355,8 @@ struct RegionAssignment {
   std::vector<int> owner;                 // per intensity keypoint
 };
 
-RegionAssignment AssignByRegion(const std::vector<std::vector<int>>& components, const std::vector<DepthNode>& nodes,
+RegionAssignment AssignByRegion(const std::vector<std::vector<int>>& components,
+                                const std::vector<DepthNode>& nodes,
                                 const clusters::DepthRegions& regions, const FeatureSet& intensity,
                                 const KeypointDepths& depths, bool requires_depth_members) {
   RegionAssignment out;
@@ -350,8 +367,10 @@ RegionAssignment AssignByRegion(const std::vector<std::vector<int>>& components,
       out.members.emplace_back();
     }
   for (const std::vector<int>& component : components) {
-    const int region = nodes[static_cast<std::size_t>(component.front())].region;  // links stay in a region
-    const auto [at, added] = cluster_of_region.emplace(region, static_cast<int>(out.members.size()));
+    const int region =
+        nodes[static_cast<std::size_t>(component.front())].region;  // links stay in a region
+    const auto [at, added] =
+        cluster_of_region.emplace(region, static_cast<int>(out.members.size()));
     if (added) out.members.emplace_back();
     std::vector<int>& members = out.members[static_cast<std::size_t>(at->second)];
     members.insert(members.end(), component.begin(), component.end());
@@ -370,12 +389,14 @@ RegionAssignment AssignByRegion(const std::vector<std::vector<int>>& components,
 
 // kRegions: the boundary is the convex hull of the members and the landmark's keypoints (the
 // region reaches beyond the silhouette keypoints).
-std::vector<cv::Point2f> HullOf(const std::vector<int>& members, const std::vector<DepthNode>& nodes,
+std::vector<cv::Point2f> HullOf(const std::vector<int>& members,
+                                const std::vector<DepthNode>& nodes,
                                 const FeatureSet& depth_features, const std::vector<int>& keypoints,
                                 const FeatureSet& intensity) {
   std::vector<cv::Point2f> points, hull;
   for (int m : members) {
-    const Eigen::Vector2f& p = depth_features.keypoints[static_cast<std::size_t>(nodes[m].feature)].pixel;
+    const Eigen::Vector2f& p =
+        depth_features.keypoints[static_cast<std::size_t>(nodes[m].feature)].pixel;
     points.emplace_back(p.x(), p.y());
   }
   for (int k : keypoints) {
@@ -389,34 +410,37 @@ std::vector<cv::Point2f> HullOf(const std::vector<int>& members, const std::vect
 // kRegions, Sect. 3.2.2: one landmark per region that holds a link component, with the region's
 // keypoints; regions with fewer than min_cluster_keypoints keypoints are no landmarks (weak
 // clusters when they have min_weak_cluster_keypoints).
-std::vector<LandmarkCluster> RegionLandmarks(const clusters::LinkGraph& graph, const std::vector<DepthNode>& nodes,
-                                             const clusters::DepthRegions& regions, const DepthView& view,
-                                             const Frame& frame, const FeatureSet& depth_features,
-                                             const FeatureSet& intensity, const DepthClusterOptions& options,
-                                             ClusteringReport& out) {
+std::vector<LandmarkCluster> RegionLandmarks(
+    const clusters::LinkGraph& graph, const std::vector<DepthNode>& nodes,
+    const clusters::DepthRegions& regions, const DepthView& view, const Frame& frame,
+    const FeatureSet& depth_features, const FeatureSet& intensity,
+    const DepthClusterOptions& options, ClusteringReport& out) {
   std::vector<LandmarkCluster> landmarks;
   if (regions.count == 0 || (graph.clusters.empty() && options.region_requires_depth_members)) {
     out.keypoints_dropped = static_cast<int>(intensity.size());
     return landmarks;
   }
   const KeypointDepths depths = DepthsOf(intensity, view, options.keypoint_clearance_px);
-  const RegionAssignment assignment =
-      AssignByRegion(graph.clusters, nodes, regions, intensity, depths, options.region_requires_depth_members);
+  const RegionAssignment assignment = AssignByRegion(graph.clusters, nodes, regions, intensity,
+                                                     depths, options.region_requires_depth_members);
   std::vector<std::vector<int>> keypoints_of(assignment.members.size());
   for (std::size_t k = 0; k < assignment.owner.size(); ++k)
-    if (assignment.owner[k] >= 0) keypoints_of[static_cast<std::size_t>(assignment.owner[k])].push_back(static_cast<int>(k));
-  // Regions below min_cluster_keypoints are weak clusters when they reach min_weak_cluster_keypoints.
-  const int min_keypoints = options.min_weak_cluster_keypoints > 0
-                                ? std::min(options.min_weak_cluster_keypoints, options.min_cluster_keypoints)
-                                : options.min_cluster_keypoints;
+    if (assignment.owner[k] >= 0)
+      keypoints_of[static_cast<std::size_t>(assignment.owner[k])].push_back(static_cast<int>(k));
+  // Regions below min_cluster_keypoints are weak clusters when they reach
+  // min_weak_cluster_keypoints.
+  const int min_keypoints =
+      options.min_weak_cluster_keypoints > 0
+          ? std::min(options.min_weak_cluster_keypoints, options.min_cluster_keypoints)
+          : options.min_cluster_keypoints;
   for (std::size_t c = 0; c < assignment.members.size(); ++c) {
     const int keypoints = static_cast<int>(keypoints_of[c].size());
     if (keypoints < min_keypoints) continue;
     ClusterShape shape;
     shape.members = assignment.members[c];
     shape.boundary = HullOf(shape.members, nodes, depth_features, keypoints_of[c], intensity);
-    landmarks.push_back(MakeLandmark(static_cast<int>(landmarks.size()), shape, nodes, std::move(keypoints_of[c]),
-                                     intensity, depths, frame.camera));
+    landmarks.push_back(MakeLandmark(static_cast<int>(landmarks.size()), shape, nodes,
+                                     std::move(keypoints_of[c]), intensity, depths, frame.camera));
     landmarks.back().weak = keypoints < options.min_cluster_keypoints;
     out.weak_clusters += landmarks.back().weak ? 1 : 0;
     out.linked += static_cast<int>(landmarks.back().depth_members.size());
@@ -451,8 +475,8 @@ cv::Mat ForegroundDepthGrey(const Frame& frame, const cv::Mat& foreground) {
 
 std::vector<LandmarkCluster> ClusterLandmarks(const Frame& frame, const FeatureSet& depth_features,
                                               const FeatureSet& intensity_features,
-                                              const DepthClusterOptions& options, ClusteringReport* report,
-                                              const cv::Mat& foreground) {
+                                              const DepthClusterOptions& options,
+                                              ClusteringReport* report, const cv::Mat& foreground) {
   CheckOptions(options);
   CheckInputs(frame, depth_features, intensity_features);
   if (!foreground.empty()) CheckForeground(frame, foreground);
@@ -471,8 +495,8 @@ std::vector<LandmarkCluster> ClusterLandmarks(const Frame& frame, const FeatureS
   view.valid = foreground.empty() ? Foreground(frame, options) : foreground;
   // Step 1.
   std::vector<DepthNode> nodes = clusters::MergeCloseNodes(
-      ForegroundDepthKeypoints(depth_features, view, &out.background_removed), options.merge_radius_px,
-      options.segment.depth_threshold_m);
+      ForegroundDepthKeypoints(depth_features, view, &out.background_removed),
+      options.merge_radius_px, options.segment.depth_threshold_m);
   // Step 2.
   clusters::DepthEdgeOptions edge_options;
   edge_options.alpha = options.deriche_alpha;
@@ -489,21 +513,27 @@ std::vector<LandmarkCluster> ClusterLandmarks(const Frame& frame, const FeatureS
   }
   clusters::DepthRegions regions;
   if (need_regions) {
-    regions = clusters::SegmentDepthRegions(view.depth, view.valid, view.edges, RegionOptionsFrom(options));
+    regions = clusters::SegmentDepthRegions(view.depth, view.valid, view.edges,
+                                            RegionOptionsFrom(options));
     for (DepthNode& node : nodes)
-      node.region = clusters::RegionAt(regions, view.depth, node.pixel, node.z, options.region_search_px);
+      node.region =
+          clusters::RegionAt(regions, view.depth, node.pixel, node.z, options.region_search_px);
   }
   // Steps 3-4.
-  const clusters::LinkGraph graph = clusters::LinkDepthKeypoints(nodes, view, LinkOptionsFrom(options));
-  if (by_region) return RegionLandmarks(graph, nodes, regions, view, frame, depth_features, intensity_features,
-                                        options, out);
+  const clusters::LinkGraph graph =
+      clusters::LinkDepthKeypoints(nodes, view, LinkOptionsFrom(options));
+  if (by_region)
+    return RegionLandmarks(graph, nodes, regions, view, frame, depth_features, intensity_features,
+                           options, out);
 
   // Sect. 3.2.2.
   std::vector<ClusterShape> shapes;
-  for (const std::vector<int>& members : graph.clusters) shapes.push_back(ShapeOf(members, nodes, depth_features));
+  for (const std::vector<int>& members : graph.clusters)
+    shapes.push_back(ShapeOf(members, nodes, depth_features));
   const KeypointDepths depths = DepthsOf(intensity_features, view, options.keypoint_clearance_px);
   std::vector<bool> alive(shapes.size(), true);
-  std::vector<int> owner = AssignKeypoints(shapes, alive, nodes, view, intensity_features, depths, options);
+  std::vector<int> owner =
+      AssignKeypoints(shapes, alive, nodes, view, intensity_features, depths, options);
   // Clusters with too few keypoints are no landmarks; their keypoints may still fit a neighbour.
   // Re-assigning among the survivors only adds keypoints to them, so one more pass settles it.
   const std::vector<int> first_count = CountPerCluster(owner, shapes.size());
@@ -513,16 +543,19 @@ std::vector<LandmarkCluster> ClusterLandmarks(const Frame& frame, const FeatureS
       alive[c] = false;
       dropped_any = true;
     }
-  if (dropped_any) owner = AssignKeypoints(shapes, alive, nodes, view, intensity_features, depths, options);
+  if (dropped_any)
+    owner = AssignKeypoints(shapes, alive, nodes, view, intensity_features, depths, options);
 
   std::vector<std::vector<int>> keypoints_of(shapes.size());
   for (std::size_t k = 0; k < owner.size(); ++k)
-    if (owner[k] >= 0) keypoints_of[static_cast<std::size_t>(owner[k])].push_back(static_cast<int>(k));
+    if (owner[k] >= 0)
+      keypoints_of[static_cast<std::size_t>(owner[k])].push_back(static_cast<int>(k));
   std::vector<LandmarkCluster> landmarks;
   for (std::size_t c = 0; c < shapes.size(); ++c) {
     if (!alive[c]) continue;
     landmarks.push_back(MakeLandmark(static_cast<int>(landmarks.size()), shapes[c], nodes,
-                                     std::move(keypoints_of[c]), intensity_features, depths, frame.camera));
+                                     std::move(keypoints_of[c]), intensity_features, depths,
+                                     frame.camera));
     out.linked += static_cast<int>(landmarks.back().depth_members.size());
     out.keypoints_kept += static_cast<int>(landmarks.back().keypoints.size());
   }

@@ -33,7 +33,8 @@ double UnitStepPeak(double alpha, double omega, bool vertical) {
 
 }  // namespace
 
-DepthEdgeMap DepthEdges(const cv::Mat& depth, const cv::Mat& valid, const DepthEdgeOptions& options) {
+DepthEdgeMap DepthEdges(const cv::Mat& depth, const cv::Mat& valid,
+                        const DepthEdgeOptions& options) {
   cv::Mat input(depth.size(), CV_32FC1, cv::Scalar(0));
   for (int v = 0; v < depth.rows; ++v) {
     const float* z = depth.ptr<float>(v);
@@ -52,13 +53,15 @@ DepthEdgeMap DepthEdges(const cv::Mat& depth, const cv::Mat& valid, const DepthE
   cv::ximgproc::GradientDericheY(padded, gy_padded, options.alpha, options.omega);
   const cv::Rect inner(pad, pad, input.cols, input.rows);
   const cv::Mat gx = gx_padded(inner), gy = gy_padded(inner);
-  // cv::Canny takes 16-bit gradients: one unit = 1 mm of equivalent depth step (saturating at 32 m).
+  // cv::Canny takes 16-bit gradients: one unit = 1 mm of equivalent depth step (saturating at 32
+  // m).
   constexpr double kUnitsPerMetre = 1000.0;
   cv::Mat dx, dy;
   gx.convertTo(dx, CV_16S, kUnitsPerMetre / UnitStepPeak(options.alpha, options.omega, false));
   gy.convertTo(dy, CV_16S, kUnitsPerMetre / UnitStepPeak(options.alpha, options.omega, true));
   DepthEdgeMap map;
-  cv::Canny(dx, dy, map.edges, options.low_step_m * kUnitsPerMetre, options.high_step_m * kUnitsPerMetre,
+  cv::Canny(dx, dy, map.edges, options.low_step_m * kUnitsPerMetre,
+            options.high_step_m * kUnitsPerMetre,
             /*L2gradient=*/true);
   map.normals = cv::Mat(depth.size(), CV_32FC2, cv::Scalar(0, 0));
   for (int v = 0; v < depth.rows; ++v) {

@@ -22,10 +22,11 @@ struct DepthEdgeMap {
   cv::Mat normals;  // CV_32FC2, the unit gradient direction at edge pixels ((0, 0) elsewhere)
 };
 
-/// The depth edges and their normals: Deriche gradients of the depth (invalid pixels read as 0 m, so the
-/// rim of a hole is an edge too: what lies behind a hole is unknown), then Canny's non-maximum
-/// suppression and hysteresis (cv::Canny on the given gradients). `depth` CV_32FC1 metres,
-/// `valid` CV_8UC1 or empty (= finite positive depth).
-DepthEdgeMap DepthEdges(const cv::Mat& depth, const cv::Mat& valid, const DepthEdgeOptions& options);
+/// The depth edges and their normals: Deriche gradients of the depth (invalid pixels read as 0 m,
+/// so the rim of a hole is an edge too: what lies behind a hole is unknown), then Canny's
+/// non-maximum suppression and hysteresis (cv::Canny on the given gradients). `depth` CV_32FC1
+/// metres, `valid` CV_8UC1 or empty (= finite positive depth).
+DepthEdgeMap DepthEdges(const cv::Mat& depth, const cv::Mat& valid,
+                        const DepthEdgeOptions& options);
 
 }  // namespace cairn::clusters

@@ -17,9 +17,11 @@ float StepLimit(const DepthRegionOptions& o, float z) { return o.step_m + o.step
 void FillSmall(const cv::Mat& mask, int connectivity, double max_area, cv::Mat& filled) {
   if (max_area <= 0.0) return;
   cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, connectivity, CV_32S);
+  const int n =
+      cv::connectedComponentsWithStats(mask, labels, stats, centroids, connectivity, CV_32S);
   std::vector<unsigned char> small(static_cast<std::size_t>(n), 0);
-  for (int l = 1; l < n; ++l) small[static_cast<std::size_t>(l)] = stats.at<int>(l, cv::CC_STAT_AREA) <= max_area;
+  for (int l = 1; l < n; ++l)
+    small[static_cast<std::size_t>(l)] = stats.at<int>(l, cv::CC_STAT_AREA) <= max_area;
   for (int v = 0; v < labels.rows; ++v) {
     const int* label = labels.ptr<int>(v);
     unsigned char* out = filled.ptr<unsigned char>(v);
@@ -38,19 +40,21 @@ int SplitAtNecks(const cv::Mat& open, const cv::Mat& valid, int neck_px, cv::Mat
   cv::Mat whole;
   const int components = cv::connectedComponents(open, whole, 4, CV_32S);
   cv::Mat core = open.clone();
-  FillSmall((valid != 0) & (open == 0), 8, 3.0 * side, core);    // closed specks in a surface
+  FillSmall((valid != 0) & (open == 0), 8, 3.0 * side, core);  // closed specks in a surface
   FillSmall(valid == 0, 4, 8.0 * side * side, core);           // holes without depth
-  cv::erode(core, core, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(side, side)), cv::Point(-1, -1), 1,
-            cv::BORDER_CONSTANT, cv::Scalar(0));
+  cv::erode(core, core, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(side, side)),
+            cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(0));
   core &= open;
   cv::Mat core_labels;
   const int cores = cv::connectedComponents(core, core_labels, 4, CV_32S);
   // Each pixel's nearest core pixel (Euclidean, OpenCV labels the zero pixels' components).
   cv::Mat distance, nearest;
-  cv::distanceTransform(core == 0, distance, nearest, cv::DIST_L2, cv::DIST_MASK_5, cv::DIST_LABEL_CCOMP);
+  cv::distanceTransform(core == 0, distance, nearest, cv::DIST_L2, cv::DIST_MASK_5,
+                        cv::DIST_LABEL_CCOMP);
   double most = 0.0;
   cv::minMaxLoc(nearest, nullptr, &most);
-  std::vector<int> core_of_nearest(static_cast<std::size_t>(most) + 1, 0);  // distanceTransform's label -> core
+  std::vector<int> core_of_nearest(static_cast<std::size_t>(most) + 1,
+                                   0);  // distanceTransform's label -> core
   std::vector<int> component_of_core(static_cast<std::size_t>(cores), 0);
   std::vector<int> cores_in(static_cast<std::size_t>(components), 0);
   for (int v = 0; v < core.rows; ++v)
@@ -68,7 +72,8 @@ int SplitAtNecks(const cv::Mat& open, const cv::Mat& valid, int neck_px, cv::Mat
   std::vector<int> own_label(static_cast<std::size_t>(components), 0);
   int count = cores;
   for (int w = 1; w < components; ++w)
-    if (cores_in[static_cast<std::size_t>(w)] == 0) own_label[static_cast<std::size_t>(w)] = count++;
+    if (cores_in[static_cast<std::size_t>(w)] == 0)
+      own_label[static_cast<std::size_t>(w)] = count++;
   *labels = cv::Mat(open.size(), CV_32SC1, cv::Scalar(0));
   for (int v = 0; v < open.rows; ++v)
     for (int u = 0; u < open.cols; ++u) {
@@ -101,7 +106,8 @@ int SplitAtNecks(const cv::Mat& open, const cv::Mat& valid, int neck_px, cv::Mat
 
 }  // namespace
 
-cv::Mat CreaseStrength(const cv::Mat& depth, const cv::Mat& valid, double sigma_px, bool concave_only) {
+cv::Mat CreaseStrength(const cv::Mat& depth, const cv::Mat& valid, double sigma_px,
+                       bool concave_only) {
   cv::Mat w(depth.size(), CV_32FC1, cv::Scalar(0)), m(depth.size(), CV_32FC1, cv::Scalar(0));
   for (int v = 0; v < depth.rows; ++v) {
     const float* z = depth.ptr<float>(v);
@@ -124,7 +130,8 @@ cv::Mat CreaseStrength(const cv::Mat& depth, const cv::Mat& valid, double sigma_
   for (int v = 0; v < depth.rows; ++v) {
     const float* z = depth.ptr<float>(v);
     const unsigned char* ok = valid.ptr<unsigned char>(v);
-    const float *a = wxx.ptr<float>(v), *b = wxy.ptr<float>(v), *c = wyy.ptr<float>(v), *mv = ms.ptr<float>(v);
+    const float *a = wxx.ptr<float>(v), *b = wxy.ptr<float>(v), *c = wyy.ptr<float>(v),
+                *mv = ms.ptr<float>(v);
     float* out = strength.ptr<float>(v);
     for (int u = 0; u < depth.cols; ++u)
       if (ok[u] != 0 && mv[u] > 0.9F) {  // near holes the smoothed inverse depth is not trusted
@@ -132,7 +139,8 @@ cv::Mat CreaseStrength(const cv::Mat& depth, const cv::Mat& valid, double sigma_
           // The larger eigenvalue of [a b; b c]: > 0 where 1/z curves up across some direction, a
           // valley seen from the camera (DepthRegionOptions::crease_concave_only).
           const float half_difference = 0.5F * (a[u] - c[u]);
-          const float largest = 0.5F * (a[u] + c[u]) + std::sqrt(half_difference * half_difference + b[u] * b[u]);
+          const float largest =
+              0.5F * (a[u] + c[u]) + std::sqrt(half_difference * half_difference + b[u] * b[u]);
           out[u] = std::max(largest, 0.0F) * z[u];
         } else {
           out[u] = std::sqrt(a[u] * a[u] + 2.0F * b[u] * b[u] + c[u] * c[u]) * z[u];
@@ -158,7 +166,8 @@ DepthRegions SegmentDepthRegions(const cv::Mat& depth, const cv::Mat& valid, con
       if (ok[u] == 0) continue;
       if (u + 1 < depth.cols && ok[u + 1] != 0) {
         const float far = std::max(z[u], z[u + 1]);
-        if (std::abs(z[u] - z[u + 1]) > StepLimit(options, far)) closed.at<unsigned char>(v, z[u] > z[u + 1] ? u : u + 1) = 255;
+        if (std::abs(z[u] - z[u + 1]) > StepLimit(options, far))
+          closed.at<unsigned char>(v, z[u] > z[u + 1] ? u : u + 1) = 255;
       }
       if (z_below != nullptr && ok_below[u] != 0) {
         const float far = std::max(z[u], z_below[u]);
@@ -169,8 +178,8 @@ DepthRegions SegmentDepthRegions(const cv::Mat& depth, const cv::Mat& valid, con
   }
   open.setTo(0, closed);
   if (options.crease_threshold > 0.0F)
-    open.setTo(0, CreaseStrength(depth, valid, options.crease_sigma_px, options.crease_concave_only) >
-                      options.crease_threshold);
+    open.setTo(0, CreaseStrength(depth, valid, options.crease_sigma_px,
+                                 options.crease_concave_only) > options.crease_threshold);
   DepthRegions regions;
   const int n = options.neck_px > 0 ? SplitAtNecks(open, valid, options.neck_px, &regions.labels)
                                     : cv::connectedComponents(open, regions.labels, 4, CV_32S);
@@ -182,17 +191,20 @@ DepthRegions SegmentDepthRegions(const cv::Mat& depth, const cv::Mat& valid, con
   // Relabel: drop the specks, number the rest 1..count.
   std::vector<int> relabel(static_cast<std::size_t>(n), 0);
   for (int l = 1; l < n; ++l)
-    if (area[static_cast<std::size_t>(l)] >= options.min_area_px) relabel[static_cast<std::size_t>(l)] = ++regions.count;
+    if (area[static_cast<std::size_t>(l)] >= options.min_area_px)
+      relabel[static_cast<std::size_t>(l)] = ++regions.count;
   for (int v = 0; v < regions.labels.rows; ++v) {
     int* label = regions.labels.ptr<int>(v);
-    for (int u = 0; u < regions.labels.cols; ++u) label[u] = relabel[static_cast<std::size_t>(label[u])];
+    for (int u = 0; u < regions.labels.cols; ++u)
+      label[u] = relabel[static_cast<std::size_t>(label[u])];
   }
   return regions;
 }
 
-int RegionAt(const DepthRegions& regions, const cv::Mat& depth, const Eigen::Vector2f& pixel, float z,
-             int radius_px) {
-  const int u0 = static_cast<int>(std::lround(pixel.x())), v0 = static_cast<int>(std::lround(pixel.y()));
+int RegionAt(const DepthRegions& regions, const cv::Mat& depth, const Eigen::Vector2f& pixel,
+             float z, int radius_px) {
+  const int u0 = static_cast<int>(std::lround(pixel.x())),
+            v0 = static_cast<int>(std::lround(pixel.y()));
   const cv::Mat& labels = regions.labels;
   if (u0 < 0 || v0 < 0 || u0 >= labels.cols || v0 >= labels.rows) return 0;
   if (labels.at<int>(v0, u0) > 0) return labels.at<int>(v0, u0);

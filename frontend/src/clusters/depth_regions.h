@@ -54,12 +54,13 @@ DepthRegions SegmentDepthRegions(const cv::Mat& depth, const cv::Mat& valid, con
 
 /// The crease strength |H(1/z)| * z per pixel (CV_32FC1; 0 outside `valid`), see crease_threshold;
 /// with `concave_only`, max(0, largest eigenvalue of H(1/z)) * z (crease_concave_only).
-cv::Mat CreaseStrength(const cv::Mat& depth, const cv::Mat& valid, double sigma_px, bool concave_only = false);
+cv::Mat CreaseStrength(const cv::Mat& depth, const cv::Mat& valid, double sigma_px,
+                       bool concave_only = false);
 
 /// The region under a pixel: its own label, else the label of the pixel within `radius_px` whose
 /// depth is nearest to z (keypoints on a silhouette sit on the edge that bounds their region).
 /// 0 when there is none.
-int RegionAt(const DepthRegions& regions, const cv::Mat& depth, const Eigen::Vector2f& pixel, float z,
-             int radius_px);
+int RegionAt(const DepthRegions& regions, const cv::Mat& depth, const Eigen::Vector2f& pixel,
+             float z, int radius_px);
 
 }  // namespace cairn::clusters

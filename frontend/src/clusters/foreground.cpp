@@ -24,7 +24,8 @@ float Tolerance(const SupportPlaneOptions& o, double z) {
 }
 
 // Least-squares plane (smallest eigenvector of the scatter matrix) through `points`.
-void RefinePlane(const std::vector<Eigen::Vector3d>& points, Eigen::Vector3d* normal, double* offset) {
+void RefinePlane(const std::vector<Eigen::Vector3d>& points, Eigen::Vector3d* normal,
+                 double* offset) {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (const Eigen::Vector3d& p : points) mean += p;
   mean /= static_cast<double>(points.size());
@@ -39,7 +40,8 @@ void RefinePlane(const std::vector<Eigen::Vector3d>& points, Eigen::Vector3d* no
 
 }  // namespace
 
-cv::Mat ForegroundMask(const cv::Mat& depth, const cv::Mat& valid, float min_depth_m, float max_depth_m) {
+cv::Mat ForegroundMask(const cv::Mat& depth, const cv::Mat& valid, float min_depth_m,
+                       float max_depth_m) {
   cv::Mat mask(depth.size(), CV_8UC1, cv::Scalar(0));
   for (int v = 0; v < depth.rows; ++v) {
     const float* z = depth.ptr<float>(v);
@@ -53,8 +55,8 @@ cv::Mat ForegroundMask(const cv::Mat& depth, const cv::Mat& valid, float min_dep
   return mask;
 }
 
-SupportPlane FindSupportPlane(const cv::Mat& depth, const cv::Mat& foreground, const PinholeCamera& camera,
-                              const SupportPlaneOptions& options) {
+SupportPlane FindSupportPlane(const cv::Mat& depth, const cv::Mat& foreground,
+                              const PinholeCamera& camera, const SupportPlaneOptions& options) {
   SupportPlane best;
   std::vector<Eigen::Vector3d> points;
   const int step = std::max(1, options.grid_step_px);
@@ -82,7 +84,8 @@ SupportPlane FindSupportPlane(const cv::Mat& depth, const cv::Mat& foreground, c
     int behind = 0;
     for (const Eigen::Vector3d& p : points) {
       const double s = (n.dot(p) - d) * camera_side;
-      if (s < -options.behind_factor * Tolerance(options, p.z()) && ++behind > max_behind) return true;
+      if (s < -options.behind_factor * Tolerance(options, p.z()) && ++behind > max_behind)
+        return true;
     }
     return false;
   };
@@ -103,11 +106,13 @@ SupportPlane FindSupportPlane(const cv::Mat& depth, const cv::Mat& foreground, c
   if (best_inliers < 3) return best;
   std::vector<Eigen::Vector3d> inlier_points;
   for (const Eigen::Vector3d& p : points)
-    if (std::abs(best_normal.dot(p) - best_offset) <= Tolerance(options, p.z())) inlier_points.push_back(p);
+    if (std::abs(best_normal.dot(p) - best_offset) <= Tolerance(options, p.z()))
+      inlier_points.push_back(p);
   RefinePlane(inlier_points, &best_normal, &best_offset);
   best.normal_camera = best_normal;
   best.offset_m = best_offset;
-  best.fraction = static_cast<double>(count_inliers(best_normal, best_offset)) / static_cast<double>(points.size());
+  best.fraction = static_cast<double>(count_inliers(best_normal, best_offset)) /
+                  static_cast<double>(points.size());
   best.found = best.fraction >= options.min_fraction;
   return best;
 }

@@ -12,7 +12,8 @@ namespace cairn::clusters {
 
 /// CV_8UC1, 255 where the depth is valid (`valid` non-zero, or finite positive when empty) and in
 /// [min_depth_m, max_depth_m]: the seed's binary foreground image (its Fig. 5c).
-cv::Mat ForegroundMask(const cv::Mat& depth, const cv::Mat& valid, float min_depth_m, float max_depth_m);
+cv::Mat ForegroundMask(const cv::Mat& depth, const cv::Mat& valid, float min_depth_m,
+                       float max_depth_m);
 
 struct SupportPlaneOptions {
   // A pixel is on the plane when its 3D point is within distance_m + distance_relative * z of it.
@@ -40,8 +41,8 @@ struct SupportPlane {
 
 /// The dominant plane of the foreground (RANSAC over a pixel grid, refined by least squares on its
 /// inliers), or found = false when no plane holds min_fraction of it.
-SupportPlane FindSupportPlane(const cv::Mat& depth, const cv::Mat& foreground, const PinholeCamera& camera,
-                              const SupportPlaneOptions& options);
+SupportPlane FindSupportPlane(const cv::Mat& depth, const cv::Mat& foreground,
+                              const PinholeCamera& camera, const SupportPlaneOptions& options);
 
 /// Clears the plane's pixels from `foreground` (in place); returns how many were cleared.
 int RemovePlanePixels(const cv::Mat& depth, const PinholeCamera& camera, const SupportPlane& plane,

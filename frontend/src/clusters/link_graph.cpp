@@ -22,8 +22,8 @@ struct PixelIndex::Impl {
       return false;  // let nanoflann compute it
     }
   };
-  using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, Cloud>, Cloud, 2,
-                                                   std::uint32_t>;
+  using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, Cloud>,
+                                                   Cloud, 2, std::uint32_t>;
 
   explicit Impl(const std::vector<DepthNode>& nodes) : cloud{&nodes} {
     // nanoflann refuses to build over no points.
@@ -34,7 +34,8 @@ struct PixelIndex::Impl {
   std::unique_ptr<Tree> tree;
 };
 
-PixelIndex::PixelIndex(const std::vector<DepthNode>& nodes) : impl_(std::make_unique<Impl>(nodes)) {}
+PixelIndex::PixelIndex(const std::vector<DepthNode>& nodes)
+    : impl_(std::make_unique<Impl>(nodes)) {}
 PixelIndex::~PixelIndex() = default;
 
 std::vector<int> PixelIndex::WithinRadius(const Eigen::Vector2f& pixel, float radius) const {
@@ -42,7 +43,8 @@ std::vector<int> PixelIndex::WithinRadius(const Eigen::Vector2f& pixel, float ra
   if (!impl_->tree) return found;
   std::vector<std::pair<std::uint32_t, float>> matches;
   const float query[2] = {pixel.x(), pixel.y()};
-  impl_->tree->radiusSearch(query, radius * radius, matches, nanoflann::SearchParams(32, 0.0F, false));
+  impl_->tree->radiusSearch(query, radius * radius, matches,
+                            nanoflann::SearchParams(32, 0.0F, false));
   found.reserve(matches.size());
   for (const auto& match : matches) found.push_back(static_cast<int>(match.first));
   return found;
@@ -72,8 +74,8 @@ struct ScoredNeighbour {
 
 // Checks the segments i -> candidates and appends the linked ones, scored, to `accepted`.
 void ScoreCandidates(const std::vector<DepthNode>& nodes, const DepthView& view, int i,
-                     const std::vector<int>& candidates, const LinkOptions& options, LinkGraph* graph,
-                     std::vector<ScoredNeighbour>* accepted) {
+                     const std::vector<int>& candidates, const LinkOptions& options,
+                     LinkGraph* graph, std::vector<ScoredNeighbour>* accepted) {
   for (int j : candidates) {
     if (options.link_by_region) {
       // The region decides connectivity; the rank is the change in depth (Eq. 4-5's end points).
@@ -93,10 +95,12 @@ void ScoreCandidates(const std::vector<DepthNode>& nodes, const DepthView& view,
 }
 
 std::vector<int> Best(std::vector<ScoredNeighbour> accepted, int count) {
-  std::stable_sort(accepted.begin(), accepted.end(),
-                   [](const ScoredNeighbour& a, const ScoredNeighbour& b) { return a.score < b.score; });
+  std::stable_sort(
+      accepted.begin(), accepted.end(),
+      [](const ScoredNeighbour& a, const ScoredNeighbour& b) { return a.score < b.score; });
   std::vector<int> best;
-  for (std::size_t k = 0; k < accepted.size() && static_cast<int>(k) < count; ++k) best.push_back(accepted[k].node);
+  for (std::size_t k = 0; k < accepted.size() && static_cast<int>(k) < count; ++k)
+    best.push_back(accepted[k].node);
   return best;
 }
 
@@ -104,7 +108,8 @@ std::vector<int> Best(std::vector<ScoredNeighbour> accepted, int count) {
 // + window_step_px, ... window_max_px) until it holds links_per_keypoint neighbours among
 // `candidates` (sorted nearest first) reached along depth-continuous segments; returns all the
 // neighbours accepted in that window, scored.
-std::vector<ScoredNeighbour> GrowAndCheck(const std::vector<DepthNode>& nodes, const DepthView& view, int i,
+std::vector<ScoredNeighbour> GrowAndCheck(const std::vector<DepthNode>& nodes,
+                                          const DepthView& view, int i,
                                           const std::vector<WindowNeighbour>& candidates,
                                           const LinkOptions& options, LinkGraph* graph) {
   std::vector<ScoredNeighbour> accepted;
@@ -112,9 +117,12 @@ std::vector<ScoredNeighbour> GrowAndCheck(const std::vector<DepthNode>& nodes, c
   float r = std::min(options.window_initial_px, options.window_max_px);
   while (next < candidates.size()) {
     std::vector<int> ring;
-    for (; next < candidates.size() && candidates[next].half_side <= r; ++next) ring.push_back(candidates[next].node);
+    for (; next < candidates.size() && candidates[next].half_side <= r; ++next)
+      ring.push_back(candidates[next].node);
     ScoreCandidates(nodes, view, i, ring, options, graph, &accepted);
-    if (static_cast<int>(accepted.size()) >= options.links_per_keypoint || r >= options.window_max_px) break;
+    if (static_cast<int>(accepted.size()) >= options.links_per_keypoint ||
+        r >= options.window_max_px)
+      break;
     r = std::min(r + options.window_step_px, options.window_max_px);
   }
   return accepted;
@@ -171,8 +179,9 @@ std::vector<std::vector<int>> ConnectedComponents(const std::vector<std::vector<
 
 }  // namespace
 
-std::vector<WindowNeighbour> NeighboursByDistance(const PixelIndex& index, const std::vector<DepthNode>& nodes,
-                                                  int i, float max_half_side) {
+std::vector<WindowNeighbour> NeighboursByDistance(const PixelIndex& index,
+                                                  const std::vector<DepthNode>& nodes, int i,
+                                                  float max_half_side) {
   // One radius search covers the largest window (its circumscribed circle); growing the square is
   // then a matter of how far down the Chebyshev-sorted list to go.
   const Eigen::Vector2f& centre = nodes[i].pixel;
@@ -204,7 +213,8 @@ std::vector<DepthNode> MergeCloseNodes(const std::vector<DepthNode>& nodes, floa
       if (std::abs(nodes[j].z - node.z) > max_depth_difference_m) continue;
       merged_away[j] = true;
       node.duplicates.push_back(nodes[j].feature);
-      node.duplicates.insert(node.duplicates.end(), nodes[j].duplicates.begin(), nodes[j].duplicates.end());
+      node.duplicates.insert(node.duplicates.end(), nodes[j].duplicates.begin(),
+                             nodes[j].duplicates.end());
     }
     merged.push_back(std::move(node));
   }
@@ -232,10 +242,12 @@ LinkGraph LinkDepthKeypoints(const std::vector<DepthNode>& nodes, const DepthVie
       // Candidates: keypoints in no region yet, and members of this one not linked to i yet (Eq. 7
       // counts a member's connections to the others).
       std::vector<WindowNeighbour> candidates;
-      for (const WindowNeighbour& w : NeighboursByDistance(index, nodes, i, options.window_max_px)) {
+      for (const WindowNeighbour& w :
+           NeighboursByDistance(index, nodes, i, options.window_max_px)) {
         const bool fresh = grown_from[w.node] < 0;
-        const bool member = grown_from[w.node] == start &&
-                            !std::binary_search(graph.links[i].begin(), graph.links[i].end(), w.node);
+        const bool member =
+            grown_from[w.node] == start &&
+            !std::binary_search(graph.links[i].begin(), graph.links[i].end(), w.node);
         if (fresh || member) candidates.push_back(w);
       }
       std::vector<ScoredNeighbour> fresh, members;
@@ -252,8 +264,10 @@ LinkGraph LinkDepthKeypoints(const std::vector<DepthNode>& nodes, const DepthVie
   std::vector<bool> had_links(nodes.size());
   for (std::size_t i = 0; i < nodes.size(); ++i) had_links[i] = !graph.links[i].empty();
   PruneWeakMembers(graph.links, options.min_connections);
-  for (std::size_t i = 0; i < nodes.size(); ++i) graph.pruned += had_links[i] && graph.links[i].empty() ? 1 : 0;
-  graph.clusters = ConnectedComponents(graph.links, options.min_cluster_members, options.min_connections <= 0);
+  for (std::size_t i = 0; i < nodes.size(); ++i)
+    graph.pruned += had_links[i] && graph.links[i].empty() ? 1 : 0;
+  graph.clusters =
+      ConnectedComponents(graph.links, options.min_cluster_members, options.min_connections <= 0);
   return graph;
 }
 

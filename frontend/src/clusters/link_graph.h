@@ -17,7 +17,7 @@ struct DepthNode {
   // Where the node's depth was read (DepthUnder's source pixel: the keypoint's pixel, or the
   // foreground neighbour that lent it its depth); segments start here.
   Eigen::Vector2f pixel = Eigen::Vector2f::Zero();
-  float z = 0.0F;    // metres (DepthUnder)
+  float z = 0.0F;  // metres (DepthUnder)
   // Further keypoints that read their depth at the same pixel (SIFT repeats a keypoint for each
   // dominant orientation); they share the node, so that a keypoint is not its own neighbour.
   std::vector<int> duplicates;
@@ -73,8 +73,9 @@ struct WindowNeighbour {
 };
 
 /// The nodes within a window of half-side `max_half_side` around node i, nearest first.
-std::vector<WindowNeighbour> NeighboursByDistance(const PixelIndex& index, const std::vector<DepthNode>& nodes,
-                                                  int i, float max_half_side);
+std::vector<WindowNeighbour> NeighboursByDistance(const PixelIndex& index,
+                                                  const std::vector<DepthNode>& nodes, int i,
+                                                  float max_half_side);
 
 /// Keypoints of the depth image come in clumps (SIFT finds a corner at several scales and
 /// orientations); a clump is one sample point of the surface, not a cluster of its own. Nodes

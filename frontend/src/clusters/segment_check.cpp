@@ -30,7 +30,8 @@ cv::Point RoundPixel(const Eigen::Vector2f& p) {
 // Does a segment with unit direction `direction` cross the edge at pixel (u, v)? Without normals
 // every edge pixel is crossed; with them, only when the segment runs within the crossing angle of
 // the edge's normal (|cos| of the angle to the normal >= min_cos).
-bool CrossesEdgeAt(const DepthView& view, int u, int v, const Eigen::Vector2f& direction, float min_cos) {
+bool CrossesEdgeAt(const DepthView& view, int u, int v, const Eigen::Vector2f& direction,
+                   float min_cos) {
   if (!IsEdge(view.edges, u, v)) return false;
   if (view.edge_normals.empty()) return true;
   const cv::Vec2f n = view.edge_normals.at<cv::Vec2f>(v, u);
@@ -90,7 +91,8 @@ float DepthUnder(const DepthView& view, const Eigen::Vector2f& pixel, Eigen::Vec
         }
       }
   }
-  if (source != nullptr) *source = Eigen::Vector2f(static_cast<float>(from.x), static_cast<float>(from.y));
+  if (source != nullptr)
+    *source = Eigen::Vector2f(static_cast<float>(from.x), static_cast<float>(from.y));
   return nearest;
 }
 
@@ -110,7 +112,8 @@ SegmentCheck CheckSegment(const DepthView& view, const Eigen::Vector2f& a, float
   const float min_cos = std::cos(options.crossing_angle_deg * kPi / 180.0F);
 
   const float length = (b - a).norm();
-  const Eigen::Vector2f direction = length > 0.0F ? Eigen::Vector2f((b - a) / length) : Eigen::Vector2f::Zero();
+  const Eigen::Vector2f direction =
+      length > 0.0F ? Eigen::Vector2f((b - a) / length) : Eigen::Vector2f::Zero();
   const float spacing = std::max(options.sample_spacing_px, 1e-3F);
   const int steps = std::max(1, static_cast<int>(std::ceil(length / spacing)));
   int missing = 0;
@@ -122,8 +125,9 @@ SegmentCheck CheckSegment(const DepthView& view, const Eigen::Vector2f& a, float
     const float t = static_cast<float>(k) / static_cast<float>(steps);
     const cv::Point p = RoundPixel(a + t * (b - a));
     if (p == previous || p == pb) continue;  // short steps revisit pixels
-    const bool near_end = t * length < options.endpoint_margin_px ||
-                          (margin_at_b == MarginAtB::kYes && (1.0F - t) * length < options.endpoint_margin_px);
+    const bool near_end =
+        t * length < options.endpoint_margin_px ||
+        (margin_at_b == MarginAtB::kYes && (1.0F - t) * length < options.endpoint_margin_px);
     if (!near_end && !view.edges.empty() &&
         (CrossesEdgeAt(view, p.x, p.y, direction, min_cos) ||
          DiagonalStepCrossesEdge(view, previous, p, direction, min_cos))) {
@@ -153,7 +157,8 @@ SegmentCheck CheckSegment(const DepthView& view, const Eigen::Vector2f& a, float
     deviation_sum += deviation;
     deviation_squares += static_cast<double>(deviation) * deviation;
     const bool steps_away =
-        step_test && deviation > Tolerance(options.step_threshold_m, options.step_threshold_relative, z_interpolated);
+        step_test && deviation > Tolerance(options.step_threshold_m,
+                                           options.step_threshold_relative, z_interpolated);
     step_run = steps_away ? step_run + 1 : 0;
     if (step_run >= min_run) {
       result.verdict = SegmentVerdict::kDepthStep;
@@ -165,7 +170,8 @@ SegmentCheck CheckSegment(const DepthView& view, const Eigen::Vector2f& a, float
     result.verdict = SegmentVerdict::kOutsideDepthBand;
     return result;
   }
-  if (static_cast<float>(missing) > options.max_missing_fraction * static_cast<float>(result.samples)) {
+  if (static_cast<float>(missing) >
+      options.max_missing_fraction * static_cast<float>(result.samples)) {
     result.verdict = SegmentVerdict::kMissingDepth;
     return result;
   }
@@ -175,7 +181,8 @@ SegmentCheck CheckSegment(const DepthView& view, const Eigen::Vector2f& a, float
     result.rms_deviation_m = static_cast<float>(std::sqrt(deviation_squares / with_depth));
   }
   const float rms_limit = Tolerance(options.rms_threshold_m, options.rms_threshold_relative, z_max);
-  if (rms_limit > 0.0F && result.rms_deviation_m > rms_limit) result.verdict = SegmentVerdict::kRoughPath;
+  if (rms_limit > 0.0F && result.rms_deviation_m > rms_limit)
+    result.verdict = SegmentVerdict::kRoughPath;
   return result;
 }
 

@@ -58,6 +58,7 @@ SegmentCheck CheckSegment(const DepthView& view, const Eigen::Vector2f& a, float
 /// of the 3x3 neighbourhood, as FeatureDetector attaches it (the nearer surface owns a corner).
 /// Returns 0 when there is none or the pixel is outside the image. `source`, if given, receives the
 /// pixel the depth was read at (the keypoint's rounded pixel, or the neighbour's).
-float DepthUnder(const DepthView& view, const Eigen::Vector2f& pixel, Eigen::Vector2f* source = nullptr);
+float DepthUnder(const DepthView& view, const Eigen::Vector2f& pixel,
+                 Eigen::Vector2f* source = nullptr);
 
 }  // namespace cairn::clusters

@@ -17,7 +17,8 @@ struct ClusterMembership {
 };
 
 /// Throws InputError when a cluster names a keypoint outside [0, keypoint_count).
-ClusterMembership MembershipOf(const std::vector<LandmarkCluster>& clusters, std::size_t keypoint_count);
+ClusterMembership MembershipOf(const std::vector<LandmarkCluster>& clusters,
+                               std::size_t keypoint_count);
 
 /// Throws InputError when a feature set's keypoint and descriptor counts differ, or the two sets'
 /// descriptor types differ.
@@ -27,8 +28,8 @@ void CheckCompatible(const FeatureSet& a, const FeatureSet& b);
 using ClusterVotes = std::map<std::pair<int, int>, std::vector<KeypointMatch>>;
 
 /// Removes the votes between two weak clusters (LandmarkCluster::weak): no landmark on either side.
-void DropWeakPairs(const std::vector<LandmarkCluster>& clusters_a, const std::vector<LandmarkCluster>& clusters_b,
-                   ClusterVotes* votes);
+void DropWeakPairs(const std::vector<LandmarkCluster>& clusters_a,
+                   const std::vector<LandmarkCluster>& clusters_b, ClusterVotes* votes);
 
 /// Seed 000 Sect. 3.3: a cluster of a is associated with the cluster of b that most of its votes
 /// name, when they are at least min_votes and (mutual) that cluster's best partner is a as well.
@@ -36,7 +37,7 @@ void DropWeakPairs(const std::vector<LandmarkCluster>& clusters_a, const std::ve
 /// votes that support no association, out of result->candidate_matches). `shared_b`: clusters of b
 /// that another association already holds; a cluster of a may be associated with one of them
 /// without being its best partner.
-void AssociateByVotes(const ClusterVotes& votes, int min_votes, bool mutual, ClusterMatchResult* result,
-                      const std::set<int>* shared_b = nullptr);
+void AssociateByVotes(const ClusterVotes& votes, int min_votes, bool mutual,
+                      ClusterMatchResult* result, const std::set<int>* shared_b = nullptr);
 
 }  // namespace cairn::internal

@@ -16,7 +16,8 @@ namespace {
 
 // The downsampled range image: per block, the median of the valid depths (robust to the flying
 // pixels at edges); 0 where a block has no valid depth.
-cv::Mat DownsampleDepth(const cv::Mat& depth, const cv::Mat& valid, int factor, float min_d, float max_d) {
+cv::Mat DownsampleDepth(const cv::Mat& depth, const cv::Mat& valid, int factor, float min_d,
+                        float max_d) {
   cv::Mat small(depth.rows / factor, depth.cols / factor, CV_32FC1, cv::Scalar(0));
   std::vector<float> block;
   block.reserve(static_cast<std::size_t>(factor * factor));
@@ -25,13 +26,16 @@ cv::Mat DownsampleDepth(const cv::Mat& depth, const cv::Mat& valid, int factor, 
       block.clear();
       for (int dr = 0; dr < factor; ++dr) {
         const float* d = depth.ptr<float>(r * factor + dr) + c * factor;
-        const unsigned char* ok = valid.empty() ? nullptr : valid.ptr<unsigned char>(r * factor + dr) + c * factor;
+        const unsigned char* ok =
+            valid.empty() ? nullptr : valid.ptr<unsigned char>(r * factor + dr) + c * factor;
         for (int dc = 0; dc < factor; ++dc)
-          if ((ok == nullptr || ok[dc] != 0) && d[dc] >= min_d && d[dc] <= max_d && std::isfinite(d[dc]))
+          if ((ok == nullptr || ok[dc] != 0) && d[dc] >= min_d && d[dc] <= max_d &&
+              std::isfinite(d[dc]))
             block.push_back(d[dc]);
       }
       if (2 * block.size() < static_cast<std::size_t>(factor * factor)) continue;  // mostly empty
-      std::nth_element(block.begin(), block.begin() + static_cast<long>(block.size() / 2), block.end());
+      std::nth_element(block.begin(), block.begin() + static_cast<long>(block.size() / 2),
+                       block.end());
       small.at<float>(r, c) = block[block.size() / 2];
     }
   return small;
@@ -93,7 +97,8 @@ DsigFeatures ComputeDsig(const cv::Mat& depth, const cv::Mat& valid, const Pinho
     throw InputError("dSig: depth must be a non-empty CV_32FC1 image (metres)");
   if (!valid.empty() && (valid.size() != depth.size() || valid.type() != CV_8UC1))
     throw InputError("dSig: the validity mask must be CV_8UC1 of the depth's size");
-  if (options.downsample < 1 || options.grid_stride < 1 || options.bins < 1 || !(options.radius_m > 0))
+  if (options.downsample < 1 || options.grid_stride < 1 || options.bins < 1 ||
+      !(options.radius_m > 0))
     throw InputError("dSig: downsample, grid_stride, bins and radius_m must be positive");
   const int f = options.downsample;
   const cv::Mat small = DownsampleDepth(depth, valid, f, options.min_depth_m, options.max_depth_m);
@@ -149,15 +154,17 @@ DsigIndex::DsigIndex(const DsigFeatures& features) : impl_(std::make_unique<Impl
   impl_->signatures = features.signatures;
   const internal::ScopedFlannSeed seed;  // the trees depend on the signatures only
   if (!impl_->signatures.empty())
-    impl_->index = std::make_unique<cv::flann::Index>(impl_->signatures, cv::flann::KDTreeIndexParams(4),
-                                                      cvflann::FLANN_DIST_L1);
+    impl_->index = std::make_unique<cv::flann::Index>(
+        impl_->signatures, cv::flann::KDTreeIndexParams(4), cvflann::FLANN_DIST_L1);
 }
 DsigIndex::DsigIndex(DsigIndex&&) noexcept = default;
 DsigIndex& DsigIndex::operator=(DsigIndex&&) noexcept = default;
 DsigIndex::~DsigIndex() = default;
 
 int DsigIndex::size() const { return impl_ ? impl_->signatures.rows : 0; }
-int DsigIndex::bins() const { return impl_ && !impl_->signatures.empty() ? impl_->signatures.cols : 0; }
+int DsigIndex::bins() const {
+  return impl_ && !impl_->signatures.empty() ? impl_->signatures.cols : 0;
+}
 
 void DsigIndex::Nearest(const cv::Mat& queries, int k, cv::Mat* indices, cv::Mat* distances) const {
   if (size() == 0 || queries.empty() || k < 1) {
@@ -168,7 +175,8 @@ void DsigIndex::Nearest(const cv::Mat& queries, int k, cv::Mat* indices, cv::Mat
   impl_->index->knnSearch(queries, *indices, *distances, k, cv::flann::SearchParams(64));
 }
 
-std::vector<KeypointMatch> MatchDsig(const DsigFeatures& a, const DsigIndex& b, const DsigOptions& options) {
+std::vector<KeypointMatch> MatchDsig(const DsigFeatures& a, const DsigIndex& b,
+                                     const DsigOptions& options) {
   std::vector<KeypointMatch> matches;
   if (a.signatures.empty() || b.size() == 0) return matches;
   if (a.signatures.cols != b.bins()) throw InputError("dSig: signatures of different lengths");
@@ -188,7 +196,8 @@ std::vector<KeypointMatch> MatchDsig(const DsigFeatures& a, const DsigIndex& b, 
       const float emd = distances.at<float>(i, j) / bins;
       if (emd <= options.max_emd_m) candidates.push_back({i, target, emd});
     }
-  std::sort(candidates.begin(), candidates.end(), [](const Candidate& x, const Candidate& y) { return x.emd < y.emd; });
+  std::sort(candidates.begin(), candidates.end(),
+            [](const Candidate& x, const Candidate& y) { return x.emd < y.emd; });
   std::vector<bool> used_a(static_cast<std::size_t>(a.signatures.rows), false);
   std::vector<bool> used_b(static_cast<std::size_t>(b.size()), false);
   for (const Candidate& c : candidates) {
@@ -199,9 +208,11 @@ std::vector<KeypointMatch> MatchDsig(const DsigFeatures& a, const DsigIndex& b, 
   return matches;
 }
 
-std::vector<KeypointMatch> MatchDsig(const DsigFeatures& a, const DsigFeatures& b, const DsigOptions& options) {
+std::vector<KeypointMatch> MatchDsig(const DsigFeatures& a, const DsigFeatures& b,
+                                     const DsigOptions& options) {
   if (a.signatures.empty() || b.signatures.empty()) return {};
-  if (a.signatures.cols != b.signatures.cols) throw InputError("dSig: signatures of different lengths");
+  if (a.signatures.cols != b.signatures.cols)
+    throw InputError("dSig: signatures of different lengths");
   return MatchDsig(a, DsigIndex(b), options);
 }
 

@@ -10,7 +10,7 @@
 
 namespace cairn {
 
-const char* DetectorName(DetectorKind kind) {
+const char* ToString(DetectorKind kind) {
   switch (kind) {
     case DetectorKind::kSift:
       return "sift";
@@ -22,10 +22,10 @@ const char* DetectorName(DetectorKind kind) {
   return "unknown";
 }
 
-DetectorKind ParseDetectorKind(const std::string& name) {
+std::optional<DetectorKind> DetectorKindFromString(const std::string& text) {
   for (DetectorKind k : {DetectorKind::kSift, DetectorKind::kOrb, DetectorKind::kAkaze})
-    if (name == DetectorName(k)) return k;
-  throw InputError("unknown detector '" + name + "' (expected sift, orb or akaze)");
+    if (text == ToString(k)) return k;
+  return std::nullopt;
 }
 
 struct FeatureDetector::Impl {
@@ -38,7 +38,8 @@ cv::Ptr<cv::Feature2D> MakeFeature2D(const FeatureOptions& o) {
   switch (o.detector) {
     case DetectorKind::kSift: {  // a spread or prioritised budget is selected among the detections
       int n = o.max_features;
-      if (o.max_features > 0 && o.spread_cell_px > 0) n = 0;
+      if (o.max_features > 0 && o.spread_cell_px > 0)
+        n = 0;
       else if (o.max_features > 0 && o.priority_features > 0)
         n = o.priority_candidates > 0 ? std::max(o.priority_candidates, o.max_features) : 0;
       return cv::SIFT::create(n, 3, o.sift_contrast_threshold);
@@ -84,8 +85,8 @@ bool DepthAt(const cv::Mat& depth, const cv::Mat& valid, const cv::Point2f& p, f
 // The indices of the keypoints kept, at most `budget` (FeatureOptions::spread_cell_px): with
 // cell_px > 0, the strongest of each cell_px square cell of the image first, up to an equal share
 // of the budget, then the strongest of the rest; with cell_px <= 0, the strongest.
-std::vector<int> SelectKeypoints(const std::vector<cv::KeyPoint>& keypoints, int budget, cv::Size image,
-                                 double cell_px) {
+std::vector<int> SelectKeypoints(const std::vector<cv::KeyPoint>& keypoints, int budget,
+                                 cv::Size image, double cell_px) {
   std::vector<int> order(keypoints.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
   // Ties broken by index, so the selection does not depend on the sort's implementation.
@@ -123,8 +124,8 @@ std::vector<int> SelectKeypoints(const std::vector<cv::KeyPoint>& keypoints, int
 
 // Appends to `selected` the strongest keypoints inside `priority` (CV_8UC1, at the keypoints'
 // scale) not selected yet, at most `extra` (FeatureOptions::priority_features).
-void AddPriorityKeypoints(const std::vector<cv::KeyPoint>& keypoints, const cv::Mat& priority, int extra,
-                          std::vector<int>* selected) {
+void AddPriorityKeypoints(const std::vector<cv::KeyPoint>& keypoints, const cv::Mat& priority,
+                          int extra, std::vector<int>* selected) {
   if (priority.empty() || extra <= 0) return;
   std::vector<bool> kept(keypoints.size(), false);
   for (int i : *selected) kept[static_cast<std::size_t>(i)] = true;
@@ -138,7 +139,8 @@ void AddPriorityKeypoints(const std::vector<cv::KeyPoint>& keypoints, const cv::
   }
   std::stable_sort(candidates.begin(), candidates.end(),
                    [&](int a, int b) { return keypoints[a].response > keypoints[b].response; });
-  if (static_cast<int>(candidates.size()) > extra) candidates.resize(static_cast<std::size_t>(extra));
+  if (static_cast<int>(candidates.size()) > extra)
+    candidates.resize(static_cast<std::size_t>(extra));
   selected->insert(selected->end(), candidates.begin(), candidates.end());
 }
 
@@ -149,9 +151,9 @@ void CheckImages(const cv::Mat& grey, const cv::Mat& mask, const cv::Mat& depth,
     throw InputError("feature detection: the image must be 8-bit grey (CV_8UC1)");
   auto same_size = [&](const cv::Mat& m, const char* name) {
     if (!m.empty() && m.size() != grey.size())
-      throw InputError(std::string("feature detection: ") + name + " is " +
-                       std::to_string(m.cols) + "x" + std::to_string(m.rows) + ", the image " +
-                       std::to_string(grey.cols) + "x" + std::to_string(grey.rows));
+      throw InputError(std::string("feature detection: ") + name + " is " + std::to_string(m.cols) +
+                       "x" + std::to_string(m.rows) + ", the image " + std::to_string(grey.cols) +
+                       "x" + std::to_string(grey.rows));
   };
   same_size(mask, "the mask");
   same_size(priority, "the priority mask");
@@ -173,8 +175,10 @@ FeatureDetector::FeatureDetector(const FeatureOptions& options)
     : options_(options), impl_(std::make_unique<Impl>()) {
   if (options.max_features < 0) throw InputError("feature options: max_features must be >= 0");
   if (options.spread_cell_px < 0) throw InputError("feature options: spread_cell_px must be >= 0");
-  if (options.priority_features < 0) throw InputError("feature options: priority_features must be >= 0");
-  if (options.priority_candidates < 0) throw InputError("feature options: priority_candidates must be >= 0");
+  if (options.priority_features < 0)
+    throw InputError("feature options: priority_features must be >= 0");
+  if (options.priority_candidates < 0)
+    throw InputError("feature options: priority_candidates must be >= 0");
   if (!(options.detection_scale > 0.05 && options.detection_scale <= 1.0))
     throw InputError("feature options: detection_scale must be in (0.05, 1]");
   impl_->feature2d = MakeFeature2D(options);
@@ -199,18 +203,21 @@ FeatureSet FeatureDetector::Detect(const cv::Mat& grey, const cv::Mat& mask, con
   // pyramid). With priority_candidates, the strongest candidates are described in one pass and
   // selected below (as AKAZE, which describes everything).
   const bool two_pass =
-      sift && capped && (spread || (options_.priority_features > 0 && options_.priority_candidates == 0));
+      sift && capped &&
+      (spread || (options_.priority_features > 0 && options_.priority_candidates == 0));
   const bool select_after = capped && (options_.detector == DetectorKind::kAkaze ||
                                        (sift && !two_pass && options_.priority_features > 0));
   std::size_t primary = 0;  // the keypoints before the priority ones (Keypoint::priority)
-  auto detect_and_compute = [&](const cv::Mat& image, const cv::Mat& image_mask, const cv::Mat& image_priority) {
+  auto detect_and_compute = [&](const cv::Mat& image, const cv::Mat& image_mask,
+                                const cv::Mat& image_priority) {
     if (!two_pass) {
       impl_->feature2d->detectAndCompute(image, image_mask, cv_keypoints, descriptors);
       return;
     }
     std::vector<cv::KeyPoint> all;
     impl_->feature2d->detect(image, all, image_mask);
-    std::vector<int> order = SelectKeypoints(all, options_.max_features, image.size(), options_.spread_cell_px * scale);
+    std::vector<int> order =
+        SelectKeypoints(all, options_.max_features, image.size(), options_.spread_cell_px * scale);
     primary = order.size();
     AddPriorityKeypoints(all, image_priority, options_.priority_features, &order);
     for (int i : order) cv_keypoints.push_back(all[static_cast<std::size_t>(i)]);
@@ -220,7 +227,8 @@ FeatureSet FeatureDetector::Detect(const cv::Mat& grey, const cv::Mat& mask, con
     cv::Mat small_grey, small_mask, small_priority;
     cv::resize(grey, small_grey, cv::Size(), scale, scale, cv::INTER_AREA);
     if (!mask.empty()) cv::resize(mask, small_mask, small_grey.size(), 0, 0, cv::INTER_NEAREST);
-    if (prioritised) cv::resize(priority, small_priority, small_grey.size(), 0, 0, cv::INTER_NEAREST);
+    if (prioritised)
+      cv::resize(priority, small_priority, small_grey.size(), 0, 0, cv::INTER_NEAREST);
     detect_and_compute(small_grey, small_mask, small_priority);
     // Pixel centres: u_full = (u_small + 0.5) / scale - 0.5.
     for (cv::KeyPoint& k : cv_keypoints) {
@@ -236,10 +244,11 @@ FeatureSet FeatureDetector::Detect(const cv::Mat& grey, const cv::Mat& mask, con
     // AKAZE has no cap of its own, SIFT's candidates are more than the budget: keep the strongest
     // responses (spread over the image when asked; the keypoints are at full resolution here), then
     // the strongest of the rest inside the priority mask.
-    std::vector<int> order =
-        SelectKeypoints(cv_keypoints, options_.max_features, grey.size(), spread ? options_.spread_cell_px : 0.0);
+    std::vector<int> order = SelectKeypoints(cv_keypoints, options_.max_features, grey.size(),
+                                             spread ? options_.spread_cell_px : 0.0);
     primary = order.size();
-    if (prioritised) AddPriorityKeypoints(cv_keypoints, priority, options_.priority_features, &order);
+    if (prioritised)
+      AddPriorityKeypoints(cv_keypoints, priority, options_.priority_features, &order);
     std::vector<cv::KeyPoint> kept;
     cv::Mat kept_desc(static_cast<int>(order.size()), descriptors.cols, descriptors.type());
     for (std::size_t i = 0; i < order.size(); ++i) {

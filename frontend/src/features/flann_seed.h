@@ -17,7 +17,9 @@ namespace cairn::internal {
 /// rest of the program sees no difference.
 class ScopedFlannSeed {
  public:
-  explicit ScopedFlannSeed(std::uint64_t seed = 0x5EEDF1A2ULL) : saved_(cv::theRNG()) { cv::theRNG() = cv::RNG(seed); }
+  explicit ScopedFlannSeed(std::uint64_t seed = 0x5EEDF1A2ULL) : saved_(cv::theRNG()) {
+    cv::theRNG() = cv::RNG(seed);
+  }
   ~ScopedFlannSeed() { cv::theRNG() = saved_; }
   ScopedFlannSeed(const ScopedFlannSeed&) = delete;
   ScopedFlannSeed& operator=(const ScopedFlannSeed&) = delete;

@@ -25,7 +25,8 @@ namespace {
 // The clustered keypoints of view b with depth, by their projection into b (a kd-tree, nanoflann).
 class ProjectedKeypoints {
  public:
-  ProjectedKeypoints(const FeatureSet& features, const std::vector<int>& clustered, const PinholeCamera& camera)
+  ProjectedKeypoints(const FeatureSet& features, const std::vector<int>& clustered,
+                     const PinholeCamera& camera)
       : cloud_{&pixels_} {
     for (int k : clustered) {
       const Keypoint& keypoint = features.keypoints[static_cast<std::size_t>(k)];
@@ -40,12 +41,14 @@ class ProjectedKeypoints {
 
   // Keypoints (indices into the view's features) whose projection lies within radius_px of `pixel`
   // and whose depth lies within depth_tolerance_m of `depth`.
-  std::vector<int> Near(const Eigen::Vector2f& pixel, float radius_px, double depth, double depth_tolerance_m) const {
+  std::vector<int> Near(const Eigen::Vector2f& pixel, float radius_px, double depth,
+                        double depth_tolerance_m) const {
     std::vector<int> near;
     if (!tree_) return near;
     std::vector<std::pair<std::uint32_t, float>> found;
     const float query[2] = {pixel.x(), pixel.y()};
-    tree_->radiusSearch(query, radius_px * radius_px, found, nanoflann::SearchParams(32, 0.0F, false));
+    tree_->radiusSearch(query, radius_px * radius_px, found,
+                        nanoflann::SearchParams(32, 0.0F, false));
     for (const auto& [i, squared_distance] : found)
       if (std::abs(depths_[i] - depth) <= depth_tolerance_m) near.push_back(keypoints_[i]);
     return near;
@@ -63,8 +66,8 @@ class ProjectedKeypoints {
       return false;  // let nanoflann compute it
     }
   };
-  using Tree =
-      nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, Cloud>, Cloud, 2, std::uint32_t>;
+  using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, Cloud>,
+                                                   Cloud, 2, std::uint32_t>;
 
   std::vector<int> keypoints_;
   std::vector<Eigen::Vector2f> pixels_;
@@ -78,18 +81,22 @@ class ProjectedKeypoints {
 ClusterMatchResult MatchClustersWithMotion(const FeatureSet& features_a,
                                            const std::vector<LandmarkCluster>& clusters_a,
                                            const FeatureSet& features_b,
-                                           const std::vector<LandmarkCluster>& clusters_b, const Pose3& T_b_a,
-                                           const PinholeCamera& camera_b, const ClusterMatchResult& appearance,
+                                           const std::vector<LandmarkCluster>& clusters_b,
+                                           const Pose3& T_b_a, const PinholeCamera& camera_b,
+                                           const ClusterMatchResult& appearance,
                                            const GuidedClusterMatchOptions& options) {
   internal::CheckCompatible(features_a, features_b);
-  const internal::ClusterMembership membership_a = internal::MembershipOf(clusters_a, features_a.size());
-  const internal::ClusterMembership membership_b = internal::MembershipOf(clusters_b, features_b.size());
+  const internal::ClusterMembership membership_a =
+      internal::MembershipOf(clusters_a, features_a.size());
+  const internal::ClusterMembership membership_b =
+      internal::MembershipOf(clusters_b, features_b.size());
   ClusterMatchResult result;
   if (membership_a.keypoints.empty() || membership_b.keypoints.empty()) return result;
   const ProjectedKeypoints projected_b(features_b, membership_b.keypoints, camera_b);
   const int norm = features_a.BinaryDescriptors() ? cv::NORM_HAMMING : cv::NORM_L2;
   auto descriptor_distance = [&](int a, int b) {
-    return static_cast<float>(cv::norm(features_a.descriptors.row(a), features_b.descriptors.row(b), norm));
+    return static_cast<float>(
+        cv::norm(features_a.descriptors.row(a), features_b.descriptors.row(b), norm));
   };
   // The clustered keypoints of b within radius_px of where keypoint a must appear (and at its
   // depth).
@@ -98,7 +105,8 @@ ClusterMatchResult MatchClustersWithMotion(const FeatureSet& features_a,
     if (!keypoint.has_depth) return {};
     const Eigen::Vector3d p_b = T_b_a * keypoint.point_camera;
     if (p_b.z() <= 0.0) return {};
-    const double tolerance = options.depth_tolerance_m + options.depth_tolerance_per_m2 * p_b.z() * p_b.z();
+    const double tolerance =
+        options.depth_tolerance_m + options.depth_tolerance_per_m2 * p_b.z() * p_b.z();
     return projected_b.Near(camera_b.Project(p_b).cast<float>(), radius_px, p_b.z(), tolerance);
   };
   auto candidates = [&](int a) { return near_prediction(a, options.window_px); };
@@ -106,13 +114,14 @@ ClusterMatchResult MatchClustersWithMotion(const FeatureSet& features_a,
   for (const ClusterMatch& association : appearance.clusters) {
     if (association.cluster_a < 0 || association.cluster_a >= static_cast<int>(clusters_a.size()) ||
         association.cluster_b < 0 || association.cluster_b >= static_cast<int>(clusters_b.size()))
-      throw InputError("guided matching: the appearance association " + std::to_string(association.cluster_a) +
-                       " -> " + std::to_string(association.cluster_b) + " names a cluster out of range");
+      throw InputError("guided matching: the appearance association " +
+                       std::to_string(association.cluster_a) + " -> " +
+                       std::to_string(association.cluster_b) + " names a cluster out of range");
     for (const KeypointMatch& m : association.matches)
       if (m.a < 0 || m.a >= static_cast<int>(features_a.size()) || m.b < 0 ||
           m.b >= static_cast<int>(features_b.size()))
-        throw InputError("guided matching: an appearance match names keypoint " + std::to_string(m.a) + " -> " +
-                         std::to_string(m.b) + ", out of range");
+        throw InputError("guided matching: an appearance match names keypoint " +
+                         std::to_string(m.a) + " -> " + std::to_string(m.b) + ", out of range");
   }
 
   // The descriptor distance of a right match in these two views: the appearance pass's median.
@@ -121,7 +130,8 @@ ClusterMatchResult MatchClustersWithMotion(const FeatureSet& features_a,
   if (options.max_distance_factor > 0.0F && appearance_matches.size() >= 5) {
     std::vector<float> distances;
     for (const KeypointMatch& m : appearance_matches) distances.push_back(m.distance);
-    std::nth_element(distances.begin(), distances.begin() + static_cast<long>(distances.size() / 2), distances.end());
+    std::nth_element(distances.begin(), distances.begin() + static_cast<long>(distances.size() / 2),
+                     distances.end());
     max_distance = options.max_distance_factor * distances[distances.size() / 2];
   }
 
@@ -187,7 +197,9 @@ ClusterMatchResult MatchClustersWithMotion(const FeatureSet& features_a,
       }
     }
     // (A lone candidate: second = inf; ratio 1: the nearest unless tied.)
-    if (best_b < 0 || best > max_distance || (options.ratio < 1.0F && best >= options.ratio * second)) continue;
+    if (best_b < 0 || best > max_distance ||
+        (options.ratio < 1.0F && best >= options.ratio * second))
+      continue;
     const KeypointMatch m{a, best_b, best};
     const auto [at, added] = by_b.emplace(best_b, m);
     if (!added && m.distance < at->second.distance) at->second = m;
@@ -219,7 +231,8 @@ ClusterMatchResult MatchClustersWithMotion(const FeatureSet& features_a,
   std::sort(result.clusters.begin(), result.clusters.end(),
             [](const ClusterMatch& x, const ClusterMatch& y) { return x.cluster_a < y.cluster_a; });
   int supporting = 0;
-  for (const ClusterMatch& association : result.clusters) supporting += static_cast<int>(association.matches.size());
+  for (const ClusterMatch& association : result.clusters)
+    supporting += static_cast<int>(association.matches.size());
   result.candidate_matches = supporting + guided.dropped_disagreeing;
   result.dropped_disagreeing = guided.dropped_disagreeing;
   return result;

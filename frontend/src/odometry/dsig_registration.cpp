@@ -37,7 +37,7 @@ RegistrationResult RegisterDsig(ProcessedFrame& reference, ProcessedFrame& curre
   result.keypoint_matches = static_cast<int>(matches.size());
   if (result.keypoint_matches < options.dsig_ransac.min_inliers) {
     result.termination = RegistrationTermination::kTooFewMatches;
-    result.failure = std::to_string(matches.size()) + " dSig matches";
+    result.message = std::to_string(matches.size()) + " dSig matches";
     return result;
   }
   std::vector<Eigen::Vector3d> points_reference, points_current;
@@ -50,9 +50,9 @@ RegistrationResult RegisterDsig(ProcessedFrame& reference, ProcessedFrame& curre
       EstimateRigidTransformRansac(points_reference, points_current, options.dsig_ransac);
   times->ransac += MillisecondsSince(start);
   result.inliers = static_cast<int>(ransac.inliers.size());
-  if (!ransac.ok) {
+  if (!ransac.converged()) {
     result.termination = RegistrationTermination::kRansacFailed;
-    result.failure = "dSig RANSAC: " + ransac.failure;
+    result.message = "dSig RANSAC: " + ransac.message;
     return result;
   }
   start = StageClock::now();
@@ -62,9 +62,9 @@ RegistrationResult RegisterDsig(ProcessedFrame& reference, ProcessedFrame& curre
   const IcpResult icp =
       AlignPointToPlane(a.cloud, *reference.cache.dsig_target, ransac.T_a_b, options.dsig_icp);
   times->icp += MillisecondsSince(start);
-  if (!icp.converged) {
+  if (!icp.converged()) {
     result.termination = RegistrationTermination::kIcpFailed;
-    result.failure = "dSig ICP: " + icp.failure;
+    result.message = "dSig ICP: " + icp.message;
     return result;
   }
   result.termination = RegistrationTermination::kConverged;
@@ -72,6 +72,7 @@ RegistrationResult RegisterDsig(ProcessedFrame& reference, ProcessedFrame& curre
   result.T_reference_current = icp.T_target_source;
   result.information = icp.information;
   result.degenerate = icp.degenerate;
+  if (icp.degenerate) result.degenerate_direction = DescribeDirection(icp.weakest_direction);
   return result;
 }
 

@@ -75,15 +75,16 @@ void RefineWithIcp(ProcessedFrame& reference, ProcessedFrame& current,
   const auto start = StageClock::now();
   const IcpResult icp = AlignPointToPlane(source, target, result->T_reference_current, options.icp);
   times->icp += MillisecondsSince(start);
-  if (!icp.converged) return;
+  if (!icp.converged()) return;
   // ICP must stay near the keypoint solution: a jump means it locked onto a wrong surface.
   const Pose3 change = result->T_reference_current.inverse() * icp.T_target_source;
   if (change.translation.norm() > 3.0 * options.ransac.inlier_threshold_m || change.angle() > 0.05)
     return;
   result->T_reference_current = icp.T_target_source;
   result->refined_by_icp = true;
-  result->degenerate = icp.degenerate;
-  // A degenerate ICP constrains only some directions: the keypoints constrain the rest.
+  // A degenerate ICP constrains only some directions: the RANSAC inliers constrain the rest (its
+  // step left them at the keypoints' pose), so the registration is not degenerate.
+  result->icp_degenerate = icp.degenerate;
   result->information = icp.degenerate
                             ? Eigen::Matrix<double, 6, 6>(icp.information + result->information)
                             : icp.information;
@@ -100,7 +101,7 @@ RegistrationResult RegisterKeypoints(ProcessedFrame& reference, ProcessedFrame& 
   times->match += MillisecondsSince(start);
   if (result.keypoint_matches < options.min_inliers) {
     result.termination = RegistrationTermination::kTooFewMatches;
-    result.failure = std::to_string(result.keypoint_matches) + " keypoint matches, need " +
+    result.message = std::to_string(result.keypoint_matches) + " keypoint matches, need " +
                      std::to_string(options.min_inliers);
     return result;
   }
@@ -118,14 +119,14 @@ RegistrationResult RegisterKeypoints(ProcessedFrame& reference, ProcessedFrame& 
   result.inliers = static_cast<int>(ransac.inliers.size());
   if (result.matches.clusters && !result.matches.single)
     result.matches.cluster_inliers = ransac.inliers;
-  if (!ransac.ok) {
+  if (!ransac.converged()) {
     result.termination = RegistrationTermination::kRansacFailed;
-    result.failure = "RANSAC: " + ransac.failure;
+    result.message = "RANSAC: " + ransac.message;
     return result;
   }
   if (result.inliers < options.min_inliers) {
     result.termination = RegistrationTermination::kTooFewInliers;
-    result.failure = std::to_string(result.inliers) + " RANSAC inliers, need " +
+    result.message = std::to_string(result.inliers) + " RANSAC inliers, need " +
                      std::to_string(options.min_inliers);
     return result;
   }

@@ -6,7 +6,7 @@
 
 namespace cairn {
 
-const char* OdometryModeName(OdometryMode mode) {
+const char* ToString(OdometryMode mode) {
   switch (mode) {
     case OdometryMode::kSift:
       return "sift";
@@ -18,14 +18,14 @@ const char* OdometryModeName(OdometryMode mode) {
   return "unknown";
 }
 
-OdometryMode ParseOdometryMode(const std::string& name) {
+std::optional<OdometryMode> OdometryModeFromString(const std::string& text) {
   for (OdometryMode m : {OdometryMode::kSift, OdometryMode::kOrb, OdometryMode::kDsig})
-    if (name == OdometryModeName(m)) return m;
-  throw InputError("unknown odometry mode '" + name + "' (expected sift, orb or dsig)");
+    if (text == ToString(m)) return m;
+  return std::nullopt;
 }
 
-const char* RegistrationName(Registration r) {
-  switch (r) {
+const char* ToString(Registration registration) {
+  switch (registration) {
     case Registration::kFirst:
       return "first";
     case Registration::kKeyframe:

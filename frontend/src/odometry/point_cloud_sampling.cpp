@@ -16,7 +16,8 @@ std::vector<Eigen::Vector3d> SampleCloud(const Frame& frame, const cv::Mat& vali
       if (c.weak || c.boundary.size() < 3) continue;  // landmarks only
       std::vector<cv::Point> polygon;
       for (const cv::Point2f& p : c.boundary)
-        polygon.emplace_back(static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y)));
+        polygon.emplace_back(static_cast<int>(std::lround(p.x)),
+                             static_cast<int>(std::lround(p.y)));
       cv::fillConvexPoly(region, polygon, cv::Scalar(255));
     }
   }

@@ -10,8 +10,8 @@
 
 namespace cairn::internal {
 
-inline Eigen::Matrix<double, 6, 6> PointPairInformation(const std::vector<Eigen::Vector3d>& points_current,
-                                                       double sigma_m) {
+inline Eigen::Matrix<double, 6, 6> PointPairInformation(
+    const std::vector<Eigen::Vector3d>& points_current, double sigma_m) {
   Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
   for (const Eigen::Vector3d& p : points_current) {
     Eigen::Matrix<double, 3, 6> J;

@@ -8,7 +8,7 @@
 
 namespace cairn {
 
-const char* RegistrationMethodName(RegistrationMethod method) {
+const char* ToString(RegistrationMethod method) {
   switch (method) {
     case RegistrationMethod::kKeypointRansac:
       return "keypoint_ransac";
@@ -20,7 +20,7 @@ const char* RegistrationMethodName(RegistrationMethod method) {
   return "unknown";
 }
 
-const char* RegistrationTerminationName(RegistrationTermination termination) {
+const char* ToString(RegistrationTermination termination) {
   switch (termination) {
     case RegistrationTermination::kConverged:
       return "converged";
@@ -44,10 +44,10 @@ RegistrationResult Register(ProcessedFrame& reference, ProcessedFrame& current,
   if (keypoints.converged() || !options.dsig_fallback) return keypoints;
   RegistrationResult dsig = internal::RegisterDsig(reference, current, options, times);
   if (!dsig.converged()) {
-    keypoints.failure += "; dSig: " + dsig.failure;
+    keypoints.message += "; dSig: " + dsig.message;
     return keypoints;
   }
-  dsig.keypoint_failure = keypoints.failure;
+  dsig.keypoint_message = keypoints.message;
   // The keypoint matching stays available to the observers.
   dsig.matched_clusters = keypoints.matched_clusters;
   dsig.matches.clusters = std::move(keypoints.matches.clusters);

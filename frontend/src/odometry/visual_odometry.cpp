@@ -35,6 +35,12 @@ void CheckFrame(const Frame& frame) {
   if (!frame.camera.IsValid(&error)) throw InputError(name + ": camera: " + error);
 }
 
+void CopyDegeneracy(const RegistrationResult& registration, OdometryFrameResult* out) {
+  out->degenerate = registration.degenerate;
+  out->degenerate_direction = registration.degenerate_direction;
+  out->icp_degenerate = registration.icp_degenerate;
+}
+
 }  // namespace
 
 struct VisualOdometry::Impl {
@@ -80,6 +86,7 @@ struct VisualOdometry::Impl {
     out.appearance_matched_clusters = to_keyframe.matched_clusters;
     AssociateClustersWithMotion(*reference, *current, options, &to_keyframe, &out.times);
     out.matched_clusters = to_keyframe.matched_clusters;
+    out.clusters_matched = to_keyframe.matches.clusters.has_value();
     out.keypoint_matches = to_keyframe.keypoint_matches;
     out.inliers = to_keyframe.inliers;
 
@@ -108,8 +115,8 @@ struct VisualOdometry::Impl {
     out->used_dsig = to_keyframe.used_dsig();
     out->single_keypoints = to_keyframe.single_keypoints;
     if (to_keyframe.used_dsig() && options.mode != OdometryMode::kDsig)
-      out->fallback_reason = "keypoints: " + to_keyframe.keypoint_failure + "; registered by dSig";
-    out->degenerate = to_keyframe.degenerate;
+      out->fallback_reason = "keypoints: " + to_keyframe.keypoint_message + "; registered by dSig";
+    CopyDegeneracy(to_keyframe, out);
     current->T_world_camera = keyframe->T_world_camera * to_keyframe.T_reference_current;
     if (internal::NeedsNewKeyframe(to_keyframe, options.keyframe_min_matches))
       AddKeyframe(current, to_keyframe.T_reference_current, to_keyframe.information, false, out);
@@ -129,8 +136,8 @@ struct VisualOdometry::Impl {
     if (to_previous.converged()) {
       out->registration = Registration::kPreviousFrame;
       out->used_dsig = to_previous.used_dsig();
-      out->fallback_reason = "keyframe: " + to_keyframe.failure;
-      out->degenerate = to_previous.degenerate;
+      out->fallback_reason = "keyframe: " + to_keyframe.message;
+      CopyDegeneracy(to_previous, out);
       current->T_world_camera = previous->T_world_camera * to_previous.T_reference_current;
       // Information of the chain: the weaker link dominates (a conservative approximation).
       AddKeyframe(current, T_keyframe_previous * to_previous.T_reference_current,
@@ -139,8 +146,8 @@ struct VisualOdometry::Impl {
     }
     out->registration = Registration::kConstantVelocity;
     out->fallback_reason =
-        "keyframe: " + to_keyframe.failure +
-        (frames_since_keyframe > 0 ? "; previous frame: " + to_previous.failure : "");
+        "keyframe: " + to_keyframe.message +
+        (frames_since_keyframe > 0 ? "; previous frame: " + to_previous.message : "");
     const Pose3 velocity = T_previous_current_velocity.value_or(Pose3::Identity());
     current->T_world_camera = previous->T_world_camera * velocity;
     const Pose3 T_keyframe_guess = keyframe->T_world_camera.inverse() * current->T_world_camera;
@@ -186,6 +193,7 @@ struct VisualOdometry::Impl {
     out->T_world_camera = current->T_world_camera;
     out->clustering = current->clustering;
     out->clusters = LandmarkCount(current->clusters);
+    out->clustered = current->clustered;
     previous = current;
     ++frames_since_keyframe;
     out->times.total = MillisecondsSince(start);

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <memory>
 #include <string>
@@ -249,7 +250,7 @@ void Associate(const std::vector<Eigen::Vector3d>& source, const PointToPlaneSur
                std::vector<NearestCandidates>* candidates, Associations* associations) {
   associations->pairs.clear();
   associations->nearest.assign(source.size(), Associations::kNone);
-  const Eigen::Matrix3d R_target_source = T_target_source.rotationMatrix();
+  const Eigen::Matrix3d R_target_source = T_target_source.rotation_matrix();
   // The queries (most of ICP's time) run on OpenCV's threads, in fixed chunks: each point's
   // result depends on that point alone, so the associations do not depend on the thread count.
   const int chunks =
@@ -305,7 +306,7 @@ double RelativeVariance(const Correspondence& c, bool depth_noise_weighting) {
 
 NormalEquations Linearize(const std::vector<Correspondence>& pairs, const Pose3& T_target_source,
                           double huber_threshold_m, bool depth_noise_weighting = false) {
-  const Eigen::Matrix3d R_target_source = T_target_source.rotationMatrix();
+  const Eigen::Matrix3d R_target_source = T_target_source.rotation_matrix();
   std::array<double, 21> h{};
   std::array<double, 6> g{};
   NormalEquations equations;
@@ -324,9 +325,9 @@ NormalEquations Linearize(const std::vector<Correspondence>& pairs, const Pose3&
     const double J[6] = {c.n_target.x(), c.n_target.y(), c.n_target.z(),
                          moment.x(),     moment.y(),     moment.z()};
     for (int row = 0, k = 0; row < 6; ++row) {
-      const double wJ = w * J[row];
-      for (int col = row; col < 6; ++col, ++k) h[k] += wJ * J[col];
-      g[row] += wJ * residual;
+      const double w_J_row = w * J[row];
+      for (int col = row; col < 6; ++col, ++k) h[k] += w_J_row * J[col];
+      g[row] += w_J_row * residual;
     }
     equations.sum_sq += w * residual * residual;
     equations.sum_p += c.p_source;
@@ -460,7 +461,7 @@ std::vector<Eigen::Vector3d> FinitePoints(const std::vector<Eigen::Vector3d>& po
 double HuberThreshold(const std::vector<Correspondence>& pairs, const Pose3& T_target_source,
                       const IcpOptions& options) {
   if (!(options.huber_k > 0.0) || pairs.empty()) return 0.0;
-  const Eigen::Matrix3d R = T_target_source.rotationMatrix();
+  const Eigen::Matrix3d R = T_target_source.rotation_matrix();
   std::vector<double> residuals(pairs.size());
   for (size_t i = 0; i < pairs.size(); ++i)
     residuals[i] = std::abs(pairs[i].n_target.dot(
@@ -487,6 +488,7 @@ void DescribeSolution(const NormalEquations& equations, const IcpOptions& option
       Eigen::SelfAdjointEigenSolver<Matrix6d>(equations.H, Eigen::EigenvaluesOnly).eigenvalues();
   const UnitFreeEquations unit_free = ToUnitFree(equations);
   result->normalized_eigenvalues = unit_free.solver.eigenvalues();
+  result->weakest_direction = unit_free.solver.eigenvectors().col(0);
   const double constrained_above = options.degeneracy_ratio * result->normalized_eigenvalues(5);
   result->degenerate = !(result->normalized_eigenvalues(0) >= constrained_above);
   if (!result->degenerate) {
@@ -531,6 +533,39 @@ int PointToPlaneTarget::normal_neighbours() const {
   return surface_ ? surface_->normal_neighbours() : 0;
 }
 
+std::string DescribeDirection(const Eigen::Matrix<double, 6, 1>& unit_free_direction) {
+  const Eigen::Vector3d translation = unit_free_direction.head<3>();
+  const Eigen::Vector3d rotation = unit_free_direction.tail<3>();
+  const bool is_translation = translation.norm() >= rotation.norm();
+  Eigen::Vector3d axis = is_translation ? translation : rotation;
+  if (axis.norm() > 0.0) axis.normalize();
+  // The sign of an eigenvector is arbitrary: show the axis with its largest component positive.
+  Eigen::Index largest = 0;
+  axis.cwiseAbs().maxCoeff(&largest);
+  if (axis(largest) < 0.0) axis = -axis;
+  // Rounded to the two decimals shown, and +0.0 so that no component prints as "-0.00".
+  for (int i = 0; i < 3; ++i) axis(i) = std::round(axis(i) * 100.0) / 100.0 + 0.0;
+  char text[96];
+  std::snprintf(text, sizeof(text), "%s (%.2f, %.2f, %.2f)",
+                is_translation ? "translation along" : "rotation about", axis.x(), axis.y(),
+                axis.z());
+  return text;
+}
+
+const char* ToString(IcpTermination termination) {
+  switch (termination) {
+    case IcpTermination::kConverged:
+      return "converged";
+    case IcpTermination::kNoFinitePoints:
+      return "no_finite_points";
+    case IcpTermination::kTooFewCorrespondences:
+      return "too_few_correspondences";
+    case IcpTermination::kMaxIterations:
+      return "max_iterations";
+  }
+  return "no_finite_points";
+}
+
 IcpResult AlignPointToPlane(const std::vector<Eigen::Vector3d>& source,
                             const PointToPlaneTarget& target, const Pose3& T_target_source_guess,
                             const IcpOptions& options) {
@@ -540,7 +575,8 @@ IcpResult AlignPointToPlane(const std::vector<Eigen::Vector3d>& source,
   const std::vector<Eigen::Vector3d> source_points =
       FinitePoints(source, static_cast<size_t>(options.max_source_points));
   if (source_points.empty() || target.empty()) {
-    result.failure = source_points.empty() ? "source cloud has no finite points"
+    result.termination = IcpTermination::kNoFinitePoints;
+    result.message = source_points.empty() ? "source cloud has no finite points"
                                            : "target cloud has no finite points";
     return result;
   }
@@ -560,7 +596,8 @@ IcpResult AlignPointToPlane(const std::vector<Eigen::Vector3d>& source,
   while (true) {
     Associate(source_points, surface, T_target_source, d_max, &candidates, &associations);
     if (static_cast<int>(associations.pairs.size()) < options.min_correspondences) {
-      result.failure = TooFewCorrespondences(static_cast<int>(associations.pairs.size()), options);
+      result.termination = IcpTermination::kTooFewCorrespondences;
+      result.message = TooFewCorrespondences(static_cast<int>(associations.pairs.size()), options);
       return result;
     }
     for (const auto& earlier : seen_associations)
@@ -578,9 +615,9 @@ IcpResult AlignPointToPlane(const std::vector<Eigen::Vector3d>& source,
   const NormalEquations at_solution = Linearize(associations.pairs, T_target_source,
                                                 huber_threshold_m, options.depth_noise_weighting);
   DescribeSolution(at_solution, options, &result);
-  result.converged = settled;
+  result.termination = settled ? IcpTermination::kConverged : IcpTermination::kMaxIterations;
   if (!settled)
-    result.failure = "no convergence in " + std::to_string(options.max_iterations) + " iterations";
+    result.message = "no convergence in " + std::to_string(options.max_iterations) + " iterations";
   return result;
 }
 

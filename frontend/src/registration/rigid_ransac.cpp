@@ -97,8 +97,9 @@ PointSpread SpreadOf(const std::vector<Eigen::Vector3d>& points, const std::vect
 
 // The rotation about the main axis of a set of points is only observable when they spread off
 // that axis by more than the noise the inlier threshold admits. Empty when they do.
-std::string Collinearity(const std::vector<Eigen::Vector3d>& points, const std::vector<int>& indices,
-                         const std::string& what, double threshold_m) {
+std::string Collinearity(const std::vector<Eigen::Vector3d>& points,
+                         const std::vector<int>& indices, const std::string& what,
+                         double threshold_m) {
   const PointSpread spread = SpreadOf(points, indices);
   if (spread.deviations(0) <= kIdenticalRelative * (1.0 + spread.mean.norm()))
     return "all " + what + " are identical";
@@ -180,13 +181,31 @@ RansacHypothesis RunOpenGvRansac(const std::vector<Eigen::Vector3d>& points_a,
   return hypothesis;
 }
 
-RigidRansacResult Fail(RigidRansacResult result, std::string why) {
-  result.ok = false;
-  result.failure = std::move(why);
+RigidRansacResult Fail(RigidRansacResult result, RansacTermination termination, std::string why) {
+  result.termination = termination;
+  result.message = std::move(why);
   return result;
 }
 
 }  // namespace
+
+const char* ToString(RansacTermination termination) {
+  switch (termination) {
+    case RansacTermination::kConverged:
+      return "converged";
+    case RansacTermination::kTooFewPairs:
+      return "too_few_pairs";
+    case RansacTermination::kNonFinitePoint:
+      return "non_finite_point";
+    case RansacTermination::kCollinear:
+      return "collinear";
+    case RansacTermination::kNoModel:
+      return "no_model";
+    case RansacTermination::kTooFewInliers:
+      return "too_few_inliers";
+  }
+  return "no_model";
+}
 
 RigidRansacResult EstimateRigidTransformRansac(const std::vector<Eigen::Vector3d>& points_a,
                                                const std::vector<Eigen::Vector3d>& points_b,
@@ -198,19 +217,22 @@ RigidRansacResult EstimateRigidTransformRansac(const std::vector<Eigen::Vector3d
 
   RigidRansacResult result;
   if (points_a.size() < 3)
-    return Fail(result, std::to_string(points_a.size()) + " pairs, need at least 3 non-collinear");
+    return Fail(result, RansacTermination::kTooFewPairs,
+                std::to_string(points_a.size()) + " pairs, need at least 3 non-collinear");
   if (std::string why = FirstNonFinitePair(points_a, points_b); !why.empty())
-    return Fail(result, why);
+    return Fail(result, RansacTermination::kNonFinitePoint, why);
   const std::vector<int> all_pairs = AllIndices(points_a.size());
-  for (const auto& [points, name] : {std::make_pair(&points_a, "points_a"),
-                                     std::make_pair(&points_b, "points_b")}) {
+  for (const auto& [points, name] :
+       {std::make_pair(&points_a, "points_a"), std::make_pair(&points_b, "points_b")}) {
     const std::string why = Collinearity(*points, all_pairs, name, options.inlier_threshold_m);
-    if (!why.empty()) return Fail(result, why);
+    if (!why.empty()) return Fail(result, RansacTermination::kCollinear, why);
   }
 
   const RansacHypothesis hypothesis = RunOpenGvRansac(points_a, points_b, options);
   result.iterations = hypothesis.iterations;
-  if (!hypothesis.found) return Fail(result, "RANSAC found no model from non-collinear samples");
+  if (!hypothesis.found)
+    return Fail(result, RansacTermination::kNoModel,
+                "RANSAC found no model from non-collinear samples");
 
   // Refit on the inliers until the inlier set stops changing (it usually does after one pass).
   constexpr int kMaxRefinements = 5;
@@ -229,16 +251,17 @@ RigidRansacResult EstimateRigidTransformRansac(const std::vector<Eigen::Vector3d
 
   const int inlier_count = static_cast<int>(result.inliers.size());
   if (inlier_count < std::max(3, options.min_inliers))
-    return Fail(result, "too few inliers (" + std::to_string(inlier_count) + " of " +
-                            std::to_string(points_a.size()) + ", need " +
-                            std::to_string(std::max(3, options.min_inliers)) + ")");
+    return Fail(result, RansacTermination::kTooFewInliers,
+                "too few inliers (" + std::to_string(inlier_count) + " of " +
+                    std::to_string(points_a.size()) + ", need " +
+                    std::to_string(std::max(3, options.min_inliers)) + ")");
   for (const auto* points : {&points_a, &points_b}) {
-    const std::string why = Collinearity(*points, result.inliers,
-                                         "the " + std::to_string(inlier_count) + " inliers",
-                                         options.inlier_threshold_m);
-    if (!why.empty()) return Fail(result, why);
+    const std::string why =
+        Collinearity(*points, result.inliers, "the " + std::to_string(inlier_count) + " inliers",
+                     options.inlier_threshold_m);
+    if (!why.empty()) return Fail(result, RansacTermination::kCollinear, why);
   }
-  result.ok = true;
+  result.termination = RansacTermination::kConverged;
   return result;
 }
 

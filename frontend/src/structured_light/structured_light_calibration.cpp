@@ -19,13 +19,16 @@ bool ProjectorCalibration::IsValid(std::string* error) const {
   if (!camera.IsValid(&why)) return fail("camera: " + why);
   if (!projector.IsValid(&why)) return fail("projector: " + why);
   if (projector.HasDistortion())
-    return fail("projector.distortion: must be zero (a projector column is a plane only without it)");
+    return fail(
+        "projector.distortion: must be zero (a projector column is a plane only without it)");
   if (periods.empty()) return fail("periods: at least one fringe period is needed");
   for (std::size_t i = 0; i < periods.size(); ++i) {
     if (!std::isfinite(periods[i]) || !(periods[i] > 0.0))
-      return fail("periods[" + std::to_string(i) + "]: must be a positive number of projector pixels");
+      return fail("periods[" + std::to_string(i) +
+                  "]: must be a positive number of projector pixels");
     if (i > 0 && !(periods[i] < periods[i - 1]))
-      return fail("periods[" + std::to_string(i) + "]: periods must decrease strictly (coarse to fine)");
+      return fail("periods[" + std::to_string(i) +
+                  "]: periods must decrease strictly (coarse to fine)");
   }
   if (periods.size() > 1 && periods[0] < projector.width)
     return fail("periods[0]: the coarsest period (" + std::to_string(periods[0]) +
@@ -34,16 +37,17 @@ bool ProjectorCalibration::IsValid(std::string* error) const {
   const Eigen::Vector3d& t = T_camera_projector.translation;
   if (!q.allFinite() || !t.allFinite()) return fail("T_camera_projector: must be finite");
   if (std::abs(q.norm() - 1.0) > 1e-6) return fail("T_camera_projector: quaternion must be unit");
-  if (t.norm() < 1e-6) return fail("T_camera_projector: no baseline (projector centre at the camera centre)");
+  if (t.norm() < 1e-6)
+    return fail("T_camera_projector: no baseline (projector centre at the camera centre)");
   return true;
 }
 
 // The default rig. Camera: 640x480, f = 600 px (56 x 44 deg field of view), principal point at the
 // image centre. Projector (DLP, 1024x768): f = 900 px (59 x 46 deg), centred principal point.
-// Baseline 0.20 m along the camera's +x (projector to the camera's right, level with it), toed in by
-// atan(0.20 / 1.05) = 10.8 deg about the camera's y axis so the two optical axes cross at z = 1.05 m,
-// the middle of seed 000's 0.7-1.4 m working range: a fronto-parallel wall is lit over 85 % or more of
-// the camera image at 0.7 m and 95 % or more at 1.05-1.4 m. Triangulation sensitivity
+// Baseline 0.20 m along the camera's +x (projector to the camera's right, level with it), toed in
+// by atan(0.20 / 1.05) = 10.8 deg about the camera's y axis so the two optical axes cross at z
+// = 1.05 m, the middle of seed 000's 0.7-1.4 m working range: a fronto-parallel wall is lit over 85
+// % or more of the camera image at 0.7 m and 95 % or more at 1.05-1.4 m. Triangulation sensitivity
 // dz/du_p ~ z^2 / (b f_p): 2.7 mm per projector pixel at 0.7 m, 5.6 mm at 1 m, 11 mm at 1.4 m.
 // Periods {1200, 343, 98, 28, 8} (15 images): the 1200 px period covers the 1024 px width with a
 // 176 px guard band for the wrap point, and ratios of 3.5 keep the fringe-order decision (an error
@@ -67,8 +71,8 @@ ProjectorCalibration DefaultStructuredLightRig() {
   const double baseline = 0.20, convergence = 1.05;
   // Rotation about y by -atan(b / z0): the projector's z axis points to (-b, 0, z0) / |.|.
   const double angle = -std::atan2(baseline, convergence);
-  c.T_camera_projector = Pose3::FromRotationVector(Eigen::Vector3d(0, angle, 0),
-                                                   Eigen::Vector3d(baseline, 0, 0));
+  c.T_camera_projector =
+      Pose3::FromRotationVector(Eigen::Vector3d(0, angle, 0), Eigen::Vector3d(baseline, 0, 0));
   c.periods = {1200.0, 343.0, 98.0, 28.0, 8.0};
   return c;
 }
@@ -112,8 +116,8 @@ struct Reader {
   }
   std::vector<double> Array(const json& j, const std::string& field, std::size_t n) const {
     if (!j.is_array()) Fail(field, "expected an array");
-    if (n != 0 && j.size() != n) Fail(field, "expected " + std::to_string(n) + " numbers, got " +
-                                                 std::to_string(j.size()));
+    if (n != 0 && j.size() != n)
+      Fail(field, "expected " + std::to_string(n) + " numbers, got " + std::to_string(j.size()));
     std::vector<double> v;
     for (std::size_t i = 0; i < j.size(); ++i)
       v.push_back(Number(j[i], field + "[" + std::to_string(i) + "]"));
@@ -152,7 +156,8 @@ std::string ProjectorCalibrationToJson(const ProjectorCalibration& c) {
   return j.dump(2);
 }
 
-ProjectorCalibration ProjectorCalibrationFromJson(const std::string& text, const std::string& name) {
+ProjectorCalibration ProjectorCalibrationFromJson(const std::string& text,
+                                                  const std::string& name) {
   json doc;
   try {
     doc = json::parse(text);
@@ -163,7 +168,8 @@ ProjectorCalibration ProjectorCalibrationFromJson(const std::string& text, const
   if (!doc.is_object()) r.Fail("(top level)", "expected a JSON object");
   std::string prefix;
   const json* block = &doc;
-  if (doc.contains("projector") && doc["projector"].is_object() && doc["projector"].contains("projector")) {
+  if (doc.contains("projector") && doc["projector"].is_object() &&
+      doc["projector"].contains("projector")) {
     block = &doc["projector"];
     prefix = "projector.";
   } else if (!doc.contains("camera") || !doc.contains("T_camera_projector")) {
@@ -176,7 +182,8 @@ ProjectorCalibration ProjectorCalibrationFromJson(const std::string& text, const
   const std::string pose_field = prefix + "T_camera_projector";
   const json& pose = r.Get(b, "T_camera_projector", pose_field);
   const auto t = r.Array(r.Get(pose, "translation", pose_field), pose_field + ".translation", 3);
-  const auto q = r.Array(r.Get(pose, "quaternion_xyzw", pose_field), pose_field + ".quaternion_xyzw", 4);
+  const auto q =
+      r.Array(r.Get(pose, "quaternion_xyzw", pose_field), pose_field + ".quaternion_xyzw", 4);
   Eigen::Quaterniond quat(q[3], q[0], q[1], q[2]);
   if (quat.norm() < 1e-9) r.Fail(pose_field + ".quaternion_xyzw", "must not be zero");
   quat.normalize();

@@ -38,8 +38,8 @@ cv::Mat ToFloat(const cv::Mat& image, const std::string& what) {
 
 // Eqs. 1-3 for one pixel. Returns the wrapped phase in (-pi, pi].
 inline double PhasePixel(double i1, double i2, double i3, double* texture, double* modulation) {
-  const double s = kSqrt3 * (i1 - i3);   // 3 I'' sin(phi)
-  const double c = 2.0 * i2 - i1 - i3;   // 3 I'' cos(phi)
+  const double s = kSqrt3 * (i1 - i3);  // 3 I'' sin(phi)
+  const double c = 2.0 * i2 - i1 - i3;  // 3 I'' cos(phi)
   *texture = (i1 + i2 + i3) / 3.0;
   *modulation = std::sqrt(s * s + c * c) / 3.0;
   double phi = std::atan2(s, c);
@@ -49,7 +49,8 @@ inline double PhasePixel(double i1, double i2, double i3, double* texture, doubl
 
 }  // namespace
 
-ThreeStepPhase ComputeThreeStepPhase(const cv::Mat& i1_in, const cv::Mat& i2_in, const cv::Mat& i3_in) {
+ThreeStepPhase ComputeThreeStepPhase(const cv::Mat& i1_in, const cv::Mat& i2_in,
+                                     const cv::Mat& i3_in) {
   const cv::Mat i1 = ToFloat(i1_in, "fringe image 1"), i2 = ToFloat(i2_in, "fringe image 2"),
                 i3 = ToFloat(i3_in, "fringe image 3");
   if (i1.size() != i2.size() || i1.size() != i3.size())
@@ -73,13 +74,14 @@ ThreeStepPhase ComputeThreeStepPhase(const cv::Mat& i1_in, const cv::Mat& i2_in,
 }
 
 cv::Mat ProjectorFringePattern(const PinholeCamera& projector, double period, int k) {
-  if (projector.width <= 0 || projector.height <= 0) throw InputError("projector: image size must be positive");
+  if (projector.width <= 0 || projector.height <= 0)
+    throw InputError("projector: image size must be positive");
   if (!(period > 0.0) || !std::isfinite(period)) throw InputError("fringe period must be positive");
   if (k < 1 || k > 3) throw InputError("fringe image index must be 1, 2 or 3");
   cv::Mat row(1, projector.width, CV_32FC1);
   for (int u = 0; u < projector.width; ++u)
-    row.at<float>(0, u) = static_cast<float>(
-        0.5 + 0.5 * std::cos(kTwoPi * u / period + (k - 2) * kTwoPi / 3.0));
+    row.at<float>(0, u) =
+        static_cast<float>(0.5 + 0.5 * std::cos(kTwoPi * u / period + (k - 2) * kTwoPi / 3.0));
   cv::Mat out;
   cv::repeat(row, projector.height, 1, out);
   return out;
@@ -102,7 +104,7 @@ FringeDecoder::FringeDecoder(const ProjectorCalibration& calibration, const Deco
     throw InputError("decode options: max_unwrap_residual must be positive");
 
   const PinholeCamera& cam = calibration_.camera;
-  R_ = calibration_.T_camera_projector.rotationMatrix();
+  R_ = calibration_.T_camera_projector.rotation_matrix();
   const Eigen::Vector3d& t = calibration_.T_camera_projector.translation;
   a_ = R_.col(0).dot(t);
   b_ = R_.col(2).dot(t);
@@ -161,22 +163,24 @@ struct DecodeConstants {
   int width = 0, groups = 0;
   bool temporal = true;
   double sat = 0, min_mod_sq = 0, max_res = 0, zmin = 0, zmax = 0;
-  double cut = 0;                  // wrap point of the coarsest (absolute) phase
-  std::vector<double> ratio;       // periods[g - 1] / periods[g]
-  double fine_to_column = 0;       // periods.back() / 2 pi
+  double cut = 0;             // wrap point of the coarsest (absolute) phase
+  std::vector<double> ratio;  // periods[g - 1] / periods[g]
+  double fine_to_column = 0;  // periods.back() / 2 pi
   double proj_w = 0, proj_h = 0, cxp = 0, fxp = 0, cyp = 0, fyp = 0;
-  Eigen::Vector3d c0, c1, c2, t;   // columns of R_camera_projector, projector centre
-  double a = 0, b = 0;             // c0 . t, c2 . t
+  Eigen::Vector3d c0, c1, c2, t;  // columns of R_camera_projector, projector centre
+  double a = 0, b = 0;            // c0 . t, c2 . t
 };
 
 // Per-row scratch of DecodeRow.
 struct RowScratch {
   std::vector<float> s, c, brightest, phi, m2;
-  std::vector<std::int32_t> group_ok, good;  // 32-bit like the floats: loops mixing widths don't vectorise
+  std::vector<std::int32_t> group_ok,
+      good;  // 32-bit like the floats: loops mixing widths don't vectorise
   std::vector<double> abs_phase;
   explicit RowScratch(int width) {
     const std::size_t w = static_cast<std::size_t>(width);
-    s.resize(w), c.resize(w), brightest.resize(w), phi.resize(w), m2.resize(w), group_ok.resize(w), good.resize(w);
+    s.resize(w), c.resize(w), brightest.resize(w), phi.resize(w), m2.resize(w), group_ok.resize(w),
+        good.resize(w);
     abs_phase.resize(w);
   }
 };
@@ -185,8 +189,8 @@ struct RowScratch {
 // images. The restrict qualifiers let the loop vectorise: without them the compiler must assume
 // that the float stores may change the 8-bit inputs.
 template <typename Pixel>
-void GroupTerms(const Pixel* __restrict r1, const Pixel* __restrict r2, const Pixel* __restrict r3, int W,
-                float* __restrict s, float* __restrict c, float* __restrict brightest) {
+void GroupTerms(const Pixel* __restrict r1, const Pixel* __restrict r2, const Pixel* __restrict r3,
+                int W, float* __restrict s, float* __restrict c, float* __restrict brightest) {
   constexpr float kSqrt3f = 1.7320508075688772935f;
   for (int u = 0; u < W; ++u) {
     const float i1 = r1[u], i2 = r2[u], i3 = r3[u];
@@ -203,9 +207,9 @@ void GroupTerms(const Pixel* __restrict r1, const Pixel* __restrict r2, const Pi
 // rad, the images themselves are 8-bit or float), the absolute phase is accumulated in double. The
 // validity tests are and-ed into one flag; the modulation test compares squares.
 template <typename Pixel>
-void DecodeRow(const DecodeConstants& k, const Pixel* const* rows, const double* rx, const double* ry, float* tex,
-               float* mod, float* wr, float* un, float* dep, unsigned char* ok, unsigned char* candidate,
-               RowScratch* scratch) {
+void DecodeRow(const DecodeConstants& k, const Pixel* const* rows, const double* rx,
+               const double* ry, float* tex, float* mod, float* wr, float* un, float* dep,
+               unsigned char* ok, unsigned char* candidate, RowScratch* scratch) {
   using internal::FastAtan2f;
   using internal::RoundToInt;
   constexpr double kInvTwoPi = 1.0 / kTwoPi;
@@ -229,7 +233,7 @@ void DecodeRow(const DecodeConstants& k, const Pixel* const* rows, const double*
     for (int u = 0; u < W; ++u) {
       m2[u] = s[u] * s[u] + c[u] * c[u];  // (3 I'')^2
       const float p = FastAtan2f(s[u], c[u]);
-      phi[u] = p <= -kPif ? kPif : p;  // (-pi, pi]
+      phi[u] = p <= -kPif ? kPif : p;                              // (-pi, pi]
       group_ok[u] = (brightest[u] < sat) & (m2[u] >= min_mod_sq);  // not saturated, modulated
     }
     if (g == 0) {
@@ -259,7 +263,8 @@ void DecodeRow(const DecodeConstants& k, const Pixel* const* rows, const double*
   const int last = 3 * (k.groups - 1);
   for (int u = 0; u < W; ++u) {
     tex[u] = (static_cast<float>(rows[last][u]) + static_cast<float>(rows[last + 1][u]) +
-              static_cast<float>(rows[last + 2][u])) / 3.0f;
+              static_cast<float>(rows[last + 2][u])) /
+             3.0f;
     mod[u] = std::sqrt(m2[u]) / 3.0f;
     wr[u] = phi[u];
     un[u] = static_cast<float>(abs_phase[u]);
@@ -307,8 +312,8 @@ DecodedFringes FringeDecoder::Decode(const std::vector<cv::Mat>& images) const {
   for (std::size_t i = 0; i < images.size(); ++i) {
     f[i] = all_8bit ? images[i] : ToFloat(images[i], "fringe image " + std::to_string(i));
     if (f[i].cols != W || f[i].rows != H)
-      throw InputError("fringe image " + std::to_string(i) + ": size " + std::to_string(f[i].cols) + "x" +
-                       std::to_string(f[i].rows) + " does not match the calibrated camera " +
+      throw InputError("fringe image " + std::to_string(i) + ": size " + std::to_string(f[i].cols) +
+                       "x" + std::to_string(f[i].rows) + " does not match the calibrated camera " +
                        std::to_string(W) + "x" + std::to_string(H));
   }
 
@@ -417,14 +422,16 @@ DecodedFringes FringeDecoder::Decode(const std::vector<cv::Mat>& images) const {
   return out;
 }
 
-DecodedFringes DecodeFringes(const std::vector<cv::Mat>& images, const ProjectorCalibration& calibration,
+DecodedFringes DecodeFringes(const std::vector<cv::Mat>& images,
+                             const ProjectorCalibration& calibration,
                              const DecodeOptions& options) {
   return FringeDecoder(calibration, options).Decode(images);
 }
 
 namespace internal {
 
-bool DepthFromAbsolutePhase(const FringeDecoder& decoder, int u, int v, double abs_phase, double* depth) {
+bool DepthFromAbsolutePhase(const FringeDecoder& decoder, int u, int v, double abs_phase,
+                            double* depth) {
   const ProjectorCalibration& cal = decoder.calibration();
   const double u_p = abs_phase * cal.periods.back() / kTwoPi;
   if (u_p < -0.5 || u_p > cal.projector.width - 0.5) return false;

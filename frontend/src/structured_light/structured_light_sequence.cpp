@@ -40,7 +40,8 @@ void CheckSorted(std::vector<FringeFrameEntry>& entries, const std::string& wher
 
 }  // namespace
 
-std::vector<FringeFrameEntry> ListFringeFrames(const std::string& dir, std::size_t images_per_frame) {
+std::vector<FringeFrameEntry> ListFringeFrames(const std::string& dir,
+                                               std::size_t images_per_frame) {
   if (!fs::is_directory(dir)) throw InputError(dir + ": not a directory");
   std::vector<FringeFrameEntry> entries;
   const fs::path list = fs::path(dir) / "fringe.txt";
@@ -63,7 +64,8 @@ std::vector<FringeFrameEntry> ListFringeFrames(const std::string& dir, std::size
       while (ss >> path) e.paths.push_back((fs::path(dir) / path).string());
       if (e.paths.size() != images_per_frame)
         throw ParseError(list.string(), line_no,
-                         "expected " + std::to_string(images_per_frame) + " fringe images (3 per period), got " +
+                         "expected " + std::to_string(images_per_frame) +
+                             " fringe images (3 per period), got " +
                              std::to_string(e.paths.size()));
       entries.push_back(std::move(e));
     }
@@ -92,16 +94,20 @@ std::vector<FringeFrameEntry> ListFringeFrames(const std::string& dir, std::size
       auto it = images.find(static_cast<int>(k));
       if (it == images.end())
         throw InputError((folder / (stamp + "_" + std::to_string(k) + ".png")).string() +
-                         ": missing fringe image (expected " + std::to_string(images_per_frame) + " per frame)");
+                         ": missing fringe image (expected " + std::to_string(images_per_frame) +
+                         " per frame)");
       e.paths.push_back(it->second);
     }
     if (images.size() != images_per_frame)
-      throw InputError(folder.string() + ": frame " + stamp + " has " + std::to_string(images.size()) +
-                       " fringe images, expected " + std::to_string(images_per_frame));
+      throw InputError(folder.string() + ": frame " + stamp + " has " +
+                       std::to_string(images.size()) + " fringe images, expected " +
+                       std::to_string(images_per_frame));
     entries.push_back(std::move(e));
   }
   std::sort(entries.begin(), entries.end(),
-            [](const FringeFrameEntry& a, const FringeFrameEntry& b) { return a.timestamp < b.timestamp; });
+            [](const FringeFrameEntry& a, const FringeFrameEntry& b) {
+              return a.timestamp < b.timestamp;
+            });
   CheckSorted(entries, folder.string());
   return entries;
 }
@@ -127,14 +133,17 @@ cv::Mat ReadFringeImage(const std::string& path) {
   throw InputError(path + ": unsupported pixel type for a fringe image (expected 8- or 16-bit)");
 }
 
-FringeSequenceSource::FringeSequenceSource(const std::string& dir, const DecodeOptions& options) : dir_(dir) {
+FringeSequenceSource::FringeSequenceSource(const std::string& dir, const DecodeOptions& options)
+    : dir_(dir) {
   if (!fs::is_directory(dir)) throw InputError(dir + ": not a directory");
-  const ProjectorCalibration cal = ReadProjectorCalibration((fs::path(dir) / "camera.json").string());
+  const ProjectorCalibration cal =
+      ReadProjectorCalibration((fs::path(dir) / "camera.json").string());
   decoder_.emplace(cal, options);
   entries_ = ListFringeFrames(dir, 3 * cal.periods.size());
   const fs::path gt = fs::path(dir) / "groundtruth.txt";
   if (fs::exists(gt)) {
-    for (const auto& p : ReadTumTrajectory(gt.string())) truth_.emplace_back(p.timestamp, p.T_world_body);
+    for (const auto& p : ReadTumTrajectory(gt.string()))
+      truth_.emplace_back(p.timestamp, p.T_world_body);
   }
 }
 

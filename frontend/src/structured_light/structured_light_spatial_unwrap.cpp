@@ -21,7 +21,8 @@ struct QueueItem {
 };
 }  // namespace
 
-void SpatialUnwrapAndTriangulate(const FringeDecoder& decoder, const cv::Mat& candidate, DecodedFringes* out) {
+void SpatialUnwrapAndTriangulate(const FringeDecoder& decoder, const cv::Mat& candidate,
+                                 DecodedFringes* out) {
   const int W = candidate.cols, H = candidate.rows, N = W * H;
   const cv::Mat& wrapped = out->wrapped_phase;
   const cv::Mat& quality = out->modulation;
@@ -33,7 +34,8 @@ void SpatialUnwrapAndTriangulate(const FringeDecoder& decoder, const cv::Mat& ca
   for (int v = 0; v < H; ++v)
     for (int u = 0; u < W; ++u)
       if (candidate.at<unsigned char>(v, u)) order.emplace_back(quality.at<float>(v, u), v * W + u);
-  std::sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::sort(order.begin(), order.end(),
+            [](const auto& a, const auto& b) { return a.first > b.first; });
 
   std::vector<std::vector<int>> members;
   std::priority_queue<QueueItem> queue;
@@ -41,8 +43,7 @@ void SpatialUnwrapAndTriangulate(const FringeDecoder& decoder, const cv::Mat& ca
     if (component[seed.second] >= 0) continue;
     const int id = static_cast<int>(members.size());
     members.emplace_back();
-    queue.push({seed.first, seed.second,
-                wrapped.at<float>(seed.second / W, seed.second % W)});
+    queue.push({seed.first, seed.second, wrapped.at<float>(seed.second / W, seed.second % W)});
     while (!queue.empty()) {
       const QueueItem item = queue.top();
       queue.pop();

@@ -13,23 +13,25 @@ namespace cairn {
 
 cv::Mat ProjectorVisibilityFromDepth(const cv::Mat& depth_in, const ProjectorCalibration& cal) {
   std::string why;
-  if (!cal.IsValid(&why)) throw InputError("ProjectorVisibilityFromDepth: structured-light calibration: " + why);
+  if (!cal.IsValid(&why))
+    throw InputError("ProjectorVisibilityFromDepth: structured-light calibration: " + why);
   if (depth_in.empty() || depth_in.channels() != 1)
     throw InputError("ProjectorVisibilityFromDepth: depth must be a single-channel image");
   cv::Mat depth;
   depth_in.convertTo(depth, CV_64F);
   const int W = depth.cols, H = depth.rows;
   if (W != cal.camera.width || H != cal.camera.height)
-    throw InputError("ProjectorVisibilityFromDepth: depth size " + std::to_string(W) + "x" + std::to_string(H) +
-                     " does not match the calibrated camera " + std::to_string(cal.camera.width) + "x" +
-                     std::to_string(cal.camera.height));
+    throw InputError("ProjectorVisibilityFromDepth: depth size " + std::to_string(W) + "x" +
+                     std::to_string(H) + " does not match the calibrated camera " +
+                     std::to_string(cal.camera.width) + "x" + std::to_string(cal.camera.height));
   const PinholeCamera& pc = cal.projector;
   const Pose3 T_pc = cal.T_camera_projector.inverse();
-  const Eigen::Matrix3d R = T_pc.rotationMatrix();
+  const Eigen::Matrix3d R = T_pc.rotation_matrix();
   const Eigen::Vector3d& t = T_pc.translation;
 
   // Camera points and their projector coordinates.
-  std::vector<Eigen::Vector3d> P(static_cast<std::size_t>(W) * H), Q(P.size());  // Q = (u_p, v_p, z_p)
+  std::vector<Eigen::Vector3d> P(static_cast<std::size_t>(W) * H),
+      Q(P.size());  // Q = (u_p, v_p, z_p)
   std::vector<char> has(P.size(), 0);
   for (int v = 0; v < H; ++v)
     for (int u = 0; u < W; ++u) {
@@ -37,9 +39,10 @@ cv::Mat ProjectorVisibilityFromDepth(const cv::Mat& depth_in, const ProjectorCal
       if (!(z > 0.0) || !std::isfinite(z)) continue;
       const std::size_t i = static_cast<std::size_t>(v) * W + u;
       P[i] = cal.camera.Backproject(u, v, z);
-      const Eigen::Vector3d Pp = R * P[i] + t;
-      if (Pp.z() <= 0.0) continue;
-      Q[i] = Eigen::Vector3d(pc.fx * Pp.x() / Pp.z() + pc.cx, pc.fy * Pp.y() / Pp.z() + pc.cy, Pp.z());
+      const Eigen::Vector3d P_projector = R * P[i] + t;
+      if (P_projector.z() <= 0.0) continue;
+      Q[i] = Eigen::Vector3d(pc.fx * P_projector.x() / P_projector.z() + pc.cx,
+                             pc.fy * P_projector.y() / P_projector.z() + pc.cy, P_projector.z());
       has[i] = 1;
     }
   auto continuous = [&](std::size_t a, std::size_t b) {
@@ -54,9 +57,11 @@ cv::Mat ProjectorVisibilityFromDepth(const cv::Mat& depth_in, const ProjectorCal
     const double area = (b.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (b.y() - a.y());
     if (std::abs(area) < 1e-12) return;
     const int u0 = std::max(0, static_cast<int>(std::ceil(std::min({a.x(), b.x(), c.x()}))));
-    const int u1 = std::min(pc.width - 1, static_cast<int>(std::floor(std::max({a.x(), b.x(), c.x()}))));
+    const int u1 =
+        std::min(pc.width - 1, static_cast<int>(std::floor(std::max({a.x(), b.x(), c.x()}))));
     const int v0 = std::max(0, static_cast<int>(std::ceil(std::min({a.y(), b.y(), c.y()}))));
-    const int v1 = std::min(pc.height - 1, static_cast<int>(std::floor(std::max({a.y(), b.y(), c.y()}))));
+    const int v1 =
+        std::min(pc.height - 1, static_cast<int>(std::floor(std::max({a.y(), b.y(), c.y()}))));
     for (int y = v0; y <= v1; ++y)
       for (int x = u0; x <= u1; ++x) {
         const double w0 = ((b.x() - x) * (c.y() - y) - (c.x() - x) * (b.y() - y)) / area;
@@ -70,9 +75,12 @@ cv::Mat ProjectorVisibilityFromDepth(const cv::Mat& depth_in, const ProjectorCal
   };
   for (int v = 0; v + 1 < H; ++v)
     for (int u = 0; u + 1 < W; ++u) {
-      const std::size_t i00 = static_cast<std::size_t>(v) * W + u, i10 = i00 + 1, i01 = i00 + W, i11 = i01 + 1;
-      if (continuous(i00, i10) && continuous(i00, i01) && continuous(i10, i01)) raster(Q[i00], Q[i10], Q[i01]);
-      if (continuous(i11, i10) && continuous(i11, i01) && continuous(i10, i01)) raster(Q[i10], Q[i11], Q[i01]);
+      const std::size_t i00 = static_cast<std::size_t>(v) * W + u, i10 = i00 + 1, i01 = i00 + W,
+                        i11 = i01 + 1;
+      if (continuous(i00, i10) && continuous(i00, i01) && continuous(i10, i01))
+        raster(Q[i00], Q[i10], Q[i01]);
+      if (continuous(i11, i10) && continuous(i11, i01) && continuous(i10, i01))
+        raster(Q[i10], Q[i11], Q[i01]);
     }
 
   const Eigen::Vector3d projector_centre = cal.T_camera_projector.translation;
@@ -82,15 +90,20 @@ cv::Mat ProjectorVisibilityFromDepth(const cv::Mat& depth_in, const ProjectorCal
       const std::size_t i = static_cast<std::size_t>(v) * W + u;
       if (!has[i]) continue;
       const Eigen::Vector3d& q = Q[i];
-      if (!(q.x() >= -0.5 && q.x() < pc.width - 0.5 && q.y() >= -0.5 && q.y() < pc.height - 0.5)) continue;
+      if (!(q.x() >= -0.5 && q.x() < pc.width - 0.5 && q.y() >= -0.5 && q.y() < pc.height - 0.5))
+        continue;
       // Normal from the continuous neighbours (one-sided differences).
       const std::size_t left = u > 0 ? i - 1 : i, right = u + 1 < W ? i + 1 : i;
       const std::size_t up = v > 0 ? i - W : i, down = v + 1 < H ? i + W : i;
       Eigen::Vector3d du = Eigen::Vector3d::Zero(), dv = Eigen::Vector3d::Zero();
-      if (right != i && continuous(i, right)) du = P[right] - P[i];
-      else if (left != i && continuous(i, left)) du = P[i] - P[left];
-      if (down != i && continuous(i, down)) dv = P[down] - P[i];
-      else if (up != i && continuous(i, up)) dv = P[i] - P[up];
+      if (right != i && continuous(i, right))
+        du = P[right] - P[i];
+      else if (left != i && continuous(i, left))
+        du = P[i] - P[left];
+      if (down != i && continuous(i, down))
+        dv = P[down] - P[i];
+      else if (up != i && continuous(i, up))
+        dv = P[i] - P[up];
       const Eigen::Vector3d n = du.cross(dv);
       if (n.norm() > 0.0) {
         Eigen::Vector3d nn = n.normalized();

@@ -54,9 +54,9 @@ NodeStatusRecord FromIdl(const msg::NodeStatus& m) {
     if (a.stream > cairn_msg_dds__StreamSequence_Constants_STREAM_CONSTRAINTS)
       check.Fail(field + ".stream", "unknown value " + std::to_string(a.stream) +
                                         " (expected 0 keyframes or 1 constraints)");
-    r.acknowledged.push_back(StreamSequence{
-        StreamKey{static_cast<StreamKind>(a.stream), a.producer_id},
-        check.Sequence(a.sequence_number, field + ".sequence_number")});
+    r.acknowledged.push_back(
+        StreamSequence{StreamKey{static_cast<StreamKind>(a.stream), a.producer_id},
+                       check.Sequence(a.sequence_number, field + ".sequence_number")});
   }
   r.last_error = internal::String(m.last_error);
   return r;

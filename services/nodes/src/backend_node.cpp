@@ -122,7 +122,8 @@ struct BackendNode::Impl {
     try {
       report.update = service.Update();
       report.updated = true;
-      if (!report.update.usable) Problem("update not usable: " + report.update.termination);
+      if (!report.update.usable)
+        Problem(std::string("update not usable: ") + ToString(report.update.termination));
     } catch (const StoreError& e) {  // the periodic checkpoint of the poses
       FailStore(e);
     } catch (const std::exception& e) {

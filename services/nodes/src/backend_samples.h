@@ -16,7 +16,7 @@ struct Intake {
   bool malformed = false;
   StreamKey stream;             // of a malformed message
   SequenceNumber sequence = 0;  // of a malformed message; 0 when beyond the int64 range
-  std::string problem;  // for a malformed message: where it names itself and what is wrong
+  std::string problem;          // for a malformed message: where it names itself and what is wrong
 };
 
 // FromIdl(message), or for a message that fails it (SampleError) the malformed intake.

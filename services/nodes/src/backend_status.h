@@ -5,8 +5,8 @@
 #include <optional>
 #include <string>
 
-#include "cairn/store/graph_service.h"
 #include "cairn/dds/records.h"
+#include "cairn/store/graph_service.h"
 
 namespace cairn::nodes::internal {
 

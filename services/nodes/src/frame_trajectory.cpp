@@ -23,7 +23,8 @@ Trajectory FrameTrajectoryOn(const std::vector<FrontendFrameRecord>& frames, Rob
     Pose3 T_world_camera;
     if (it != optimised.end()) {
       T_world_camera = it->second * frame.T_keyframe_camera;
-      const Pose3 T_world_keyframe_frontend = frame.T_world_camera * frame.T_keyframe_camera.inverse();
+      const Pose3 T_world_keyframe_frontend =
+          frame.T_world_camera * frame.T_keyframe_camera.inverse();
       correction = it->second * T_world_keyframe_frontend.inverse();
     } else {
       T_world_camera = correction * frame.T_world_camera;

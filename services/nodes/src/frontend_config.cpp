@@ -20,16 +20,15 @@ FrontendNodeOptions ReadFrontendNodeOptions(const std::filesystem::path& file) {
   if (section.Has("mode")) {
     std::string mode;
     section.Read("mode", mode);
-    try {
-      // The mode's defaults (the fast mode detects at half size); the keys below override them.
-      const OdometryOptions defaults = OdometryOptions::ForMode(ParseOdometryMode(mode));
-      options.odometry.mode = defaults.mode;
-      options.odometry.features.detection_scale = defaults.features.detection_scale;
-      options.odometry.icp.translation_tolerance_m = defaults.icp.translation_tolerance_m;
-      options.odometry.icp.rotation_tolerance_rad = defaults.icp.rotation_tolerance_rad;
-    } catch (const InputError& e) {
-      section.Fail("mode", e.what());
-    }
+    const std::optional<OdometryMode> parsed = OdometryModeFromString(mode);
+    if (!parsed)
+      section.Fail("mode", "'" + mode + "' is not an odometry mode (use sift, orb or dsig)");
+    // The mode's defaults (the fast mode detects at half size); the keys below override them.
+    const OdometryOptions defaults = OdometryOptions::ForMode(*parsed);
+    options.odometry.mode = defaults.mode;
+    options.odometry.features.detection_scale = defaults.features.detection_scale;
+    options.odometry.icp.translation_tolerance_m = defaults.icp.translation_tolerance_m;
+    options.odometry.icp.rotation_tolerance_rad = defaults.icp.rotation_tolerance_rad;
   }
   double detection_scale = options.odometry.features.detection_scale;
   section.Read("detection_scale", detection_scale);

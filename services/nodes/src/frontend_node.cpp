@@ -139,7 +139,7 @@ struct FrontendNode::Impl {
   SequenceNumber acknowledged_keyframes = 0;
   SequenceNumber acknowledged_constraints = 0;
   bool waited_for_backend = false;
-  RecallObserver* recall = nullptr;
+  TruthObserver* truth_observer = nullptr;
   std::size_t rejected_frame_samples = 0;
   std::size_t rejected_status_samples = 0;
 };
@@ -151,7 +151,8 @@ FrontendNode::~FrontendNode() = default;
 
 OdometryFrameResult FrontendNode::Process(const Frame& frame, const FrameTruth* truth) {
   Impl& m = *impl_;
-  if (m.recall != nullptr) m.recall->Expect(truth != nullptr ? *truth : FrameTruth{});
+  if (m.truth_observer != nullptr)
+    m.truth_observer->Expect(truth != nullptr ? *truth : FrameTruth{});
   OdometryFrameResult r = m.odometry.Process(frame);
   if (r.is_keyframe) {
     const OdometryKeyframe& kf = m.odometry.Keyframes().back();
@@ -177,7 +178,8 @@ OdometryFrameResult FrontendNode::Process(const Frame& frame, const FrameTruth* 
 std::size_t FrontendNode::Run(FrameSource& source, const std::atomic<bool>& stop,
                               const FrameObserver& observer, std::size_t max_frames) {
   const std::size_t known = source.Size();
-  const std::size_t total = max_frames > 0 && (known == 0 || max_frames < known) ? max_frames : known;
+  const std::size_t total =
+      max_frames > 0 && (known == 0 || max_frames < known) ? max_frames : known;
   Progress progress(impl_->options.progress);
   const auto start = Clock::now();
   std::size_t done = 0;
@@ -205,15 +207,16 @@ std::size_t FrontendNode::Run(FrameSource& source, const std::atomic<bool>& stop
   return done;
 }
 
-void FrontendNode::EvaluateRecall(RecallObserver* recall) {
-  if (impl_->recall != nullptr) impl_->odometry.RemoveObserver(impl_->recall);
-  impl_->recall = recall;
-  if (recall != nullptr) impl_->odometry.AddObserver(recall);
+void FrontendNode::ObserveWithTruth(TruthObserver* observer) {
+  if (impl_->truth_observer != nullptr) impl_->odometry.RemoveObserver(impl_->truth_observer);
+  impl_->truth_observer = observer;
+  if (observer != nullptr) impl_->odometry.AddObserver(observer);
 }
 
 std::size_t FrontendNode::RunOnTopic(const std::atomic<bool>& stop, const FrameObserver& observer) {
   Impl& m = *impl_;
-  const dds::Topic<dds::msg::RgbdFrame> topic(m.participant, m.options.node.Topic(dds::topics::kRgbd));
+  const dds::Topic<dds::msg::RgbdFrame> topic(m.participant,
+                                              m.options.node.Topic(dds::topics::kRgbd));
   const dds::Reader<dds::msg::RgbdFrame> reader(m.participant, topic);
   dds::WaitSet waitset(m.participant);
   waitset.Attach(reader, 1);
@@ -269,8 +272,6 @@ const std::vector<KeyframeCloud>& FrontendNode::KeyframeClouds() const { return 
 std::size_t FrontendNode::RejectedFrameSamples() const { return impl_->rejected_frame_samples; }
 const VisualOdometry& FrontendNode::odometry() const { return impl_->odometry; }
 SequenceNumber FrontendNode::LastKeyframeSequence() const { return impl_->keyframe_sequence; }
-SequenceNumber FrontendNode::LastConstraintSequence() const {
-  return impl_->constraint_sequence;
-}
+SequenceNumber FrontendNode::LastConstraintSequence() const { return impl_->constraint_sequence; }
 
 }  // namespace cairn::nodes

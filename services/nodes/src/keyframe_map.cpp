@@ -85,7 +85,7 @@ ColouredCloud BuildVoxelMap(const std::vector<KeyframeCloud>& clouds, const Opti
     }
     ++r.keyframes;
     r.input_points += cloud.points.size();
-    const Eigen::Matrix3d R = it->second.rotationMatrix();
+    const Eigen::Matrix3d R = it->second.rotation_matrix();
     const Eigen::Vector3d t = it->second.translation;
     for (const ColouredPoint& p : cloud.points) {
       const Eigen::Vector3d w = R * p.position.cast<double>() + t;

@@ -8,6 +8,7 @@
 
 #include "cairn/backend/optimizer.h"
 #include "cairn/evaluation/odometry_stats.h"
+#include "cairn/evaluation/recall_observer.h"
 #include "cairn/evaluation/report_model.h"
 #include "cairn/frontend/tum_rgbd_source.h"
 #include "cairn/graph/error.h"
@@ -39,14 +40,14 @@ OptimizedPoses FinalPoses(const nodes::BackendNode& backend, nlohmann::ordered_j
   options.initialization = Initialization::kNone;
   const OptimizationSummary solve = Optimize(graph, options);
   (*summary)["final_update"] = {{"usable", solve.usable},
-                                {"termination", solve.termination},
+                                {"termination", ToString(solve.termination)},
                                 {"iterations", solve.iterations},
                                 {"initial_objective", solve.initial_objective},
                                 {"final_objective", solve.final_objective}};
   if (!solve.usable) return poses;  // keep the incremental estimates
   for (OptimizedPose& p : poses.poses) {
     const std::optional<VertexId> v = service.VertexOf(p.robot, p.keyframe);
-    if (v && graph.hasVertex(*v)) p.T_world_keyframe = graph.vertices.at(*v);
+    if (v && graph.HasVertex(*v)) p.T_world_keyframe = graph.vertices.at(*v);
   }
   ++poses.revision;
   return poses;
@@ -94,8 +95,8 @@ PipelineResult RunPipeline(const PipelineOptions& args, const std::atomic<bool>&
   } joiner{backend_stop, backend, backend_thread};
 
   evaluation::OdometryStats stats;
-  RecallObserver recall(frontend_options.odometry);
-  frontend.EvaluateRecall(&recall);
+  evaluation::RecallObserver recall(frontend_options.odometry);
+  frontend.ObserveWithTruth(&recall);
   const std::size_t max_frames = args.max_frames;
   frontend.Run(
       source, stop,
@@ -110,7 +111,8 @@ PipelineResult RunPipeline(const PipelineOptions& args, const std::atomic<bool>&
   const bool acknowledged = frontend.WaitForAcknowledgement(kAcknowledgementTimeout);
   if (!acknowledged)
     std::cerr << "run: warning: the backend did not acknowledge every keyframe and constraint "
-                 "within " << kAcknowledgementTimeout.count() << " s\n";
+                 "within "
+              << kAcknowledgementTimeout.count() << " s\n";
   backend_stop.store(true);
   backend.Wake();
   backend_thread.join();
@@ -123,7 +125,7 @@ PipelineResult RunPipeline(const PipelineOptions& args, const std::atomic<bool>&
   out.poses = FinalPoses(backend, &out.summary_extra);
   out.voxel_size = frontend_options.map.voxel_size;
   out.stats = &stats;
-  out.mode = OdometryModeName(frontend_options.odometry.mode);
+  out.mode = ToString(frontend_options.odometry.mode);
   out.intrinsics = source.IntrinsicsSource();
   out.frontend_seconds = frontend_seconds;
   if (source.HasGroundTruth()) {
@@ -137,14 +139,11 @@ PipelineResult RunPipeline(const PipelineOptions& args, const std::atomic<bool>&
   out.summary_extra["input"] = input;
   out.summary_extra["input_seconds"] = input_seconds;
   out.summary_extra["acknowledged"] = acknowledged;
-  out.summary_extra["backend"] = {{"received", status.counters.received},
-                                  {"applied", status.counters.applied},
-                                  {"rejected", status.counters.rejected},
-                                  {"duplicates", status.counters.duplicates},
-                                  {"gaps", status.counters.gaps},
-                                  {"revision", status.revision},
-                                  {"keyframes", status.keyframes},
-                                  {"constraints", status.constraints}};
+  out.summary_extra["backend"] = {
+      {"received", status.counters.received}, {"applied", status.counters.applied},
+      {"rejected", status.counters.rejected}, {"duplicates", status.counters.duplicates},
+      {"gaps", status.counters.gaps},         {"revision", status.revision},
+      {"keyframes", status.keyframes},        {"constraints", status.constraints}};
   PipelineResult result = WriteRunFolder(out, SecondsSince(start));
   result.seconds = SecondsSince(start);
   result.input_seconds = input_seconds;

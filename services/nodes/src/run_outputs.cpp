@@ -77,12 +77,11 @@ PipelineResult WriteRunFolder(const RunOutputInputs& in, double seconds) {
            {"Cairn map: " + std::to_string(map_report.keyframes) + " keyframes, " +
                 std::to_string(map_report.input_points) + " depth samples, voxel " +
                 FormatFixed(in.voxel_size, 3) + " m",
-            "frame: world (map) frame of robot " + std::to_string(in.robot) +
-                ", x y z in metres"});
+            "frame: world (map) frame of robot " + std::to_string(in.robot) + ", x y z in metres"});
   result.map_points = map.size();
 
-  WriteJson(dir / kRunStats, in.stats->Json(keyframes.size(), in.mode, in.intrinsics,
-                                            in.frontend_seconds, true));
+  WriteJson(dir / kRunStats,
+            in.stats->Json(keyframes.size(), in.mode, in.intrinsics, in.frontend_seconds, true));
 
   // The metrics come from the report's own loader, so summary.json and the report agree.
   std::optional<RunData> run;

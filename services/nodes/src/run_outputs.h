@@ -7,8 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cairn/graph/keyframe_records.h"
 #include "cairn/evaluation/odometry_stats.h"
+#include "cairn/graph/keyframe_records.h"
 #include "cairn/graph/trajectory.h"
 #include "cairn/nodes/frontend_node.h"
 #include "cairn/nodes/pipeline.h"
@@ -22,8 +22,8 @@ struct RunOutputInputs {
   OptimizedPoses poses;  // after the final optimisation
   double voxel_size = 0.015;
   const evaluation::OdometryStats* stats = nullptr;
-  std::string mode;        // odometry mode name
-  std::string intrinsics;  // where the camera came from
+  std::string mode;             // odometry mode name
+  std::string intrinsics;       // where the camera came from
   double frontend_seconds = 0;  // frontend wall time without the recall evaluation
   std::optional<Trajectory> groundtruth;
   // Extra summary.json entries (source, backend counters, ...).

@@ -37,7 +37,7 @@ struct UpdateSummary {
   double seconds = 0.0;
   double initial_objective = 0.0;  // over this update's constraints
   double final_objective = 0.0;
-  std::string termination;
+  OptimizationTermination termination = OptimizationTermination::kNothingToDo;
   bool usable = true;
 };
 

@@ -97,6 +97,17 @@ bool SparseLmApplies(int dimension, const OptimizerOptions& options);
 // The engine Optimize runs for a graph of this dimension: options.solver, with kAuto resolved.
 SolverEngine ResolveSolverEngine(int dimension, const OptimizerOptions& options);
 
+// Why a solve stopped: Ceres' TerminationType, and kNothingToDo for an update with no free pose.
+enum class OptimizationTermination {
+  kConvergence,    // a tolerance was met
+  kNoConvergence,  // the iteration or time limit came first (the iterate may still be usable)
+  kFailure,        // the solver could not go on (numerical failure)
+  kUserSuccess,
+  kUserFailure,
+  kNothingToDo,
+};
+const char* ToString(OptimizationTermination termination);  // "convergence", "no_convergence", ...
+
 struct OptimizationSummary {
   ObjectiveKind objective_kind = ObjectiveKind::kDefault;
   Initialization initialization = Initialization::kChordal;
@@ -110,7 +121,7 @@ struct OptimizationSummary {
   int iterations = 0;
   double init_seconds = 0.0;
   double solve_seconds = 0.0;
-  std::string termination;               // "convergence", "no_convergence", "failure", ...
+  OptimizationTermination termination = OptimizationTermination::kFailure;
   std::string message;                   // the engine's termination message (Ceres' wording)
   std::string solver_report;             // the engine's full report (timings per stage, ...)
   bool usable = false;                   // the poses written back are a usable solution

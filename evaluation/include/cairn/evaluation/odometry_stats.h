@@ -9,7 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cairn/frontend/recall_observer.h"
+#include "cairn/evaluation/recall_observer.h"
 #include "cairn/frontend/visual_odometry.h"
 
 namespace cairn::evaluation {
@@ -35,7 +35,9 @@ class OdometryStats {
   OdometryStageTimes times_;
   long clusters_ = 0, matched_clusters_ = 0, kept_ = 0, dropped_ = 0, fallbacks_ = 0,
        degenerate_ = 0, single_keypoint_frames_ = 0, dsig_frames_ = 0;
+  long cluster_matching_frames_ = 0, clustered_frames_ = 0, icp_degenerate_ = 0;
   nlohmann::json fallback_list_ = nlohmann::json::array();
+  nlohmann::json degenerate_list_ = nlohmann::json::array();
   RecallCounts cluster_recall_, keypoint_recall_, appearance_cluster_recall_;
   bool has_recall_ = false, has_appearance_ = false;
 };

@@ -12,6 +12,7 @@
 // ground truth's (ATE aligns it; RPE is invariant to it).
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -88,9 +89,9 @@ struct RpeOptions {
 };
 
 // The unit's short name, as the command-line tools take it: s, m, rad, deg or f.
-const char* RpeUnitName(RpeOptions::Unit unit);
-// The unit of a short name (RpeUnitName); throws InputError naming the text otherwise.
-RpeOptions::Unit ParseRpeUnit(const std::string& name);
+const char* ToString(RpeOptions::Unit unit);
+// The unit of a short name (ToString); nullopt for any other text.
+std::optional<RpeOptions::Unit> RpeUnitFromString(const std::string& text);
 
 struct RpeResult {
   ErrorStatistics translation;              // metres

@@ -22,7 +22,7 @@
 namespace cairn {
 
 struct SensorDescription {
-  std::string model = "none";  // "none", "kinect", "tof", "structured-light", ...
+  std::string model = "none";   // "none", "kinect", "tof", "structured-light", ...
   double depth_scale = 5000.0;  // raw depth units per metre (TUM: 5000)
   // Numeric sensor parameters ("sensor": {"noise_sigma": 0.001} -> parameters["noise_sigma"]).
   std::map<std::string, double> parameters;

@@ -17,10 +17,10 @@
 namespace cairn {
 
 struct ClusterMatchOptions {
-  float ratio = 0.8F;                // Lowe's ratio test on the two nearest neighbours, (0, 1]
-  int min_keypoint_matches = 3;      // the seed's rule for a cluster association, >= 1
-  int flann_checks = 64;             // leaves visited by Best-Bin-First, >= 1
-  bool mutual_clusters = true;       // cluster b's best partner must be cluster a as well
+  float ratio = 0.8F;            // Lowe's ratio test on the two nearest neighbours, (0, 1]
+  int min_keypoint_matches = 3;  // the seed's rule for a cluster association, >= 1
+  int flann_checks = 64;         // leaves visited by Best-Bin-First, >= 1
+  bool mutual_clusters = true;   // cluster b's best partner must be cluster a as well
   // The seed's use of the cluster association against similar-looking features on other
   // landmarks: the ratio test runs within each candidate pair of clusters (keypoints of cluster a
   // against those of cluster b only), so a texture repeated on another object does not make a
@@ -40,8 +40,8 @@ struct ClusterMatchOptions {
 };
 
 struct KeypointMatch {
-  int a = -1;  // index into feature set a
-  int b = -1;  // index into feature set b
+  int a = -1;             // index into feature set a
+  int b = -1;             // index into feature set b
   float distance = 0.0F;  // descriptor distance as the matcher reports it, >= 0 (smaller = closer)
 };
 
@@ -53,8 +53,9 @@ struct ClusterMatch {
 
 struct ClusterMatchResult {
   std::vector<ClusterMatch> clusters;
-  int candidate_matches = 0;     // keypoint matches that passed the ratio test (within the pairs tried)
-  int dropped_disagreeing = 0;   // matches whose clusters are not associated with each other
+  int candidate_matches =
+      0;  // keypoint matches that passed the ratio test (within the pairs tried)
+  int dropped_disagreeing = 0;  // matches whose clusters are not associated with each other
   // All supporting keypoint matches of `clusters`, concatenated (the input of the relative pose).
   std::vector<KeypointMatch> AllMatches() const;
 };
@@ -121,8 +122,9 @@ struct GuidedClusterMatchOptions {
 ClusterMatchResult MatchClustersWithMotion(const FeatureSet& features_a,
                                            const std::vector<LandmarkCluster>& clusters_a,
                                            const FeatureSet& features_b,
-                                           const std::vector<LandmarkCluster>& clusters_b, const Pose3& T_b_a,
-                                           const PinholeCamera& camera_b, const ClusterMatchResult& appearance,
+                                           const std::vector<LandmarkCluster>& clusters_b,
+                                           const Pose3& T_b_a, const PinholeCamera& camera_b,
+                                           const ClusterMatchResult& appearance,
                                            const GuidedClusterMatchOptions& options = {});
 
 /// The approximate nearest-neighbour index (OpenCV FLANN: randomised kd-trees for float
@@ -133,9 +135,10 @@ ClusterMatchResult MatchClustersWithMotion(const FeatureSet& features_a,
 class DescriptorIndex {
  public:
   /// `subset`: the indices into features to index (empty = none); `flann_checks`: leaves visited by
-  /// Best-Bin-First per query. Throws InputError when the keypoint and descriptor counts differ or an
-  /// index is out of range.
-  explicit DescriptorIndex(const FeatureSet& features, std::vector<int> subset = {}, int flann_checks = 64);
+  /// Best-Bin-First per query. Throws InputError when the keypoint and descriptor counts differ or
+  /// an index is out of range.
+  explicit DescriptorIndex(const FeatureSet& features, std::vector<int> subset = {},
+                           int flann_checks = 64);
   DescriptorIndex(DescriptorIndex&&) noexcept;
   DescriptorIndex& operator=(DescriptorIndex&&) noexcept;
   ~DescriptorIndex();
@@ -156,8 +159,10 @@ class DescriptorIndex {
 /// Single-keypoint matching, the seed's baseline: ratio-test matches between the given keypoint
 /// subsets (indices; empty = all keypoints), without clusters. Builds a DescriptorIndex over
 /// subset_b for this call only.
-std::vector<KeypointMatch> MatchKeypoints(const FeatureSet& features_a, const std::vector<int>& subset_a,
-                                          const FeatureSet& features_b, const std::vector<int>& subset_b,
-                                          float ratio = 0.8F, int flann_checks = 64);
+std::vector<KeypointMatch> MatchKeypoints(const FeatureSet& features_a,
+                                          const std::vector<int>& subset_a,
+                                          const FeatureSet& features_b,
+                                          const std::vector<int>& subset_b, float ratio = 0.8F,
+                                          int flann_checks = 64);
 
 }  // namespace cairn

@@ -3,7 +3,8 @@
 // Eqs. 4-7, and Sect. 3.2.2).
 //
 // 1. Background subtraction: pixels without valid depth in [min_depth_m, max_depth_m] (and, by
-//    default, the pixels of the dominant plane) are background; depth keypoints on them are removed.
+//    default, the pixels of the dominant plane) are background; depth keypoints on them are
+//    removed.
 // 2. Canny-Deriche edges of the depth image: the depth discontinuities.
 // 3. From a start keypoint, a square window of half-side r grows until it holds keypoints not yet
 //    clustered (nearest neighbours from a kd-tree); the cluster grows on from every keypoint it
@@ -39,14 +40,15 @@ namespace cairn {
 struct SegmentTestOptions {
   // Distance between depth samples along the segment, px (the seed's N = length / spacing).
   float sample_spacing_px = 1.0F;
-  // Edge pixels (and missing depth) this close to an end point are ignored: a depth keypoint sits on
-  // the discontinuity that made it (the depth tests still apply to these samples). An intensity
-  // keypoint joining a cluster (Sect. 3.2.2) gets no margin: it must not sit across an edge from the
-  // member it is reached from.
+  // Edge pixels (and missing depth) this close to an end point are ignored: a depth keypoint sits
+  // on the discontinuity that made it (the depth tests still apply to these samples). An intensity
+  // keypoint joining a cluster (Sect. 3.2.2) gets no margin: it must not sit across an edge from
+  // the member it is reached from.
   float endpoint_margin_px = 3.0F;
-  // An edge pixel is crossed when the segment runs within this angle of the edge's normal; a segment
-  // closer to the edge's tangent runs along the boundary (the seed: "the most optimal path for
-  // clustering would be to follow along the edge"), and the depth tests decide it. Degrees, [0, 90].
+  // An edge pixel is crossed when the segment runs within this angle of the edge's normal; a
+  // segment closer to the edge's tangent runs along the boundary (the seed: "the most optimal path
+  // for clustering would be to follow along the edge"), and the depth tests decide it. Degrees, [0,
+  // 90].
   float crossing_angle_deg = 60.0F;
   // Eq. 6: every sample lies in [min(z_a, z_b) - t, max(z_a, z_b) + t] with
   // t = depth_threshold_m + depth_threshold_relative * max(z_a, z_b).
@@ -59,10 +61,10 @@ struct SegmentTestOptions {
   float step_threshold_m = 0.005F;
   float step_threshold_relative = 0.005F;
   // Eq. 7 as a test: the RMS deviation of the samples from the interpolated depth at most
-  // rms_threshold_m + rms_threshold_relative * z (z the larger end depth). The seed ranks neighbours
-  // by this "variation in depth"; a fold between two touching surfaces raises it although no single
-  // sample steps far. Both 0 = off. Metres and a fraction of z, >= 0; the defaults admit the noise
-  // of a Kinect-class sensor and reject folds of a few millimetres.
+  // rms_threshold_m + rms_threshold_relative * z (z the larger end depth). The seed ranks
+  // neighbours by this "variation in depth"; a fold between two touching surfaces raises it
+  // although no single sample steps far. Both 0 = off. Metres and a fraction of z, >= 0; the
+  // defaults admit the noise of a Kinect-class sensor and reject folds of a few millimetres.
   float rms_threshold_m = 0.0025F;
   float rms_threshold_relative = 0.0005F;
   // Eq. 6 and the step test fail on this many consecutive violating samples (a boundary moves a run
@@ -97,9 +99,9 @@ struct DepthClusterOptions {
   // largest face of an object that fills much of the view, as the plane.
   float support_plane_max_behind_fraction = 0.05F;
 
-  // Step 2: Canny-Deriche. alpha (1/px) is the Deriche filter's sharpness (larger = less smoothing),
-  // omega (> 0, small) its oscillation (-> 0 gives Deriche's original filter). The hysteresis
-  // thresholds are the heights of the depth steps (metres) whose response they equal.
+  // Step 2: Canny-Deriche. alpha (1/px) is the Deriche filter's sharpness (larger = less
+  // smoothing), omega (> 0, small) its oscillation (-> 0 gives Deriche's original filter). The
+  // hysteresis thresholds are the heights of the depth steps (metres) whose response they equal.
   double deriche_alpha = 1.0;
   double deriche_omega = 0.01;
   float edge_low_step_m = 0.02F;
@@ -202,9 +204,9 @@ cv::Mat ForegroundDepthGrey(const Frame& frame, const cv::Mat& foreground);
 /// keypoint, or the nearest such depth of its 3x3 neighbourhood). A frame without depth gives no
 /// clusters.
 /// Throws InputError for an empty frame, depth that is not CV_32FC1, mismatched image sizes,
-/// keypoints outside the image, descriptor rows that do not match the keypoints, or invalid options.
-/// `foreground`: the frame's DepthForegroundMask with these options when the caller has it (empty:
-/// computed here); InputError when it is not CV_8UC1 of the frame's size.
+/// keypoints outside the image, descriptor rows that do not match the keypoints, or invalid
+/// options. `foreground`: the frame's DepthForegroundMask with these options when the caller has it
+/// (empty: computed here); InputError when it is not CV_8UC1 of the frame's size.
 std::vector<LandmarkCluster> ClusterLandmarks(const Frame& frame, const FeatureSet& depth_features,
                                               const FeatureSet& intensity_features,
                                               const DepthClusterOptions& options = {},

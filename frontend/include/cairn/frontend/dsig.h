@@ -23,15 +23,15 @@ struct DsigOptions {
   int min_neighbours = 64;   // fewer neighbours in the sphere: no descriptor
   float min_depth_m = 0.3F;  // depths outside [min_depth_m, max_depth_m] (metres) are not used
   float max_depth_m = 6.0F;
-  int candidates = 4;        // nearest signatures considered per keypoint by the greedy pass, >= 1
-  double max_emd_m = 0.03;   // metres: matches of larger EMD (mean |difference| per bin) dropped
+  int candidates = 4;       // nearest signatures considered per keypoint by the greedy pass, >= 1
+  double max_emd_m = 0.03;  // metres: matches of larger EMD (mean |difference| per bin) dropped
 };
 
 struct DsigFeatures {
   std::vector<Eigen::Vector3d> points;  // keypoints in the camera frame, metres
   std::vector<Eigen::Vector2f> pixels;  // full-resolution pixel of each keypoint
-  cv::Mat signatures;                   // CV_32F, one row of `bins` sorted-distance means per keypoint
-  std::vector<Eigen::Vector3d> cloud;   // every valid downsampled pixel, camera frame, m (for ICP)
+  cv::Mat signatures;  // CV_32F, one row of `bins` sorted-distance means per keypoint
+  std::vector<Eigen::Vector3d> cloud;  // every valid downsampled pixel, camera frame, m (for ICP)
 };
 
 /// Throws InputError for an empty or non-CV_32FC1 depth, or a mask of another size.
@@ -50,7 +50,8 @@ double SignatureEmd(const float* a, const float* b, int bins);
 /// The kd-tree (L1, OpenCV FLANN) over one view's signatures, built on construction: build it once
 /// for a view that many others are matched against (the odometry's keyframe). Shares the
 /// signatures' data with the DsigFeatures (cv::Mat reference counting). Movable, not copyable; the
-/// const interface may be used from several threads only if FLANN's search is (it is for k-d trees).
+/// const interface may be used from several threads only if FLANN's search is (it is for k-d
+/// trees).
 class DsigIndex {
  public:
   explicit DsigIndex(const DsigFeatures& features);
@@ -60,8 +61,8 @@ class DsigIndex {
 
   int size() const;  // signatures indexed
   int bins() const;  // signature length (0 when empty)
-  /// The `k` nearest signatures (L1) of each row of `queries`: CV_32S indices (-1 = none) and CV_32F
-  /// L1 distances, one row per query.
+  /// The `k` nearest signatures (L1) of each row of `queries`: CV_32S indices (-1 = none) and
+  /// CV_32F L1 distances, one row per query.
   void Nearest(const cv::Mat& queries, int k, cv::Mat* indices, cv::Mat* distances) const;
 
  private:

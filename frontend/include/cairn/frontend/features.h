@@ -2,6 +2,7 @@
 // Keypoints and descriptors on the intensity image and on the depth image rendered as grey
 // (seed 000 Sect. 3.2): one detector interface, SIFT by default, ORB and AKAZE as fast options.
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,12 +14,11 @@
 namespace cairn {
 
 enum class DetectorKind { kSift, kOrb, kAkaze };
-const char* DetectorName(DetectorKind kind);
-/// "sift" | "orb" | "akaze"; throws InputError naming the value otherwise.
-DetectorKind ParseDetectorKind(const std::string& name);
+const char* ToString(DetectorKind kind);  // "sift", "orb", "akaze"
+std::optional<DetectorKind> DetectorKindFromString(const std::string& text);  // nullopt: unknown
 
-/// One keypoint of a frame. `point_camera` is the back-projected 3D point in the camera frame (metres),
-/// valid only when `has_depth` (the depth under the keypoint is valid).
+/// One keypoint of a frame. `point_camera` is the back-projected 3D point in the camera frame
+/// (metres), valid only when `has_depth` (the depth under the keypoint is valid).
 struct Keypoint {
   Eigen::Vector2f pixel = Eigen::Vector2f::Zero();  // (u, v), OpenCV's pixel convention
   float size = 0.0F;                                // diameter of the meaningful neighbourhood, px
@@ -98,7 +98,8 @@ class FeatureDetector {
 cv::Mat IntensityImage(const Frame& frame);
 
 /// The seed's depth grey image: valid depths in [min_depth_m, max_depth_m] mapped linearly to
-/// 1..255 (near = dark), invalid and out-of-range pixels 0. With min >= max, the range of the frame's valid depths.
+/// 1..255 (near = dark), invalid and out-of-range pixels 0. With min >= max, the range of the
+/// frame's valid depths.
 cv::Mat DepthToGrey(const cv::Mat& depth, const cv::Mat& valid, float min_depth_m = 0.0F,
                     float max_depth_m = 0.0F);
 

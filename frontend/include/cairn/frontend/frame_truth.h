@@ -1,7 +1,7 @@
 #pragma once
-// What a simulator or a dataset knows about a frame that the sensor does not give. It travels beside
-// `Frame` (FrameSource::LastTruth()), never inside it; the frontend's pipeline never reads it: only
-// evaluation (recall, depth error, trajectory error) and tests do.
+// What a simulator or a dataset knows about a frame that the sensor does not give. It travels
+// beside `Frame` (FrameSource::LastTruth()), never inside it; the frontend's pipeline never reads
+// it: only evaluation (recall, depth error, trajectory error) and tests do.
 
 #include <optional>
 

@@ -61,8 +61,16 @@ struct IcpOptions {
   int max_source_points = 0;
 };
 
+enum class IcpTermination {
+  kConverged,              // the step fell below both tolerances, or the associations repeated
+  kNoFinitePoints,         // the source or the target has no finite point
+  kTooFewCorrespondences,  // fewer than min_correspondences within the distance
+  kMaxIterations,          // max_iterations came first (the pose is the last iterate)
+};
+const char* ToString(IcpTermination termination);
+
 struct IcpResult {
-  bool converged = false;
+  IcpTermination termination = IcpTermination::kNoFinitePoints;
   Pose3 T_target_source;    // target_point ~ T_target_source * source_point
   int iterations = 0;       // association rounds, each solved to convergence by Gauss-Newton
   int correspondences = 0;  // at the solution
@@ -82,8 +90,19 @@ struct IcpResult {
   // when the smallest is below degeneracy_ratio of the largest.
   Eigen::Matrix<double, 6, 1> normalized_eigenvalues = Eigen::Matrix<double, 6, 1>::Zero();
   bool degenerate = false;
-  std::string failure;  // why not converged
+  // The direction the residuals see least: the unit eigenvector of the smallest normalized
+  // eigenvalue in the unit-free tangent above ([translation of the source centroid, rotation times
+  // the RMS radius], source frame). When `degenerate`, the direction the surfaces leave open (a
+  // plane: a translation in it; a cylinder: a rotation about its axis). DescribeDirection names it.
+  Eigen::Matrix<double, 6, 1> weakest_direction = Eigen::Matrix<double, 6, 1>::Zero();
+  std::string message;  // why it did not converge ("" when it did)
+
+  bool converged() const { return termination == IcpTermination::kConverged; }
 };
+
+/// "translation along (x, y, z)" or "rotation about (x, y, z)" for a weakest_direction (the larger
+/// of its two parts; the axis a unit vector in the source frame, two decimals).
+std::string DescribeDirection(const Eigen::Matrix<double, 6, 1>& unit_free_direction);
 
 class PointToPlaneTarget;
 namespace internal {

@@ -2,6 +2,7 @@
 // Observers of the odometry (visual_odometry.h): called once per processed frame, after the
 // pipeline's steps, with what each step produced. Evaluation (recall against ground truth) and
 // drawing detail attach one; the odometry runs none unless asked (VisualOdometry::AddObserver).
+#include "cairn/frontend/frame_truth.h"
 #include "cairn/frontend/processed_frame.h"
 #include "cairn/frontend/registration.h"
 
@@ -27,6 +28,15 @@ class OdometryObserver {
   virtual bool WantsClusters() const { return false; }
   /// After the frame's steps (not timed in OdometryStageTimes::total).
   virtual void OnFrame(const OdometryStep& step) = 0;
+};
+
+/// An observer that also takes each frame's ground truth, given beside the frame by whoever holds
+/// it (a FrameSource's LastTruth) just before the odometry processes that frame. The odometry never
+/// sees the truth; evaluation's observers (evaluation/recall_observer.h) implement this.
+class TruthObserver : public OdometryObserver {
+ public:
+  /// The truth of the next frame the odometry processes (empty when the source has none).
+  virtual void Expect(FrameTruth truth) = 0;
 };
 
 }  // namespace cairn

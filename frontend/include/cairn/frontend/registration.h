@@ -24,7 +24,7 @@ enum class RegistrationMethod {
                     // (OdometryOptions::register_with_clusters)
   kDsig,            // dSig signatures on the depth image (mode dsig, or the keypoints' fallback)
 };
-const char* RegistrationMethodName(RegistrationMethod method);
+const char* ToString(RegistrationMethod method);
 
 enum class RegistrationTermination {
   kConverged,      // RANSAC found a pose with enough inliers (refined by ICP when it agreed)
@@ -33,7 +33,7 @@ enum class RegistrationTermination {
   kTooFewInliers,  // RANSAC's best model has fewer inliers than OdometryOptions::min_inliers
   kIcpFailed,      // dSig: ICP did not converge (dSig's RANSAC pose alone is not trusted)
 };
-const char* RegistrationTerminationName(RegistrationTermination termination);
+const char* ToString(RegistrationTermination termination);
 
 /// What the matching step produced on the way (the observers' material; registration does not
 /// need it afterwards). Indices: a = the current frame's keypoints, b = the reference's.
@@ -59,11 +59,18 @@ struct RegistrationResult {
   int inliers = 0;           // RANSAC's inliers
   int matched_clusters = 0;  // clusters associated (0 when a frame has none)
   bool refined_by_icp = false;
-  bool degenerate = false;        // ICP reported an unconstrained direction
+  // The registration leaves a direction unconstrained: its ICP found one (IcpResult::degenerate)
+  // and no keypoint RANSAC pins it (dSig's pose only starts the ICP). `degenerate_direction` names
+  // it (DescribeDirection; "" when not degenerate).
+  bool degenerate = false;
+  std::string degenerate_direction;
+  // The depth alone leaves a direction open (the ICP's own flag) while the keypoints' inliers,
+  // spread off a line (rigid_ransac.h), constrain it: a textured plane. Not a degeneracy.
+  bool icp_degenerate = false;
   bool single_keypoints = false;  // cluster registration fell back to every keypoint
-  std::string failure;            // why it did not converge ("" when it did)
+  std::string message;            // why it did not converge ("" when it did)
   // When dSig registered the frame after the keypoints failed: why the keypoints failed.
-  std::string keypoint_failure;
+  std::string keypoint_message;
   RegistrationMatches matches;
 
   bool converged() const { return termination == RegistrationTermination::kConverged; }

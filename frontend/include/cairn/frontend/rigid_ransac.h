@@ -14,18 +14,30 @@ struct RigidRansacOptions {
   double inlier_threshold_m = 0.02;  // point distance after the transform, metres, > 0
   int max_iterations = 500;          // sample draws at most, >= 1
   double probability = 0.999;        // of drawing one all-inlier sample, in (0, 1)
-  int min_inliers = 6;                // fewer: failure ("too few inliers")
+  int min_inliers = 6;               // fewer: failure ("too few inliers")
   // Seed of the sample draws: the same input, options and seed give the same result.
   unsigned int random_seed = 1;
 };
 
+enum class RansacTermination {
+  kConverged,       // a model with enough inliers, spread off a line
+  kTooFewPairs,     // fewer than 3 pairs
+  kNonFinitePoint,  // a coordinate is NaN or infinite
+  kCollinear,       // the points or the inliers leave the rotation about a line unobserved
+  kNoModel,         // no sample gave a model
+  kTooFewInliers,   // the best model has fewer than max(3, min_inliers) inliers
+};
+const char* ToString(RansacTermination termination);
+
 struct RigidRansacResult {
-  bool ok = false;
+  RansacTermination termination = RansacTermination::kTooFewPairs;
   Pose3 T_a_b;               // points_a[i] ~ T_a_b * points_b[i]
   std::vector<int> inliers;  // indices into the input pairs
   int iterations = 0;
   double inlier_rmse_m = 0.0;
-  std::string failure;       // why not ok ("3 pairs, need at least 3 non-collinear", ...)
+  std::string message;  // why it did not converge ("2 pairs, need at least 3 non-collinear")
+
+  bool converged() const { return termination == RansacTermination::kConverged; }
 };
 
 /// Never throws on degenerate data (fewer than 3 pairs, non-finite coordinates, identical points,

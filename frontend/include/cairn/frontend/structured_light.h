@@ -27,14 +27,14 @@
 // method decides every pixel independently and never propagates an error. Cost: 3 images per
 // extra period. The default uses 5 periods (15 images; 24 fps with a 360 Hz DLP) with ratios of
 // 3.5: the rubble scenes have dark faces (5 % of the pixels below 2.5 % albedo) whose modulation is
-// only 2-4 grey levels, phase noise ~0.3 rad; the ratio r must keep r * sigma_phi well below pi, and
-// a 3-level {1200, 120, 12} hierarchy (ratio 10) mis-orders those pixels (measured: RMS 2.8 mm with
-// metre outliers, 88 % valid, against 0.7 mm and 96 % for the default).
-// With a single period shorter than the projector width, DecodeFringes falls back to quality-
-// guided spatial unwrapping (flood fill in order of decreasing modulation); the fringe order of
-// each connected region is chosen so that most of its pixels fall inside [min_depth, max_depth]
-// (ties: nearest the middle). That fallback is only correct on continuous surfaces whose regions
-// span less than one fringe of depth ambiguity; prefer several periods.
+// only 2-4 grey levels, phase noise ~0.3 rad; the ratio r must keep r * sigma_phi well below pi,
+// and a 3-level {1200, 120, 12} hierarchy (ratio 10) mis-orders those pixels (measured: RMS 2.8 mm
+// with metre outliers, 88 % valid, against 0.7 mm and 96 % for the default). With a single period
+// shorter than the projector width, DecodeFringes falls back to quality- guided spatial unwrapping
+// (flood fill in order of decreasing modulation); the fringe order of each connected region is
+// chosen so that most of its pixels fall inside [min_depth, max_depth] (ties: nearest the middle).
+// That fallback is only correct on continuous surfaces whose regions span less than one fringe of
+// depth ambiguity; prefer several periods.
 //
 // Fringe sequence on disk (written by `cairn synth --sensor structured-light`, read by
 // `cairn decode` and FringeSequenceSource):
@@ -70,9 +70,9 @@
 namespace cairn {
 
 struct ProjectorCalibration {
-  PinholeCamera camera;            // the camera taking the fringe images
-  PinholeCamera projector;         // the projector as an inverse camera (its pixel grid)
-  Pose3 T_camera_projector;        // projector frame in the camera frame
+  PinholeCamera camera;      // the camera taking the fringe images
+  PinholeCamera projector;   // the projector as an inverse camera (its pixel grid)
+  Pose3 T_camera_projector;  // projector frame in the camera frame
   // Fringe periods in projector pixels, one three-image group per period, coarse to fine; the
   // coarsest must cover the projector width (period >= width) so its phase is unambiguous.
   // Several periods -> temporal unwrapping; one period < width -> spatial fallback (see above).
@@ -97,7 +97,7 @@ struct DecodeOptions {
   // noise the phase is still good to ~0.4 rad there, which the 3.5 period ratios of the default rig
   // can unwrap; raise it for rigs with large period ratios (8 for ratio 10).
   double min_modulation = 2.0;
-  double saturation_level = 254.0; // any I_k at or above this -> invalid (saturated/specular)
+  double saturation_level = 254.0;  // any I_k at or above this -> invalid (saturated/specular)
   double min_depth = 0.3, max_depth = 5.0;  // metres
   // Temporal unwrapping: maximum |residual| (radians of the finer phase) between the scaled
   // coarser phase and the unwrapped finer phase; larger -> invalid. A wrong fringe order needs an
@@ -110,12 +110,12 @@ struct DecodeOptions {
 };
 
 struct DecodedFringes {
-  cv::Mat texture;         // CV_32FC1, I' of the finest group
-  cv::Mat modulation;      // CV_32FC1, I'' (of the finest group)
-  cv::Mat wrapped_phase;   // CV_32FC1, finest group, (-pi, pi]
-  cv::Mat unwrapped_phase; // CV_32FC1, absolute phase of the finest group (2 pi u_p / period)
-  cv::Mat depth;           // CV_32FC1 metres, 0 = invalid
-  cv::Mat valid;           // CV_8UC1 255 = valid
+  cv::Mat texture;          // CV_32FC1, I' of the finest group
+  cv::Mat modulation;       // CV_32FC1, I'' (of the finest group)
+  cv::Mat wrapped_phase;    // CV_32FC1, finest group, (-pi, pi]
+  cv::Mat unwrapped_phase;  // CV_32FC1, absolute phase of the finest group (2 pi u_p / period)
+  cv::Mat depth;            // CV_32FC1 metres, 0 = invalid
+  cv::Mat valid;            // CV_8UC1 255 = valid
 };
 
 // Eqs. 1-3 on one group: I' (texture), I'' (modulation), wrapped phase in (-pi, pi]; CV_32FC1
@@ -127,7 +127,8 @@ ThreeStepPhase ComputeThreeStepPhase(const cv::Mat& i1, const cv::Mat& i2, const
 
 // Decodes fringe images (3 per period, in calibration.periods order). Throws InputError on a wrong
 // number of images, size mismatch or an invalid calibration.
-DecodedFringes DecodeFringes(const std::vector<cv::Mat>& images, const ProjectorCalibration& calibration,
+DecodedFringes DecodeFringes(const std::vector<cv::Mat>& images,
+                             const ProjectorCalibration& calibration,
                              const DecodeOptions& options = {});
 
 // The same with the per-pixel camera rays and triangulation constants computed once (use it for
@@ -135,7 +136,8 @@ DecodedFringes DecodeFringes(const std::vector<cv::Mat>& images, const Projector
 class FringeDecoder {
  public:
   // Throws InputError if the calibration or options are invalid.
-  explicit FringeDecoder(const ProjectorCalibration& calibration, const DecodeOptions& options = {});
+  explicit FringeDecoder(const ProjectorCalibration& calibration,
+                         const DecodeOptions& options = {});
   DecodedFringes Decode(const std::vector<cv::Mat>& images) const;
   const ProjectorCalibration& calibration() const { return calibration_; }
   const DecodeOptions& options() const { return options_; }
@@ -177,7 +179,8 @@ std::string ProjectorCalibrationToJson(const ProjectorCalibration& calibration);
 // Parses either a whole camera.json (with a top-level "projector" key) or the block itself;
 // `name` (the file) is used in errors, which name the field ("camera.json: projector.periods[1]:
 // ..."). The result is IsValid-checked (InputError otherwise).
-ProjectorCalibration ProjectorCalibrationFromJson(const std::string& json_text, const std::string& name);
+ProjectorCalibration ProjectorCalibrationFromJson(const std::string& json_text,
+                                                  const std::string& name);
 // Reads a file and parses it with ProjectorCalibrationFromJson.
 ProjectorCalibration ReadProjectorCalibration(const std::string& camera_json_path);
 
@@ -185,14 +188,15 @@ ProjectorCalibration ReadProjectorCalibration(const std::string& camera_json_pat
 
 struct FringeFrameEntry {
   double timestamp = 0.0;
-  std::string stamp;                // the timestamp as written in the file names ("%.6f")
-  std::vector<std::string> paths;   // absolute or DIR-relative paths, 3 per period
+  std::string stamp;               // the timestamp as written in the file names ("%.6f")
+  std::vector<std::string> paths;  // absolute or DIR-relative paths, 3 per period
 };
 
 // The frames of a fringe folder (fringe.txt, else the fringe/<stamp>_<k>.png names), sorted by
 // time. Throws InputError naming the file for a missing folder, an empty or unsorted list, or a
 // frame without exactly `images_per_frame` images.
-std::vector<FringeFrameEntry> ListFringeFrames(const std::string& dir, std::size_t images_per_frame);
+std::vector<FringeFrameEntry> ListFringeFrames(const std::string& dir,
+                                               std::size_t images_per_frame);
 
 // Reads one fringe image: CV_8UC1 as is, 16-bit scaled by 1/257 to CV_32FC1, colour converted to
 // grey. Throws InputError naming the path if it is missing or unreadable.

@@ -41,8 +41,8 @@ struct TofAccuracyModel {
   // k in sigma_R = k * sqrt(I_b + c_l * A) / A, metres * (amplitude unit)^0.5. Default: a 20 MHz
   // SR-2 style sensor (L = 7.49 m) with g = 1 electron per unit: k = L / (2 sqrt(8)) = 1.324 m.
   double k = 7.4948114502 / (2.0 * 2.8284271247461903);
-  double background = 0.0;              // I_b, amplitude units (0: indoors, no background light)
-  double offset_per_amplitude = 1.0;    // c_l = I_l / A (>= 0)
+  double background = 0.0;            // I_b, amplitude units (0: indoors, no background light)
+  double offset_per_amplitude = 1.0;  // c_l = I_l / A (>= 0)
   // Builds k from a modulation frequency (Hz) and a gain (electrons per amplitude unit).
   static TofAccuracyModel FromSensor(double modulation_frequency_hz, double electrons_per_unit,
                                      double background = 0.0, double offset_per_amplitude = 1.0);
@@ -101,7 +101,10 @@ class IntegrationTimeController {
   // D_t of the last Update (0 before the first).
   double LastDeviation() const { return last_deviation_; }
   const IntegrationTimeOptions& Options() const { return options_; }
-  void Reset() { current_ = options_.initial; last_deviation_ = 0.0; }
+  void Reset() {
+    current_ = options_.initial;
+    last_deviation_ = 0.0;
+  }
 
  private:
   IntegrationTimeOptions options_;

@@ -15,9 +15,10 @@
 // Pairs: associations.txt if present (and options.use_associations_file), otherwise TUM's
 // associate.py rule on rgb.txt / depth.txt (AssociateByTimestamp: all pairs with
 // |t_rgb - t_depth| < max_difference, greedy by increasing |dt|, one-to-one, sorted by time).
-// Frame::timestamp is the colour stamp, and the truth's pose (LastTruth, Load) is the groundtruth.txt
-// pose nearest to it (not interpolated, not at the depth stamp: fr1 depth lags colour by up to 17 ms,
-// i.e. a few mm of camera motion). All bad data throws InputError / ParseError naming the file.
+// Frame::timestamp is the colour stamp, and the truth's pose (LastTruth, Load) is the
+// groundtruth.txt pose nearest to it (not interpolated, not at the depth stamp: fr1 depth lags
+// colour by up to 17 ms, i.e. a few mm of camera motion). All bad data throws InputError /
+// ParseError naming the file.
 
 #include <cstddef>
 #include <optional>
@@ -39,9 +40,9 @@ struct TumRgbdOptions {
   // Raw depth units per metre. <= 0: the camera file's depth_scale if one is used or the folder
   // has camera.json, else 5000 (TUM).
   double depth_scale = 0.0;
-  double max_difference = 0.02;        // s, rgb-depth association window
-  bool use_associations_file = true;   // false: ignore associations.txt, associate the lists
-  bool attach_ground_truth = true;     // nearest groundtruth.txt pose -> FrameTruth::T_world_camera
+  double max_difference = 0.02;       // s, rgb-depth association window
+  bool use_associations_file = true;  // false: ignore associations.txt, associate the lists
+  bool attach_ground_truth = true;    // nearest groundtruth.txt pose -> FrameTruth::T_world_camera
   double ground_truth_max_difference = 0.02;  // s
   // depth_gt/, ids/, faces/ (into FrameTruth) and amplitude/ (into Frame) when present.
   bool load_synthetic_extras = true;
@@ -72,7 +73,8 @@ class TumRgbdSource : public FrameSource {
   const PinholeCamera& Camera() const override { return camera_; }
 
   // Loads pair `index` (< Size()) regardless of the read position; `truth` (optional) receives
-  // what the folder knows of it (the pose and the synthetic extras; empty fields where it has none).
+  // what the folder knows of it (the pose and the synthetic extras; empty fields where it has
+  // none).
   Frame Load(std::size_t index, FrameTruth* truth = nullptr) const;
   void Rewind() { next_ = 0; }
 

@@ -12,6 +12,7 @@
 // depth-less or featureless frames), the pose is the constant-velocity guess with a weak
 // information, and the constraint is marked as a fallback.
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,38 +32,37 @@ namespace cairn {
 // kSift: SIFT keypoints (the seed); kOrb: the fast mode; kDsig: range only (seed 001), for dark
 // and textureless scenes. SIFT and ORB fall back to dSig when keypoint registration fails.
 enum class OdometryMode { kSift, kOrb, kDsig };
-const char* OdometryModeName(OdometryMode mode);
-/// "sift" | "orb" | "dsig"; throws InputError otherwise.
-OdometryMode ParseOdometryMode(const std::string& name);
+const char* ToString(OdometryMode mode);  // "sift", "orb", "dsig"
+std::optional<OdometryMode> OdometryModeFromString(const std::string& text);  // nullopt: unknown
 
 struct OdometryOptions {
   OdometryMode mode = OdometryMode::kSift;
   // The intensity keypoints; the detector follows `mode` (sift / orb). features.detection_scale 0.5
   // is the fast choice: on the fr1/xyz frames the same ATE (5.37 mm) at about 40 % of the SIFT
   // mode's time, but on the 300-frame synthetic loop (5 cm per frame) the drift grows from 1.2 % to
-  // 2.1 % of the path (cairn_odometry_bench), so full size stays the default. The depth keypoints are
-  // always detected at full size (thin silhouettes).
-  // features.priority_features: up to 1500 keypoints more on the depth foreground, for the
-  // clusters, the strongest there among the 3000 strongest detections (priority_candidates),
-  // beyond the 1500 strongest the registration matches (the floor and the checkerboards take most
-  // of those and left some objects 3 of their 48 keypoints). The registration keeps its keypoints:
-  // with the budget given to the foreground first instead, the floor lost its keypoints and the
-  // demo's 120-frame loop fell back three times, ATE 7 mm -> 0.38 m. Measured with
-  // cairn_odometry_bench --synthetic 300 (--priority-features 0 for without): loop recall 73.4 ->
-  // 77.3 % (Kinect), 73.6 -> 77.6 % (structured light), drift 0.20 / 0.26 %; loop Kinect, first
-  // 100 frames (bench/cluster_recall_bench.cpp): 457 clusters matched right instead of 371. fr1/xyz
-  // ATE 5.00 mm either way, SIFT 76 -> 88 ms a frame (the foreground mask 2.4 ms, the candidates'
-  // descriptors the rest). Among all detections (priority_candidates 0) a second SIFT pyramid
-  // costs 21 ms a frame more. The fast (orb) mode has no priority keypoints.
+  // 2.1 % of the path (cairn_odometry_bench), so full size stays the default. The depth keypoints
+  // are always detected at full size (thin silhouettes). features.priority_features: up to 1500
+  // keypoints more on the depth foreground, for the clusters, the strongest there among the 3000
+  // strongest detections (priority_candidates), beyond the 1500 strongest the registration matches
+  // (the floor and the checkerboards take most of those and left some objects 3 of their 48
+  // keypoints). The registration keeps its keypoints: with the budget given to the foreground first
+  // instead, the floor lost its keypoints and the demo's 120-frame loop fell back three times, ATE
+  // 7 mm -> 0.38 m. Measured with cairn_odometry_bench --synthetic 300 (--priority-features 0 for
+  // without): loop recall 73.4 -> 77.3 % (Kinect), 73.6 -> 77.6 % (structured light), drift 0.20 /
+  // 0.26 %; loop Kinect, first 100 frames (bench/cluster_recall_bench.cpp): 457 clusters matched
+  // right instead of 371. fr1/xyz ATE 5.00 mm either way, SIFT 76 -> 88 ms a frame (the foreground
+  // mask 2.4 ms, the candidates' descriptors the rest). Among all detections (priority_candidates
+  // 0) a second SIFT pyramid costs 21 ms a frame more. The fast (orb) mode has no priority
+  // keypoints.
   FeatureOptions features = [] {
     FeatureOptions f;
     f.priority_features = 1500;
     f.priority_candidates = 3000;
     return f;
   }();
-  bool depth_keypoints = true;     // SIFT on the depth grey image for the clusters (seed 000)
+  bool depth_keypoints = true;  // SIFT on the depth grey image for the clusters (seed 000)
   double depth_sift_contrast_threshold = 0.005;  // depth grey images have little texture
-  bool use_clusters = true;        // extract landmark clusters (keyframes carry them)
+  bool use_clusters = true;                      // extract landmark clusters (keyframes carry them)
   // The clusters (and the depth keypoints they come from) are extracted where they are used:
   // keyframes, every frame when register_with_clusters, and frames an observer wants them on
   // (OdometryObserver::WantsClusters). true: on every frame (for the per-frame cluster statistics
@@ -112,14 +112,14 @@ struct OdometryOptions {
   }();
   bool refine_with_icp = true;
   DsigOptions dsig;
-  bool dsig_fallback = true;       // try dSig when keypoint registration fails (sift / orb)
+  bool dsig_fallback = true;  // try dSig when keypoint registration fails (sift / orb)
   RigidRansacOptions dsig_ransac = {0.05, 1000, 0.999, 8};  // grid keypoints are poorly localised
-  IcpOptions dsig_icp;             // on the downsampled clouds
-  int icp_pixel_stride = 4;        // depth pixels sampled for ICP (every n-th row and column)
-  bool icp_on_landmarks_only = true;  // seed 000 Eq. 8: only points inside cluster boundaries
+  IcpOptions dsig_icp;                                      // on the downsampled clouds
+  int icp_pixel_stride = 4;            // depth pixels sampled for ICP (every n-th row and column)
+  bool icp_on_landmarks_only = true;   // seed 000 Eq. 8: only points inside cluster boundaries
   int min_landmark_icp_points = 1500;  // fewer landmark points: ICP on the whole depth image
-  int min_inliers = 12;            // fewer RANSAC inliers: the registration failed
-  int keyframe_min_matches = 60;   // fewer inliers against the keyframe: new keyframe
+  int min_inliers = 12;                // fewer RANSAC inliers: the registration failed
+  int keyframe_min_matches = 60;       // fewer inliers against the keyframe: new keyframe
   // Best-Bin-First leaves visited per query when matching every keypoint against the reference
   // for the registration (the cluster matching keeps matching.flann_checks): 32 gives the same
   // poses as 64 on fr1/xyz and the synthetic sequences at ~60 % of the SIFT matching time.
@@ -134,7 +134,8 @@ struct OdometryOptions {
   /// (features.detection_scale 0.5) and ICP stopped at steps of 0.3 mm / 0.3 mrad (tolerances 3e-4
   /// instead of 1e-5). Measured with cairn_odometry_bench: fr1/xyz ATE 5.00 mm either way, at about
   /// 18 instead of 24 ms a frame; on the 300-frame synthetic loop the final error 0.43 % instead of
-  /// 0.34 % of the path (Kinect) and 0.19 % instead of 0.25 % (structured light), one fallback each.
+  /// 0.34 % of the path (Kinect) and 0.19 % instead of 0.25 % (structured light), one fallback
+  /// each.
   static OdometryOptions ForMode(OdometryMode mode);
 };
 
@@ -147,23 +148,30 @@ struct OdometryStageTimes {
 };
 
 enum class Registration { kFirst, kKeyframe, kPreviousFrame, kConstantVelocity };
-const char* RegistrationName(Registration r);
+const char* ToString(Registration registration);  // "first", "keyframe", ...
 
 struct OdometryFrameResult {
   double timestamp = 0;
   Pose3 T_world_camera;
   Registration registration = Registration::kFirst;
   bool is_keyframe = false;
-  int keyframe_id = 0;      // the keyframe this frame was registered to (or is)
-  bool degenerate = false;  // ICP reported an unconstrained direction
-  bool used_dsig = false;   // registered by dSig (mode dsig, or the keypoints failed)
-  bool single_keypoints = false;  // the clusters gave too few matches: matched every keypoint
-  std::string fallback_reason;  // why the registration fell back ("" when it did not)
+  int keyframe_id = 0;               // the keyframe this frame was registered to (or is)
+  bool degenerate = false;           // the registration left a direction unconstrained
+  std::string degenerate_direction;  // which (RegistrationResult::degenerate_direction)
+  bool icp_degenerate = false;       // the depth alone left one, the keypoints constrained it
+  bool used_dsig = false;            // registered by dSig (mode dsig, or the keypoints failed)
+  bool single_keypoints = false;     // the clusters gave too few matches: matched every keypoint
+  std::string fallback_reason;       // why the registration fell back ("" when it did not)
   // The frame's clustering (zero when it needed no clusters: see clusters_every_frame).
   ClusteringReport clustering;
   int clusters = 0;  // landmark clusters (weak ones not counted; clustering.weak_clusters has them)
-  int matched_clusters = 0;  // against the keyframe, when both have clusters (the frame's weak ones included)
-  int appearance_matched_clusters = 0;  // of those, before the guided pass (= matched_clusters without it)
+  bool clustered = false;  // the cluster step ran on this frame (`clusters` counts its clusters)
+  // Whether the cluster association ran (both the frame and its keyframe had clusters).
+  bool clusters_matched = false;
+  int matched_clusters =
+      0;  // against the keyframe, when both have clusters (the frame's weak ones included)
+  int appearance_matched_clusters =
+      0;  // of those, before the guided pass (= matched_clusters without it)
   int keypoint_matches = 0;
   int inliers = 0;
   OdometryStageTimes times;

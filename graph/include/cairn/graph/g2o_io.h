@@ -58,8 +58,8 @@ struct G2oReadReport {
   std::size_t unknown_tags_skipped = 0;
   std::size_t information_indefinite = 0;  // indefinite (or asymmetric) matrices found
   std::size_t information_repaired = 0;    // of those, clamped to PSD (kRepair)
-  std::size_t vertices_initialized = 0;  // edge-only files: vertices created from edges
-  std::size_t reversed_edges = 0;        // edges with from > to (kept as they are)
+  std::size_t vertices_initialized = 0;    // edge-only files: vertices created from edges
+  std::size_t reversed_edges = 0;          // edges with from > to (kept as they are)
   // Edges whose ordered (from, to) pair appeared on an earlier line. They are kept: every line
   // is a measurement.
   std::size_t duplicate_edges = 0;
@@ -79,8 +79,8 @@ struct G2oFile {
 // than 1e-2 (smaller deviations are normalised), 2D and 3D lines in one file, a vertex id defined
 // twice, an edge from a vertex to itself, an edge or FIX naming a vertex that has no VERTEX line
 // (in an edge-only file: that no edge refers to), an indefinite information matrix when
-// options.indefinite_information == kReject, and a file with no vertices and no edges ("empty"; the line is
-// the number of lines read).
+// options.indefinite_information == kReject, and a file with no vertices and no edges ("empty"; the
+// line is the number of lines read).
 G2oFile ReadG2o(const std::string& path, const G2oReadOptions& options = {});
 
 // As ReadG2o, from a stream; `name` stands for the file in messages.

@@ -29,9 +29,7 @@ struct KeyframeKey {
   bool operator<(const KeyframeKey& o) const {
     return robot != o.robot ? robot < o.robot : keyframe < o.keyframe;
   }
-  bool operator==(const KeyframeKey& o) const {
-    return robot == o.robot && keyframe == o.keyframe;
-  }
+  bool operator==(const KeyframeKey& o) const { return robot == o.robot && keyframe == o.keyframe; }
   bool operator!=(const KeyframeKey& o) const { return !(*this == o); }
 };
 

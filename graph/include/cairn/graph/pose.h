@@ -33,7 +33,7 @@ struct Pose3 {
   // p_a = T_a_b * p_b.
   Eigen::Vector3d operator*(const Eigen::Vector3d& p_b) const;
   Eigen::Matrix4d matrix() const;
-  Eigen::Matrix3d rotationMatrix() const { return rotation.toRotationMatrix(); }
+  Eigen::Matrix3d rotation_matrix() const { return rotation.toRotationMatrix(); }
   // Rotation angle in [0, pi] (radians).
   double angle() const;
 };
@@ -53,10 +53,10 @@ struct Pose2 {
   Pose2 inverse() const;
   Pose2 operator*(const Pose2& T_b_c) const;
   Eigen::Vector2d operator*(const Eigen::Vector2d& p_b) const;
-  Eigen::Matrix2d rotationMatrix() const;
+  Eigen::Matrix2d rotation_matrix() const;
   double angle() const;  // |theta|
   // The planar pose as a 3D pose (rotation about z, z = 0).
-  Pose3 toPose3() const;
+  Pose3 ToPose3() const;
 };
 
 // Wraps an angle to (-pi, pi].

@@ -26,9 +26,9 @@ struct BasicPoseGraph {
   std::vector<Constraint> constraints;
   std::set<VertexId> fixed;  // vertices held constant (the gauge); empty: the backend picks one
 
-  bool hasVertex(VertexId id) const { return vertices.count(id) != 0; }
-  std::size_t numVertices() const { return vertices.size(); }
-  std::size_t numConstraints() const { return constraints.size(); }
+  bool HasVertex(VertexId id) const { return vertices.count(id) != 0; }
+  std::size_t NumVertices() const { return vertices.size(); }
+  std::size_t NumConstraints() const { return constraints.size(); }
 };
 
 using PoseGraph3 = BasicPoseGraph<Pose3>;

@@ -70,9 +70,9 @@ struct GraphServiceCounters {
   std::int64_t applied = 0;
   std::int64_t rejected = 0;
   std::int64_t duplicates = 0;
-  std::int64_t gaps = 0;           // sequence numbers skipped (missing), over all streams
-  std::int64_t gaps_closed = 0;    // of those, arrived late
-  std::int64_t replayed = 0;       // records replayed from the store at start
+  std::int64_t gaps = 0;             // sequence numbers skipped (missing), over all streams
+  std::int64_t gaps_closed = 0;      // of those, arrived late
+  std::int64_t replayed = 0;         // records replayed from the store at start
   std::int64_t replay_failures = 0;  // stored records that no longer applied (reported, skipped)
 };
 

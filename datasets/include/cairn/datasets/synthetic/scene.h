@@ -54,10 +54,11 @@ enum class PrimitiveKind { kBox, kCylinder };
 
 struct Primitive {
   PrimitiveKind kind = PrimitiveKind::kBox;
-  std::string role;                 // "floor", "wall", "slab", "box", "cylinder", "debris"
-  Pose3 T_world_primitive;          // primitive frame: box centred at origin; cylinder axis = z
-  Eigen::Vector3d size{1, 1, 1};    // box: full extents x, y, z; cylinder: (diameter, diameter, height)
-  std::int32_t object_id = 0;       // > 0, unique per primitive
+  std::string role;         // "floor", "wall", "slab", "box", "cylinder", "debris"
+  Pose3 T_world_primitive;  // primitive frame: box centred at origin; cylinder axis = z
+  Eigen::Vector3d size{1, 1,
+                       1};     // box: full extents x, y, z; cylinder: (diameter, diameter, height)
+  std::int32_t object_id = 0;  // > 0, unique per primitive
   // One colour (linear RGB in [0, 1]) and texture per face: box 6 faces (+x, -x, +y, -y, +z, -z),
   // cylinder 3 (side, top, bottom). face_ids are object_id * 16 + face index.
   // The texture seed selects the procedural texture (value noise / checker / speckle, see
@@ -71,11 +72,11 @@ struct Primitive {
 
 struct SceneOptions {
   std::uint64_t seed = 1;
-  double room_size = 6.0;       // metres, square room (>= 4)
+  double room_size = 6.0;  // metres, square room (>= 4)
   int boxes = 90;
   int cylinders = 16;
   int slabs = 14;
-  int debris = 1200;            // small pieces, 2-15 cm (most in heaps around the larger ones)
+  int debris = 1200;  // small pieces, 2-15 cm (most in heaps around the larger ones)
 };
 
 struct Scene {
@@ -106,7 +107,7 @@ Scene GenerateRubbleScene(const SceneOptions& options);
 //   }
 // "generator" generates a rubble scene; "primitives" are appended after it (object ids default to
 // the next free id; colours and texture seeds default to values derived from the id).
-Scene ReadSceneJson(const std::string& path);   // throws InputError naming the file and field
+Scene ReadSceneJson(const std::string& path);  // throws InputError naming the file and field
 Scene ParseSceneJson(const std::string& text, const std::string& name);
 void WriteSceneJson(const std::string& path, const Scene& scene);
 std::string SceneJsonText(const Scene& scene);

@@ -32,6 +32,7 @@
 // (sampled as c + round(n) from the discrete distribution of round(n)).
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include <opencv2/core.hpp>
@@ -48,9 +49,8 @@ namespace cairn::synthetic {
 
 enum class SensorModel { kNone, kKinect, kTof, kStructuredLight };
 
-std::string ToString(SensorModel model);  // "none", "kinect", "tof", "structured-light"
-// Throws InputError("--sensor: ...") for an unknown name; `field` names the option in the message.
-SensorModel ParseSensorModel(const std::string& name, const std::string& field = "sensor");
+const char* ToString(SensorModel model);  // "none", "kinect", "tof", "structured-light"
+std::optional<SensorModel> SensorModelFromString(const std::string& text);  // nullopt: unknown
 
 struct KinectModel {
   double sigma_coefficient = 1.425e-3;  // c: total depth error std = c z^2 (m)
@@ -72,15 +72,17 @@ struct TofModel {
   double amplitude_reference = 1000.0;  // A_ref
   double min_amplitude = 20.0;
   double saturation = 30000.0;
-  double max_range = 7.5;               // unambiguous range, metres (20 MHz modulation)
-  double RangeSigma(double amplitude) const { return sigma_reference * amplitude_reference / amplitude; }
+  double max_range = 7.5;  // unambiguous range, metres (20 MHz modulation)
+  double RangeSigma(double amplitude) const {
+    return sigma_reference * amplitude_reference / amplitude;
+  }
 };
 
 struct SensorConfig {
   SensorModel model = SensorModel::kNone;
   KinectModel kinect;
   TofModel tof;
-  double color_noise_sigma = 1.0;       // grey levels (8-bit) per channel; 0 = none
+  double color_noise_sigma = 1.0;  // grey levels (8-bit) per channel; 0 = none
   // structured-light
   ProjectorCalibration rig = DefaultStructuredLightRig();
   StructuredLightNoise structured_light_noise;
@@ -98,8 +100,8 @@ struct TofMeasurement {
   cv::Mat amplitude;  // CV_32FC1, sensor units
   cv::Mat sigma;      // CV_32FC1, the range noise std used per pixel (m), 0 where no depth
 };
-TofMeasurement TofDepth(const RenderedView& view, const PinholeCamera& camera, const TofModel& model,
-                        std::uint64_t seed);
+TofMeasurement TofDepth(const RenderedView& view, const PinholeCamera& camera,
+                        const TofModel& model, std::uint64_t seed);
 
 // The colour image with Gaussian noise (CV_8UC3 in, CV_8UC3 out).
 cv::Mat NoisyColor(const cv::Mat& color, double sigma, std::uint64_t seed);
@@ -109,8 +111,9 @@ cv::Mat NoisyColor(const cv::Mat& color, double sigma, std::uint64_t seed);
 // the noise-free depth, object_ids and face_ids. `visible` (optional, structured light) receives
 // the mask of pixels seen by both camera and projector. For structured light the camera must be
 // the rig's camera (SensorConfig::rig.camera). Throws InputError for an invalid camera.
-SimulatedFrame SimulateFrame(const Scene& scene, const PinholeCamera& camera, const Pose3& T_world_camera,
-                             double timestamp, const SensorConfig& sensor, std::uint64_t seed,
+SimulatedFrame SimulateFrame(const Scene& scene, const PinholeCamera& camera,
+                             const Pose3& T_world_camera, double timestamp,
+                             const SensorConfig& sensor, std::uint64_t seed,
                              cv::Mat* visible = nullptr);
 
 }  // namespace cairn::synthetic

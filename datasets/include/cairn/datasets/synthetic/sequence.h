@@ -37,7 +37,7 @@ namespace cairn::synthetic {
 PinholeCamera SyntheticCamera(int width, int height, SensorModel model);
 
 struct SequenceOptions {
-  PinholeCamera camera;            // SyntheticCamera(640, 480, ...) by default
+  PinholeCamera camera;  // SyntheticCamera(640, 480, ...) by default
   SensorConfig sensor;
   std::uint64_t noise_seed = 1;
   // Called after every frame written (done, total); may be empty.
@@ -55,10 +55,11 @@ struct SequenceStats {
 
 // Writes the folder (created if missing; existing files are overwritten). Throws InputError if a
 // file cannot be written or the trajectory is empty.
-SequenceStats WriteSequence(const std::string& dir, const Scene& scene, const Trajectory& trajectory,
-                            const SequenceOptions& options);
+SequenceStats WriteSequence(const std::string& dir, const Scene& scene,
+                            const Trajectory& trajectory, const SequenceOptions& options);
 
-// Renders frames on the fly, exactly as WriteSequence writes them; LastTruth() has every frame's truth.
+// Renders frames on the fly, exactly as WriteSequence writes them; LastTruth() has every frame's
+// truth.
 class SyntheticSource : public FrameSource {
  public:
   SyntheticSource(Scene scene, Trajectory trajectory, SequenceOptions options);

@@ -1,7 +1,8 @@
 #pragma once
 // The three-step phase-shift structured-light rig of seed 000 (cairn/frontend/structured_light.h:
 // the rig, the fringe patterns, the decoding) simulated on a synthetic scene: the fringe images a
-// camera would take of the scene lit by the projector, decoded to depth as a real sequence would be.
+// camera would take of the scene lit by the projector, decoded to depth as a real sequence would
+// be.
 
 #include <cstdint>
 
@@ -26,14 +27,15 @@ struct StructuredLightNoise {
   bool auto_exposure = true;
   double exposure_percentile = 0.98;  // measured best on the rubble scenes (1-2 % clip)
   double exposure_target = 250.0;
-  bool quantize_8bit = true;      // round to 8-bit (CV_8UC1 images); else CV_32FC1
+  bool quantize_8bit = true;  // round to 8-bit (CV_8UC1 images); else CV_32FC1
 };
 
 // Simulates the rig at T_world_camera: renders the camera view and the projector view (a shadow
 // map), for each camera pixel with a surface point P projects P into the projector -> (u_p, v_p);
 // lit if inside the projector image, facing it and not shadowed (the projector depth at the
 // nearest projector pixel is not in front of P by more than ProjectorShadowTolerance). Intensity
-//   I_k = ambient a + gain a cos(incidence) (0.5 + 0.5 cos(2 pi u_p / P + (k - 2) 2 pi / 3)) + noise
+//   I_k = ambient a + gain a cos(incidence) (0.5 + 0.5 cos(2 pi u_p / P + (k - 2) 2 pi / 3)) +
+//   noise
 // (a: the grey albedo, mean of the linear RGB albedo; ambient and gain after auto exposure),
 // clamped to [0, 255], optionally quantised.
 // The returned frame has fringe (3 per period), image = the rendered colour (for keypoints),
@@ -43,8 +45,9 @@ struct StructuredLightNoise {
 // Deterministic in `seed`. Throws InputError on an invalid calibration or a camera with
 // distortion (the renderer is distortion-free).
 SimulatedFrame SimulateStructuredLight(const Scene& scene, const ProjectorCalibration& calibration,
-                                       const Pose3& T_world_camera, const StructuredLightNoise& noise,
-                                       std::uint64_t seed, cv::Mat* both_visible = nullptr,
+                                       const Pose3& T_world_camera,
+                                       const StructuredLightNoise& noise, std::uint64_t seed,
+                                       cv::Mat* both_visible = nullptr,
                                        const DecodeOptions& decode = {});
 
 // Pixels seen by both camera and projector, from the scene (exact shadow map, as in the simulation;

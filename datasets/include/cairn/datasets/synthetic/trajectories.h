@@ -32,16 +32,16 @@
 namespace cairn::synthetic {
 
 struct TrajectoryOptions {
-  std::size_t frames = 300;       // 0 (TUM files only) = all poses
+  std::size_t frames = 300;  // 0 (TUM files only) = all poses
   double fps = 30.0;
-  double speed = 0.015;           // traverse, m/s
-  double camera_height = 1.05;    // metres above the floor
-  double wall_distance = 1.1;     // corridor line: metres from the walls
-  double pitch_deg = 65.0;        // downwards tilt of the optical axis
-  double loop_overlap = 0.1;      // fraction of the lap driven again at the end of the loop
-  double start_time = 0.0;        // seconds
-  bool wobble = true;             // traverse: the robot's rocking
-  bool anchor = true;             // TUM files: move the first pose to the traverse start
+  double speed = 0.015;         // traverse, m/s
+  double camera_height = 1.05;  // metres above the floor
+  double wall_distance = 1.1;   // corridor line: metres from the walls
+  double pitch_deg = 65.0;      // downwards tilt of the optical axis
+  double loop_overlap = 0.1;    // fraction of the lap driven again at the end of the loop
+  double start_time = 0.0;      // seconds
+  bool wobble = true;           // traverse: the robot's rocking
+  bool anchor = true;           // TUM files: move the first pose to the traverse start
 };
 
 // The camera pose at `position` looking along heading `yaw` (radians from +x, anticlockwise),
@@ -51,9 +51,11 @@ Pose3 LookPose(const Eigen::Vector3d& position, double yaw, double pitch, double
 // Throws InputError for invalid options (fps <= 0, frames == 0, a room too small for the ring).
 Trajectory TraverseTrajectory(double room_size, const TrajectoryOptions& options);
 Trajectory LoopTrajectory(double room_size, const TrajectoryOptions& options);
-Trajectory TumFileTrajectory(const std::string& path, double room_size, const TrajectoryOptions& options);
+Trajectory TumFileTrajectory(const std::string& path, double room_size,
+                             const TrajectoryOptions& options);
 
 // "traverse", "loop" or a TUM file path. room_size <= 0 means the default 6 m.
-Trajectory MakeTrajectory(const std::string& spec, double room_size, const TrajectoryOptions& options);
+Trajectory MakeTrajectory(const std::string& spec, double room_size,
+                          const TrajectoryOptions& options);
 
 }  // namespace cairn::synthetic

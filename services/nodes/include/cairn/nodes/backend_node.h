@@ -30,9 +30,9 @@
 #include <memory>
 #include <string>
 
-#include "cairn/store/graph_service.h"
 #include "cairn/dds/records.h"
 #include "cairn/nodes/node_config.h"
+#include "cairn/store/graph_service.h"
 
 namespace cairn::nodes {
 

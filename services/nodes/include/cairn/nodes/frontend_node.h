@@ -29,10 +29,10 @@
 #include <string>
 #include <vector>
 
-#include "cairn/graph/keyframe_records.h"  // OptimizedPoses
 #include "cairn/frontend/frame.h"
-#include "cairn/frontend/recall_observer.h"
+#include "cairn/frontend/odometry_observer.h"
 #include "cairn/frontend/visual_odometry.h"
+#include "cairn/graph/keyframe_records.h"  // OptimizedPoses
 #include "cairn/graph/keyframe_records.h"
 #include "cairn/graph/trajectory.h"
 #include "cairn/nodes/keyframe_map.h"
@@ -57,9 +57,9 @@ struct FrontendNodeOptions {
 // One processed frame, for the run's outputs.
 struct FrontendFrameRecord {
   double timestamp = 0;
-  VertexId keyframe = 0;       // the keyframe it was registered to (or is)
-  Pose3 T_keyframe_camera;     // its pose in that keyframe's frame
-  Pose3 T_world_camera;        // the frontend's own estimate
+  VertexId keyframe = 0;    // the keyframe it was registered to (or is)
+  Pose3 T_keyframe_camera;  // its pose in that keyframe's frame
+  Pose3 T_world_camera;     // the frontend's own estimate
   std::optional<Pose3> T_world_camera_truth;
 };
 
@@ -80,8 +80,8 @@ class FrontendNode {
   FrontendNode& operator=(const FrontendNode&) = delete;
 
   // Processes one frame; publishes a keyframe and its constraint when the frame becomes one.
-  // `truth` (optional): the frame's ground truth, kept in its record and given to the recall
-  // observer (EvaluateRecall) beside the frame; the odometry never sees it.
+  // `truth` (optional): the frame's ground truth, kept in its record and given to the truth
+  // observer (ObserveWithTruth) beside the frame; the odometry never sees it.
   OdometryFrameResult Process(const Frame& frame, const FrameTruth* truth = nullptr);
   // Called after each processed frame with its index (0-based) and result.
   using FrameObserver = std::function<void(std::size_t, const OdometryFrameResult&)>;
@@ -90,10 +90,10 @@ class FrontendNode {
   // shows progress on a terminal (options.progress). Returns the frames processed.
   std::size_t Run(FrameSource& source, const std::atomic<bool>& stop,
                   const FrameObserver& observer = {}, std::size_t max_frames = 0);
-  // Evaluates the recall against the ground truth Run()'s source gives beside each frame: the
-  // observer gets each frame's truth before the frame and observes the odometry (not owned; it
-  // must outlive the node's Run calls). Off unless called.
-  void EvaluateRecall(RecallObserver* recall);
+  // Attaches an evaluation observer (evaluation::RecallObserver, say): it gets the ground truth
+  // Run()'s source gives beside each frame, before the frame, and observes the odometry (not
+  // owned; it must outlive the node's Run calls; nullptr detaches it). Off unless called.
+  void ObserveWithTruth(TruthObserver* observer);
   // Subscribes to rt/cairn/rgbd and processes this robot's frames (others are ignored) until
   // `stop` (checked every 100 ms). A malformed sample is counted and skipped. Returns the frames
   // processed.

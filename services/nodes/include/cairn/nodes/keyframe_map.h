@@ -7,17 +7,17 @@
 #include <cstddef>
 #include <vector>
 
-#include "cairn/graph/keyframe_records.h"  // OptimizedPoses
 #include "cairn/frontend/frame.h"
 #include "cairn/graph/constraint.h"
+#include "cairn/graph/keyframe_records.h"  // OptimizedPoses
 #include "cairn/graph/ply_io.h"
 
 namespace cairn::nodes {
 
 struct MapOptions {
-  int pixel_stride = 4;     // every n-th depth pixel in rows and columns (>= 1)
-  double min_depth = 0.2;   // metres along the optical axis; nearer or farther pixels are
-  double max_depth = 3.5;   //   dropped (depth noise grows with the square of the range)
+  int pixel_stride = 4;       // every n-th depth pixel in rows and columns (>= 1)
+  double min_depth = 0.2;     // metres along the optical axis; nearer or farther pixels are
+  double max_depth = 3.5;     //   dropped (depth noise grows with the square of the range)
   double voxel_size = 0.015;  // metres, the edge of a map voxel (> 0)
 };
 
@@ -36,10 +36,10 @@ KeyframeCloud SampleKeyframeCloud(const Frame& frame, RobotId robot, VertexId ke
                                   const MapOptions& options);
 
 struct MapReport {
-  std::size_t keyframes = 0;          // keyframe clouds placed in the map
+  std::size_t keyframes = 0;               // keyframe clouds placed in the map
   std::size_t keyframes_without_pose = 0;  // clouds whose keyframe has no optimised pose (left out)
   std::size_t input_points = 0;
-  std::size_t voxels = 0;             // = points of the map
+  std::size_t voxels = 0;  // = points of the map
 };
 
 // The clouds in the world frame (p_world = T_world_keyframe * p_camera, with T_world_keyframe

@@ -25,8 +25,8 @@ namespace cairn::nodes {
 struct PipelineOptions {
   std::string input;   // the TUM-layout folder the frontend reads (e.g. a `cairn synth` output)
   std::string source;  // how the input was chosen, for summary.json (e.g. "synthetic", "tum:DIR")
-  double input_seconds = 0;  // time spent making the input, for summary.json
-  std::string config;                  // node configuration file (node_config.h); "" = defaults
+  double input_seconds = 0;             // time spent making the input, for summary.json
+  std::string config;                   // node configuration file (node_config.h); "" = defaults
   std::optional<std::uint32_t> domain;  // overrides the configuration's domain
   std::string out = "cairn_run";        // the run folder (must exist)
   std::size_t max_frames = 0;           // at most this many frames of the input (0 = all)

@@ -1,4 +1,4 @@
-#include "cairn/frontend/landmark_recall.h"
+#include "cairn/evaluation/landmark_recall.h"
 
 #include <cmath>
 #include <map>
@@ -8,7 +8,7 @@
 
 #include "cairn/graph/error.h"
 
-namespace cairn {
+namespace cairn::evaluation {
 
 RecallCounts& RecallCounts::operator+=(const RecallCounts& o) {
   in_overlap += o.in_overlap;
@@ -30,8 +30,8 @@ int ObjectAt(const FrameTruth& f, const Eigen::Vector2f& pixel) {
 
 // Where keypoint k of view a appears in view b, if it is visible there (same object, not hidden
 // behind a nearer surface).
-std::optional<Eigen::Vector2f> TrueProjection(const FrameTruth& a, const Keypoint& k, const Frame& frame_b,
-                                              const FrameTruth& b) {
+std::optional<Eigen::Vector2f> TrueProjection(const FrameTruth& a, const Keypoint& k,
+                                              const Frame& frame_b, const FrameTruth& b) {
   if (!k.has_depth) return std::nullopt;
   const Pose3 T_b_a = b.T_world_camera->inverse() * *a.T_world_camera;
   const Eigen::Vector3d p_b = T_b_a * k.point_camera;
@@ -43,7 +43,8 @@ std::optional<Eigen::Vector2f> TrueProjection(const FrameTruth& a, const Keypoin
   if (b.object_ids.at<int>(v, u) != ObjectAt(a, k.pixel)) return std::nullopt;
   const cv::Mat& depth_b = b.depth.empty() ? frame_b.depth : b.depth;
   const float z = depth_b.at<float>(v, u);
-  if (std::isfinite(z) && z > 0 && std::abs(z - p_b.z()) > 0.03 + 0.01 * p_b.z()) return std::nullopt;
+  if (std::isfinite(z) && z > 0 && std::abs(z - p_b.z()) > 0.03 + 0.01 * p_b.z())
+    return std::nullopt;
   return uv.cast<float>();
 }
 
@@ -56,9 +57,11 @@ int MajorityObject(const FrameTruth& f, const FeatureSet& features, const Landma
   return best;
 }
 
-RecallCounts EvaluateClusterRecall(const Frame& /*frame_a*/, const FrameTruth& truth_a, const FeatureSet& features_a,
-                                   const std::vector<LandmarkCluster>& clusters_a, const Frame& frame_b,
-                                   const FrameTruth& truth_b, const FeatureSet& features_b,
+RecallCounts EvaluateClusterRecall(const Frame& /*frame_a*/, const FrameTruth& truth_a,
+                                   const FeatureSet& features_a,
+                                   const std::vector<LandmarkCluster>& clusters_a,
+                                   const Frame& frame_b, const FrameTruth& truth_b,
+                                   const FeatureSet& features_b,
                                    const std::vector<LandmarkCluster>& clusters_b,
                                    const ClusterMatchResult& matches) {
   RecallCounts counts;
@@ -85,10 +88,11 @@ RecallCounts EvaluateClusterRecall(const Frame& /*frame_a*/, const FrameTruth& t
   return counts;
 }
 
-RecallCounts EvaluateKeypointRecall(const Frame& /*frame_a*/, const FrameTruth& truth_a, const FeatureSet& features_a,
-                                    const Frame& frame_b, const FrameTruth& truth_b, const FeatureSet& features_b,
-                                    const std::vector<KeypointMatch>& matches, const std::vector<int>& subset_a,
-                                    double pixel_tolerance) {
+RecallCounts EvaluateKeypointRecall(const Frame& /*frame_a*/, const FrameTruth& truth_a,
+                                    const FeatureSet& features_a, const Frame& frame_b,
+                                    const FrameTruth& truth_b, const FeatureSet& features_b,
+                                    const std::vector<KeypointMatch>& matches,
+                                    const std::vector<int>& subset_a, double pixel_tolerance) {
   std::vector<bool> counted(features_a.size(), subset_a.empty());
   for (int i : subset_a) {
     if (i < 0 || static_cast<std::size_t>(i) >= features_a.size())
@@ -102,7 +106,8 @@ RecallCounts EvaluateKeypointRecall(const Frame& /*frame_a*/, const FrameTruth& 
   for (const KeypointMatch& m : matches) partner[m.a] = m.b;
   for (std::size_t i = 0; i < features_a.size(); ++i) {
     if (!counted[i]) continue;
-    const std::optional<Eigen::Vector2f> uv = TrueProjection(truth_a, features_a.keypoints[i], frame_b, truth_b);
+    const std::optional<Eigen::Vector2f> uv =
+        TrueProjection(truth_a, features_a.keypoints[i], frame_b, truth_b);
     const auto it = partner.find(static_cast<int>(i));
     const bool right = it != partner.end() && uv &&
                        (features_b.keypoints[it->second].pixel - *uv).norm() <= pixel_tolerance;
@@ -115,4 +120,4 @@ RecallCounts EvaluateKeypointRecall(const Frame& /*frame_a*/, const FrameTruth& 
   return counts;
 }
 
-}  // namespace cairn
+}  // namespace cairn::evaluation

@@ -1,9 +1,9 @@
-#include "cairn/frontend/recall_observer.h"
+#include "cairn/evaluation/recall_observer.h"
 
 #include <utility>
 #include <vector>
 
-namespace cairn {
+namespace cairn::evaluation {
 RecallObserver::RecallObserver(const OdometryOptions& options)
     : matching_(options.matching), dsig_(options.mode == OdometryMode::kDsig) {}
 
@@ -28,13 +28,13 @@ void RecallObserver::OnFrame(const OdometryStep& step) {
     const FrameTruth& truth_reference = *keyframe_truth_;
     const RegistrationMatches& matches = step.to_keyframe->matches;
     if (matches.clusters)
-      last_.cluster =
-          EvaluateClusterRecall(frame_current, truth, current.features, current.clusters, frame_reference,
-                                truth_reference, reference.features, reference.clusters, *matches.clusters);
+      last_.cluster = EvaluateClusterRecall(
+          frame_current, truth, current.features, current.clusters, frame_reference,
+          truth_reference, reference.features, reference.clusters, *matches.clusters);
     if (matches.appearance_clusters)
       last_.appearance_cluster = EvaluateClusterRecall(
-          frame_current, truth, current.features, current.clusters, frame_reference, truth_reference,
-          reference.features, reference.clusters, *matches.appearance_clusters);
+          frame_current, truth, current.features, current.clusters, frame_reference,
+          truth_reference, reference.features, reference.clusters, *matches.appearance_clusters);
     // The single-keypoint baseline: the detector's budget, as the registration matches it (the
     // foreground's extra keypoints are for the clusters); matched here when the registration did
     // not.
@@ -44,10 +44,9 @@ void RecallObserver::OnFrame(const OdometryStep& step) {
       single = MatchKeypoints(current.features, baseline_current, reference.features,
                               RegistrationKeypoints(reference.features, false), matching_.ratio,
                               matching_.flann_checks);
-    last_.keypoint =
-        EvaluateKeypointRecall(frame_current, truth, current.features, frame_reference, truth_reference,
-                               reference.features,
-                               matches.single ? *matches.single : single, baseline_current);
+    last_.keypoint = EvaluateKeypointRecall(
+        frame_current, truth, current.features, frame_reference, truth_reference,
+        reference.features, matches.single ? *matches.single : single, baseline_current);
     if (last_.cluster) totals_.cluster += *last_.cluster, totals_.has_cluster = true;
     if (last_.appearance_cluster)
       totals_.appearance_cluster += *last_.appearance_cluster,
@@ -58,4 +57,4 @@ void RecallObserver::OnFrame(const OdometryStep& step) {
     keyframe_truth_ = Evaluable(truth) ? std::optional<FrameTruth>(truth) : std::nullopt;
 }
 
-}  // namespace cairn
+}  // namespace cairn::evaluation

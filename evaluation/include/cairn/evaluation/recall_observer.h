@@ -7,12 +7,12 @@
 // and mode dsig, are not evaluated.
 #include <optional>
 
+#include "cairn/evaluation/landmark_recall.h"
 #include "cairn/frontend/frame_truth.h"
-#include "cairn/frontend/landmark_recall.h"
 #include "cairn/frontend/odometry_observer.h"
 #include "cairn/frontend/visual_odometry.h"
 
-namespace cairn {
+namespace cairn::evaluation {
 
 struct FrameRecall {
   std::optional<RecallCounts> cluster;  // the association the odometry kept
@@ -26,13 +26,13 @@ struct RecallTotals {
   bool has_cluster = false, has_appearance_cluster = false, has_keypoint = false;
 };
 
-class RecallObserver : public OdometryObserver {
+class RecallObserver : public TruthObserver {
  public:
   /// `options`: the odometry's (its mode and its matching options for the keypoint baseline).
   explicit RecallObserver(const OdometryOptions& options);
 
   /// The truth of the next frame the odometry processes (consumed by it).
-  void Expect(FrameTruth truth);
+  void Expect(FrameTruth truth) override;
   bool WantsClusters() const override;
   void OnFrame(const OdometryStep& step) override;
 
@@ -50,4 +50,4 @@ class RecallObserver : public OdometryObserver {
   RecallTotals totals_;
 };
 
-}  // namespace cairn
+}  // namespace cairn::evaluation
