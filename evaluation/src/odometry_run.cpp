@@ -28,6 +28,7 @@ OdometryRun RunOdometry(FrameSource& source, VisualOdometry& odometry,
       run.trajectory.push_back({r.timestamp, r.T_world_camera});
       run.stats.Add(i, r);
       run.stats.AddRecall(recall.Last());
+      if (options.on_frame) options.on_frame(i, r);
       if (options.progress) options.progress(i + 1, total, r, odometry.Keyframes().size());
     }
   } catch (...) {

@@ -27,6 +27,29 @@ json RecallJson(const RecallCounts& c) {
 
 }  // namespace
 
+json FrameJson(std::size_t frame, const OdometryFrameResult& r) {
+  const Pose3& T = r.T_world_camera;
+  return {{"frame", frame},
+          {"timestamp", r.timestamp},
+          {"t_world_camera",
+           {T.translation.x(), T.translation.y(), T.translation.z(), T.rotation.x(), T.rotation.y(),
+            T.rotation.z(), T.rotation.w()}},
+          {"registration", ToString(r.registration)},
+          {"is_keyframe", r.is_keyframe},
+          {"keyframe_id", r.keyframe_id},
+          {"keypoint_matches", r.keypoint_matches},
+          {"inliers", r.inliers},
+          {"refined_by_icp", r.refined_by_icp},
+          {"degenerate", r.degenerate},
+          {"degenerate_direction", r.degenerate_direction},
+          {"icp_degenerate", r.icp_degenerate},
+          {"used_dsig", r.used_dsig},
+          {"clusters", r.clustered ? json(r.clusters) : json(nullptr)},
+          {"matched_clusters", r.clusters_matched ? json(r.matched_clusters) : json(nullptr)},
+          {"fallback_reason", r.fallback_reason},
+          {"ms", StageTimesJson(r.times, 1.0)}};
+}
+
 void OdometryStats::Add(std::size_t frame, const OdometryFrameResult& r) {
   ++frames_;
   times_ += r.times;

@@ -1,10 +1,10 @@
-// cairn odometry --tum DIR -o TRAJ.txt [--intrinsics fr1|fr2|fr3|ros-default|FILE] [--mode
-// sift|orb]
-//                [--keyframes-out KF.txt] [--graph-out GRAPH.g2o] [--stats-json FILE]:
-// runs the frontend (frontend/visual_odometry.h) over a TUM-layout folder and writes a pose for
-// every frame (TUM format), the keyframe trajectory and the keyframe pose graph.
+// cairn odometry --tum DIR -o TRAJ.txt [--intrinsics fr1|fr2|fr3|ros-default|FILE]
+//   [--mode sift|orb|dsig] [--keyframes-out KF.txt] [--graph-out GRAPH.g2o] [--stats-json FILE]
+//   [--frames-json FILE]: runs the frontend (evaluation::RunOdometry) over a TUM-layout folder and
+// writes a pose for every frame (TUM format), the keyframe trajectory and the keyframe pose graph.
 
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -35,6 +35,7 @@ struct OdometryArgs {
   std::string keyframes_out;
   std::string graph_out;
   std::string stats_json;
+  std::string frames_json;
   std::size_t max_frames = 0;
   bool single_keypoints = false;
   bool cluster_registration = false;
@@ -68,7 +69,15 @@ void RunOdometry(const OdometryArgs& args) {
       ProgressLine(line.str());
     };
   }
+  std::optional<CheckedOutputFile> frames_file;
+  if (!args.frames_json.empty()) {
+    frames_file.emplace(args.frames_json);
+    run_options.on_frame = [&frames_file](std::size_t index, const OdometryFrameResult& r) {
+      frames_file->stream() << evaluation::FrameJson(index, r).dump() << "\n";
+    };
+  }
   const evaluation::OdometryRun run = evaluation::RunOdometry(source, odometry, run_options);
+  if (frames_file) frames_file->Close();
   if (run_options.progress) EndProgress();
   const Trajectory& trajectory = run.trajectory;
   const evaluation::OdometryStats& stats = run.stats;
@@ -118,6 +127,9 @@ void AddOdometryCommand(CLI::App& app) {
   cmd->add_option("--keyframes-out", args->keyframes_out, "Keyframe trajectory (TUM format)");
   cmd->add_option("--graph-out", args->graph_out, "Keyframe pose graph (g2o) for `cairn optimize`");
   cmd->add_option("--stats-json", args->stats_json, "Counts and per-stage timings as JSON");
+  cmd->add_option(
+      "--frames-json", args->frames_json,
+      "Every frame's registration, matches, inliers, flags and stage times (JSON lines)");
   cmd->add_option("--max-frames", args->max_frames, "Stop after N frames (0 = all)");
   cmd->add_flag("--single-keypoints", args->single_keypoints,
                 "No landmark clusters at all (faster): register with individual keypoints");

@@ -1,6 +1,8 @@
 // `cairn odometry` and `cairn landmarks` end to end on a synthetic sequence made by `cairn synth`.
 
 #include <filesystem>
+#include <sstream>
+#include <string>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -44,11 +46,29 @@ TEST_F(OdometryCli, WritesTrajectoryKeyframesGraphAndStats) {
                          test::Quote((d / "est.txt").string()) + " --keyframes-out " +
                          test::Quote((d / "kf.txt").string()) + " --graph-out " +
                          test::Quote((d / "kf.g2o").string()) + " --stats-json " +
-                         test::Quote((d / "stats.json").string()),
+                         test::Quote((d / "stats.json").string()) + " --frames-json " +
+                         test::Quote((d / "frames.jsonl").string()),
                      d);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const Trajectory estimate = ReadTumTrajectory((d / "est.txt").string());
   ASSERT_EQ(estimate.size(), 20u) << "one pose per frame";
+  // One JSON line a frame, with the pose of the trajectory file.
+  std::istringstream frames(test::ReadAll(d / "frames.jsonl"));
+  std::string line;
+  std::size_t index = 0;
+  while (std::getline(frames, line)) {
+    const nlohmann::json f = nlohmann::json::parse(line);
+    ASSERT_LT(index, estimate.size());
+    EXPECT_EQ(f["frame"], index);
+    EXPECT_NEAR(f["timestamp"].get<double>(), estimate[index].timestamp, 1e-6);
+    EXPECT_NEAR(f["t_world_camera"][0].get<double>(), estimate[index].T_world_body.translation.x(),
+                1e-4);
+    EXPECT_EQ(f["registration"] == "first", index == 0) << line;
+    for (const char* key : {"inliers", "keypoint_matches", "degenerate", "refined_by_icp", "ms"})
+      EXPECT_TRUE(f.contains(key)) << key;
+    ++index;
+  }
+  EXPECT_EQ(index, 20u);
   const Trajectory truth = ReadTumTrajectory((d / "seq" / "groundtruth.txt").string());
   EXPECT_LT(ComputeAte(truth, estimate).error.rmse, 0.01);
 

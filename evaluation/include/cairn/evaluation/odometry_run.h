@@ -18,6 +18,8 @@ struct OdometryRunOptions {
   // Called after each frame: frames done (1-based), frames to do (0 when the source does not
   // know), the frame's result, and the keyframes so far. For progress on a terminal.
   std::function<void(std::size_t, std::size_t, const OdometryFrameResult&, std::size_t)> progress;
+  // Called after each frame with its 0-based index and result (per-frame output).
+  std::function<void(std::size_t, const OdometryFrameResult&)> on_frame;
 };
 
 struct OdometryRun {

@@ -14,6 +14,11 @@
 
 namespace cairn::evaluation {
 
+// One frame's result as a JSON object (the lines of `cairn odometry --frames-json`): index,
+// timestamps, pose, registration, keyframe, matches, inliers, flags, the fallback's reason and the
+// stage times (ms).
+nlohmann::json FrameJson(std::size_t frame, const OdometryFrameResult& result);
+
 class OdometryStats {
  public:
   // Counts one processed frame (`frame`: its 0-based index in the run).

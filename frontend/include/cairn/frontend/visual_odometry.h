@@ -174,6 +174,7 @@ struct OdometryFrameResult {
       0;  // of those, before the guided pass (= matched_clusters without it)
   int keypoint_matches = 0;
   int inliers = 0;
+  bool refined_by_icp = false;  // ICP refined the registration that gave the pose
   OdometryStageTimes times;
 };
 
