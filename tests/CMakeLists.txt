@@ -32,7 +32,7 @@ cairn_add_test_suite(dds LIBS cairn::dds cairn::graph)
 cairn_add_test_suite(cli LIBS cairn::evaluation cairn::backend cairn::datasets cairn::graph nlohmann_json::nlohmann_json)
 cairn_add_test_suite(nodes LIBS cairn::nodes cairn::datasets cairn::dds cairn::store cairn::backend cairn::graph
                      nlohmann_json::nlohmann_json)
-foreach(suite cairn_cli_tests cairn_datasets_tests cairn_frontend_tests cairn_nodes_tests)  # they run the built programs
+foreach(suite cairn_cli_tests cairn_datasets_tests cairn_nodes_tests)  # they run the built programs
   if(TARGET ${suite})
     add_dependencies(${suite} cairn cairn-sensor)
   endif()
