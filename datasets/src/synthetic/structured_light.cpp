@@ -78,11 +78,11 @@ Illumination Illuminate(const RenderedView& cam, const RenderedView& proj,
       const double z = depth[u];
       if (!(z > 0.0) || !std::isfinite(z)) continue;
       const double xn = ray_x[u];
-      const Eigen::Vector3d Pp = z * (xn * r0 + row_dir) + t;  // = R * P + t
-      if (Pp.z() <= 0.0) continue;
-      const double inv_z = 1.0 / Pp.z();
-      const double up = pc.fx * Pp.x() * inv_z + pc.cx;
-      const double vp = pc.fy * Pp.y() * inv_z + pc.cy;
+      const Eigen::Vector3d P_projector = z * (xn * r0 + row_dir) + t;  // = R * P + t
+      if (P_projector.z() <= 0.0) continue;
+      const double inv_z = 1.0 / P_projector.z();
+      const double up = pc.fx * P_projector.x() * inv_z + pc.cx;
+      const double vp = pc.fy * P_projector.y() * inv_z + pc.cy;
       if (!(up >= -0.5 && up < u_max && vp >= -0.5 && vp < v_max)) continue;
       const Eigen::Vector3d to_projector = projector_centre - Eigen::Vector3d(xn * z, ray_y * z, z);
       const double cos_inc = (normal[u][0] * to_projector.x() + normal[u][1] * to_projector.y() +
@@ -94,7 +94,8 @@ Illumination Illuminate(const RenderedView& cam, const RenderedView& proj,
       const int iv = std::min(static_cast<int>(vp + 0.5), pc.height - 1);
       const double zp =
           zbuf[static_cast<std::size_t>(iv) * zbuf_stride + static_cast<std::size_t>(iu)];
-      if (zp > 0.0 && zp < Pp.z() - ProjectorShadowTolerance(Pp.z())) continue;  // shadowed
+      if (zp > 0.0 && zp < P_projector.z() - ProjectorShadowTolerance(P_projector.z()))
+        continue;  // shadowed
       lit[u] = 255;
       up_row[u] = up;
       cos_row[u] = cos_inc;

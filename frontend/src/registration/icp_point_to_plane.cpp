@@ -325,9 +325,9 @@ NormalEquations Linearize(const std::vector<Correspondence>& pairs, const Pose3&
     const double J[6] = {c.n_target.x(), c.n_target.y(), c.n_target.z(),
                          moment.x(),     moment.y(),     moment.z()};
     for (int row = 0, k = 0; row < 6; ++row) {
-      const double w_J_row = w * J[row];
-      for (int col = row; col < 6; ++col, ++k) h[k] += w_J_row * J[col];
-      g[row] += w_J_row * residual;
+      const double weighted_jacobian = w * J[row];
+      for (int col = row; col < 6; ++col, ++k) h[k] += weighted_jacobian * J[col];
+      g[row] += weighted_jacobian * residual;
     }
     equations.sum_sq += w * residual * residual;
     equations.sum_p += c.p_source;
