@@ -406,6 +406,13 @@ const char* ToString(SyntheticKind kind) {
   return "unknown";
 }
 
+std::optional<SyntheticKind> SyntheticKindFromString(const std::string& text) {
+  for (SyntheticKind kind :
+       {SyntheticKind::kSphere, SyntheticKind::kGrid, SyntheticKind::kManhattan})
+    if (text == ToString(kind)) return kind;
+  return std::nullopt;
+}
+
 bool SyntheticGraphOptions::IsValid(std::string* error) const {
   if (kind != SyntheticKind::kSphere && kind != SyntheticKind::kGrid &&
       kind != SyntheticKind::kManhattan) {

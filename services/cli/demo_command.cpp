@@ -21,6 +21,7 @@
 #include "cairn/datasets/synthetic_graph.h"
 #include "cairn/evaluation/trajectory_metrics.h"
 #include "cairn/evaluation/trajectory_plots.h"
+#include "cairn/graph/checked_output_file.h"
 #include "cairn/graph/error.h"
 #include "cairn/graph/g2o_io.h"
 #include "cairn/graph/trajectory.h"
@@ -74,9 +75,7 @@ void RunDemo(const DemoArgs& args) {
   const fs::path dir(args.out);
 
   SyntheticGraphOptions sim;
-  sim.kind = args.kind == "grid"        ? SyntheticKind::kGrid
-             : args.kind == "manhattan" ? SyntheticKind::kManhattan
-                                        : SyntheticKind::kSphere;
+  sim.kind = *SyntheticKindFromString(args.kind);  // --kind: IsMember
   sim.poses = args.poses;
   sim.seed = args.seed;
   std::cout << "cairn demo: simulating a " << args.kind << " pose graph of " << args.poses
@@ -135,7 +134,9 @@ void RunDemo(const DemoArgs& args) {
   j["init_seconds"] = summary.init_seconds;
   j["solve_seconds"] = summary.solve_seconds;
   j["seconds"] = seconds;
-  std::ofstream((dir / "summary.json").string()) << j.dump(2) << "\n";
+  CheckedOutputFile summary_file((dir / "summary.json").string());
+  summary_file.stream() << j.dump(2) << "\n";
+  summary_file.Close();
 
   std::printf("  %s\n", summary.BriefReport().c_str());
   std::printf("  ATE RMSE: %.4f m optimised, %.4f m dead reckoning (%zu poses)\n", ate.error.rmse,

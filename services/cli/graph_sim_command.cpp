@@ -58,17 +58,9 @@ const CLI::Validator kNotNegative(
     },
     "");
 
-SyntheticKind ParseKind(const std::string& text) {
-  for (SyntheticKind kind :
-       {SyntheticKind::kSphere, SyntheticKind::kGrid, SyntheticKind::kManhattan}) {
-    if (text == ToString(kind)) return kind;
-  }
-  throw InputError("--kind: '" + text + "' is not a kind (use sphere, grid or manhattan)");
-}
-
 void RunGraphSim(const GraphSimArgs& args) {
   SyntheticGraphOptions options;
-  options.kind = ParseKind(args.kind);
+  options.kind = *SyntheticKindFromString(args.kind);  // --kind: IsMember
   options.poses = args.poses;
   options.noise_translation = args.noise_translation;
   options.noise_rotation = args.noise_rotation;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -42,7 +43,11 @@ void RunSynth(const SynthArgs& args, bool seed_given) {
   mallopt(M_MMAP_THRESHOLD, 256 << 20);
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
 #endif
-  const SensorModel model = *SensorModelFromString(args.sensor);  // --sensor: IsMember
+  const std::optional<SensorModel> sensor = SensorModelFromString(args.sensor);
+  if (!sensor)
+    throw InputError("--sensor: '" + args.sensor +
+                     "' is not a sensor model (use none, kinect, tof or structured-light)");
+  const SensorModel model = *sensor;
   if (!(args.fps > 0) || !std::isfinite(args.fps)) throw InputError("--fps must be positive");
   if (!(args.speed_mm_s >= 0) || !std::isfinite(args.speed_mm_s))
     throw InputError("--speed must be >= 0");

@@ -50,6 +50,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "cairn/graph/pose_graph.h"
@@ -60,6 +61,7 @@ enum class SyntheticKind { kSphere, kGrid, kManhattan };  // sphere and grid are
 
 // "sphere", "grid", "manhattan".
 const char* ToString(SyntheticKind kind);
+std::optional<SyntheticKind> SyntheticKindFromString(const std::string& text);  // nullopt: unknown
 
 struct SyntheticGraphOptions {
   SyntheticKind kind = SyntheticKind::kSphere;
