@@ -38,8 +38,10 @@ case "$what" in
       -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
     core="graph backend store frontend evaluation loop_closure"
     targets=()
+    # The list first: grep -q on a pipe could end ninja with SIGPIPE, which pipefail would report.
+    all_targets="$(ninja -C "$dir" -t targets all)"
     for suite in $core; do
-      ninja -C "$dir" -t targets all | grep -q "^cairn_${suite}_tests:" && targets+=("cairn_${suite}_tests")
+      if grep -q "^cairn_${suite}_tests:" <<<"$all_targets"; then targets+=("cairn_${suite}_tests"); fi
     done
     cmake --build "$dir" -j "$jobs" --target "${targets[@]}"
     ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
