@@ -98,8 +98,8 @@ json OdometryStats::Json(std::size_t keyframes, const std::string& mode,
              {"ms_per_frame", 1000.0 * seconds / n},
              {"stage_ms_per_frame", StageTimesJson(times_, n)},
              {"intrinsics", intrinsics}};
-  // A stage that did not run is absent, not 0: the clusters of the frames that were clustered,
-  // the matched clusters of the frames whose association ran (both it and its keyframe clustered).
+  // Keys of a stage that did not run are left out: clusters per clustered frame,
+  // matched clusters per frame whose association ran (it and its keyframe were clustered).
   if (clustered_frames_ > 0) {
     stats["clusters_per_frame"] =
         static_cast<double>(clusters_) / static_cast<double>(clustered_frames_);
