@@ -474,14 +474,22 @@ def tables(results, groups):
         real = [r for r in rows if "method" in r]
         synthetic = [r for r in rows if "synthetic" in r]
         if real:
-            w("### Visual odometry on real frames (`cairn_odometry_bench`, shared fr1/xyz frames)\n")
-            w("Per-frame trajectory, ATE RMSE with the TUM rules; each method on the same frames in the "
-              "same run (median time of the repeats). Targets: ATE <= 8 mm, and better than OpenCV's "
-              "RgbdOdometry and ICPOdometry on both accuracy and time.\n")
-            w("| method | frames | ATE RMSE [mm] | time per frame [ms] |")
-            w("|---|---|---|---|")
+            w("### Visual odometry on real frames (`cairn_odometry_bench`, shared TUM frames)\n")
+            w("Per-frame trajectory, ATE RMSE and RPE over 1 s with the TUM rules; each method on the "
+              "same frames in the same run (median time of the repeats). `cairn sift` / `cairn orb`: "
+              "the covisibility graph in the local mapper (`cairn odometry`'s default), the "
+              "trajectory on the final keyframes; `chain`: each keyframe registered to its "
+              "predecessor only (`--chain`). OpenCV's methods run frame to frame with the same "
+              "camera matrix. Target: lower ATE and RPE than every OpenCV method on every "
+              "sequence.\n")
+            w("| sequence | method | frames | ATE RMSE [mm] | RPE 1 s [mm] | RPE 1 s [deg] | "
+              "time per frame [ms] |")
+            w("|---|---|---|---|---|---|---|")
             for r in real:
-                w(f"| {r['method']} | {r['frames']} | {1000 * r['ate_rmse_m']:.2f} | "
+                w(f"| {r.get('sequence', '')} | {r['method']} | {r['frames']} | "
+                  f"{1000 * r['ate_rmse_m']:.2f} | "
+                  f"{1000 * r.get('rpe_1s_translation_rmse_m', float('nan')):.1f} | "
+                  f"{r.get('rpe_1s_rotation_rmse_deg', float('nan')):.2f} | "
                   f"{r['ms_per_frame_median']:.1f} |")
             w("")
         if synthetic:
@@ -600,16 +608,21 @@ def measured_findings(results, groups):
     odometry = os.path.join(results, "raw", "odometry.jsonl")
     if os.path.exists(odometry):
         rows = [json.loads(line) for line in open(odometry) if line.strip().startswith("{")]
-        real = {r["method"]: r for r in rows if "method" in r}
-        opencv = {k: v for k, v in real.items() if not k.startswith("cairn")}
-        for name, r in real.items():
-            if not name.startswith("cairn") or not opencv:
-                continue
-            better_ate = [k for k, o in opencv.items() if r["ate_rmse_m"] < o["ate_rmse_m"]]
-            faster = [k for k, o in opencv.items() if r["ms_per_frame_median"] < o["ms_per_frame_median"]]
-            w(f"- Real frames, {name}: ATE {1000 * r['ate_rmse_m']:.2f} mm, lower than "
-              f"{', '.join(better_ate) or 'none'} of OpenCV's methods; faster than "
-              f"{', '.join(faster) or 'none'}.")
+        real = [r for r in rows if "method" in r]
+        for sequence in sorted({r.get("sequence", "") for r in real}):
+            of_sequence = {r["method"]: r for r in real if r.get("sequence", "") == sequence}
+            opencv = {k: v for k, v in of_sequence.items() if not k.startswith("cairn")}
+            for name, r in of_sequence.items():
+                if not name.startswith("cairn") or not opencv:
+                    continue
+                better_ate = [k for k, o in opencv.items() if r["ate_rmse_m"] < o["ate_rmse_m"]]
+                better_rpe = [k for k, o in opencv.items()
+                              if r.get("rpe_1s_translation_rmse_m", 1e9) < o.get("rpe_1s_translation_rmse_m", 0)]
+                faster = [k for k, o in opencv.items() if r["ms_per_frame_median"] < o["ms_per_frame_median"]]
+                w(f"- {sequence}, {name}: ATE {1000 * r['ate_rmse_m']:.2f} mm, lower than "
+                  f"{len(better_ate)} of {len(opencv)} OpenCV methods ({', '.join(better_ate) or 'none'}); "
+                  f"RPE 1 s lower than {len(better_rpe)} of {len(opencv)}; faster than "
+                  f"{', '.join(faster) or 'none'}.")
         synthetic = [r for r in rows if "synthetic" in r]
         if synthetic:
             met = [f"{r['synthetic']}/{r['sensor']}" for r in synthetic if r["cluster_recall"] >= 0.85]

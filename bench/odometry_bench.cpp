@@ -1,12 +1,14 @@
 // Frontend benchmarks, one JSON object per line on stdout:
-//  - real frames (default: the shared fr1/xyz frames): ATE RMSE (TUM rules) of the per-frame
-//    trajectory and milliseconds per frame, side by side with OpenCV's RGB-D odometry (contrib
-//    rgbd), each method on the same frames in the same run;
+//  - real frames (each TUM_DIR given; default: the shared fr1/xyz frames): ATE RMSE and RPE over
+//    1 s (TUM rules) of the per-frame trajectory and milliseconds per frame, Cairn with its
+//    covisibility graph (the default) and as a chain, side by side with OpenCV's RGB-D odometry
+//    (contrib rgbd: RgbdOdometry, ICPOdometry, RgbdICPOdometry, frame to frame), each method on the
+//    same frames in the same run;
 //  - --synthetic N: N-frame traverse and loop with the kinect and structured-light models: the
 //    accumulated position error against the distance travelled (no loop closure), keyframes,
 //    fallbacks, cluster and keypoint recall.
 //
-//   cairn_odometry_bench [TUM_DIR] [--repeats N] [--synthetic N] [--no-real] [--only SUBSTRING]
+//   cairn_odometry_bench [TUM_DIR ...] [--repeats N] [--synthetic N] [--no-real] [--only SUBSTRING]
 //                        [--detection-scale S] [--icp-source-points N] [--icp-huber K]
 //                        [--icp-boundary R]
 //                        [--keyframe-min-matches N] [--flann-checks N]
@@ -54,6 +56,7 @@
 #include "cairn/frontend/tum_rgbd_source.h"
 #include "cairn/frontend/visual_odometry.h"
 #include "cairn/graph/trajectory.h"
+#include "cairn/local_mapping/local_mapper.h"
 #include "synthetic_bench_source.h"
 
 namespace {
@@ -156,21 +159,31 @@ RunResult RunOpenCv(const std::vector<cairn::Frame>& frames, cv::Ptr<cv::rgbd::O
   return r;
 }
 
+// chain: each keyframe registered to its predecessor only (frame-to-keyframe odometry, as
+// `cairn odometry --chain`); otherwise the covisibility window in the local mapper, the trajectory
+// the final one on the optimised keyframes (`cairn odometry`'s default).
 RunResult RunCairn(const std::vector<cairn::Frame>& frames, cairn::OdometryMode mode,
-                   double detection_scale, int icp_source_points) {
+                   double detection_scale, int icp_source_points, bool chain) {
   cairn::OdometryOptions options = cairn::OdometryOptions::ForMode(mode);
   if (detection_scale > 0) options.features.detection_scale = detection_scale;
   if (icp_source_points >= 0) options.icp.max_source_points = icp_source_points;
+  if (chain) options.covisibility.window_keyframes = 1;
   ApplyOverrides(&options);
   cairn::VisualOdometry odometry(options);
+  std::optional<cairn::LocalMapper> mapper;
+  if (!chain) mapper.emplace(odometry);
   RunResult r;
   cairn::OdometryStageTimes stages;
   const auto start = Clock::now();
   const double cpu_start = CpuMilliseconds();
   for (const cairn::Frame& f : frames) {
-    const cairn::OdometryFrameResult out = odometry.Process(f);
+    const cairn::OdometryFrameResult out = mapper ? mapper->Process(f) : odometry.Process(f);
     stages += out.times;
     r.trajectory.push_back({out.timestamp, out.T_world_camera});
+  }
+  if (mapper) {
+    mapper->Finish();
+    r.trajectory = mapper->FinalTrajectory();
   }
   r.ms_per_frame =
       std::chrono::duration<double, std::milli>(Clock::now() - start).count() / frames.size();
@@ -278,6 +291,9 @@ void RunSynthetic(std::size_t frames, const std::string& only_trajectory,
       cairn::VisualOdometry odometry(options);
       cairn::evaluation::RecallObserver recall(options);
       odometry.AddObserver(&recall);
+      // The covisibility graph kept optimised, as `cairn odometry` runs it; the poses as given out
+      // frame by frame (no final solve, no loop closure).
+      cairn::LocalMapper mapper(odometry);
       double max_error = 0, odometry_ms = 0;
       int fallbacks = 0;
       cairn::evaluation::RecallCounts cluster_recall, keypoint_recall, appearance_recall;
@@ -297,7 +313,7 @@ void RunSynthetic(std::size_t frames, const std::string& only_trajectory,
             cache_path, [&] { return source.FrameAt(i); }, source.Camera());
         const cairn::Frame& frame = simulated.frame;
         recall.Expect(simulated.truth);
-        const cairn::OdometryFrameResult r = odometry.Process(frame);
+        const cairn::OdometryFrameResult r = mapper.Process(frame);
         const cairn::evaluation::FrameRecall& frame_recall = recall.Last();
         odometry_ms += r.times.total;
         stages += r.times;
@@ -373,8 +389,95 @@ void RunSynthetic(std::size_t frames, const std::string& only_trajectory,
 
 }  // namespace
 
+// The real frames of one TUM folder: every method on the same frames, one JSON line each.
+int RunReal(const std::string& folder, int repeats, const std::string& only, double detection_scale,
+            int icp_source_points) {
+  if (!std::filesystem::exists(folder)) {
+    std::cerr << "odometry_bench: " << folder
+              << " not found (the shared datasets are absent); skipped\n";
+    return 0;
+  }
+  try {
+    cairn::TumRgbdSource source(folder);
+    std::vector<cairn::Frame> frames;
+    cairn::Trajectory truth;
+    for (std::size_t i = 0; i < source.Size(); ++i) {
+      cairn::FrameTruth frame_truth;
+      frames.push_back(source.Load(i, &frame_truth));
+      if (frame_truth.T_world_camera)
+        truth.push_back({frames.back().timestamp, *frame_truth.T_world_camera});
+    }
+    const cairn::PinholeCamera& c = source.Camera();
+    const cv::Mat K = (cv::Mat_<float>(3, 3) << c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1);
+
+    struct Method {
+      std::string name;
+      std::function<RunResult()> run;
+    };
+    const std::vector<Method> methods = {
+        {"cairn sift",
+         [&] {
+           return RunCairn(frames, cairn::OdometryMode::kSift, detection_scale, icp_source_points,
+                           false);
+         }},
+        {"cairn orb",
+         [&] {
+           return RunCairn(frames, cairn::OdometryMode::kOrb, detection_scale, icp_source_points,
+                           false);
+         }},
+        {"cairn sift chain",
+         [&] {
+           return RunCairn(frames, cairn::OdometryMode::kSift, detection_scale, icp_source_points,
+                           true);
+         }},
+        {"cairn orb chain",
+         [&] {
+           return RunCairn(frames, cairn::OdometryMode::kOrb, detection_scale, icp_source_points,
+                           true);
+         }},
+        {"opencv RgbdOdometry",
+         [&] { return RunOpenCv(frames, cv::rgbd::RgbdOdometry::create(K)); }},
+        {"opencv ICPOdometry", [&] { return RunOpenCv(frames, cv::rgbd::ICPOdometry::create(K)); }},
+        {"opencv RgbdICPOdometry",
+         [&] { return RunOpenCv(frames, cv::rgbd::RgbdICPOdometry::create(K)); }},
+    };
+    for (const Method& m : methods) {
+      if (!only.empty() && m.name.find(only) == std::string::npos) continue;
+      std::vector<RunResult> runs;
+      for (int k = 0; k < repeats; ++k) runs.push_back(m.run());
+      std::vector<double> cpu;
+      for (const RunResult& r : runs) cpu.push_back(r.cpu_ms_per_frame);
+      std::sort(cpu.begin(), cpu.end());
+      std::sort(runs.begin(), runs.end(), [](const RunResult& x, const RunResult& y) {
+        return x.ms_per_frame < y.ms_per_frame;
+      });
+      const RunResult& median = runs[runs.size() / 2];
+      const cairn::evaluation::RpeResult rpe =
+          cairn::evaluation::ComputeRpe(truth, median.trajectory);
+      nlohmann::json line{
+          {"method", m.name},
+          {"sequence", std::filesystem::path(folder).filename().string()},
+          {"frames", frames.size()},
+          {"ate_rmse_m", cairn::evaluation::ComputeAte(truth, median.trajectory).error.rmse},
+          {"rpe_1s_translation_rmse_m", rpe.translation.rmse},
+          {"rpe_1s_rotation_rmse_deg", rpe.rotation_deg.rmse},
+          {"ms_per_frame_median", median.ms_per_frame},
+          {"cpu_ms_per_frame_median", cpu[cpu.size() / 2]},
+          {"repeats", repeats}};
+      if (median.stages) line["stages_ms_per_frame"] = StagesJson(*median.stages);
+      if (median.keyframes >= 0) line["keyframes"] = median.keyframes;
+      std::cout << line.dump() << std::endl;
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "odometry_bench: " << folder << ": " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
+
 int main(int argc, char** argv) {
-  std::string folder = std::string(CAIRN_SHARED_DATASETS_DIR) + "/rgbd/tum_fr1_xyz_first37";
+  const std::string folder = std::string(CAIRN_SHARED_DATASETS_DIR) + "/rgbd/tum_fr1_xyz_first37";
+  std::vector<std::string> folders;  // the TUM folders given (default: the shared fr1/xyz)
   int repeats = 3;
   std::size_t synthetic_frames = 0;
   bool real = true;
@@ -439,8 +542,9 @@ int main(int argc, char** argv) {
     else if (a == "--icp-depth-weighting" && i + 1 < argc)
       g_depth_weighting = std::atoi(argv[++i]);
     else
-      folder = a;
+      folders.push_back(a);
   }
+  if (folders.empty()) folders.push_back(folder);
   if (synthetic_frames > 0) {
     try {
       RunSynthetic(synthetic_frames, only_trajectory, only_sensor, detection_scale,
@@ -451,66 +555,8 @@ int main(int argc, char** argv) {
     }
   }
   if (!real) return 0;
-  if (!std::filesystem::exists(folder)) {
-    std::cerr << "odometry_bench: " << folder
-              << " not found (the shared datasets are absent); skipped\n";
-    return 0;
-  }
-  try {
-    cairn::TumRgbdSource source(folder);
-    std::vector<cairn::Frame> frames;
-    cairn::Trajectory truth;
-    for (std::size_t i = 0; i < source.Size(); ++i) {
-      cairn::FrameTruth frame_truth;
-      frames.push_back(source.Load(i, &frame_truth));
-      if (frame_truth.T_world_camera)
-        truth.push_back({frames.back().timestamp, *frame_truth.T_world_camera});
-    }
-    const cairn::PinholeCamera& c = source.Camera();
-    const cv::Mat K = (cv::Mat_<float>(3, 3) << c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1);
-
-    struct Method {
-      std::string name;
-      std::function<RunResult()> run;
-    };
-    const std::vector<Method> methods = {
-        {"cairn sift",
-         [&] {
-           return RunCairn(frames, cairn::OdometryMode::kSift, detection_scale, icp_source_points);
-         }},
-        {"cairn orb",
-         [&] {
-           return RunCairn(frames, cairn::OdometryMode::kOrb, detection_scale, icp_source_points);
-         }},
-        {"opencv RgbdOdometry",
-         [&] { return RunOpenCv(frames, cv::rgbd::RgbdOdometry::create(K)); }},
-        {"opencv ICPOdometry", [&] { return RunOpenCv(frames, cv::rgbd::ICPOdometry::create(K)); }},
-    };
-    for (const Method& m : methods) {
-      if (!only.empty() && m.name.find(only) == std::string::npos) continue;
-      std::vector<RunResult> runs;
-      for (int k = 0; k < repeats; ++k) runs.push_back(m.run());
-      std::vector<double> cpu;
-      for (const RunResult& r : runs) cpu.push_back(r.cpu_ms_per_frame);
-      std::sort(cpu.begin(), cpu.end());
-      std::sort(runs.begin(), runs.end(), [](const RunResult& x, const RunResult& y) {
-        return x.ms_per_frame < y.ms_per_frame;
-      });
-      const RunResult& median = runs[runs.size() / 2];
-      nlohmann::json line{
-          {"method", m.name},
-          {"frames", frames.size()},
-          {"ate_rmse_m", cairn::evaluation::ComputeAte(truth, median.trajectory).error.rmse},
-          {"ms_per_frame_median", median.ms_per_frame},
-          {"cpu_ms_per_frame_median", cpu[cpu.size() / 2]},
-          {"repeats", repeats}};
-      if (median.stages) line["stages_ms_per_frame"] = StagesJson(*median.stages);
-      if (median.keyframes >= 0) line["keyframes"] = median.keyframes;
-      std::cout << line.dump() << std::endl;
-    }
-  } catch (const std::exception& e) {
-    std::cerr << "odometry_bench: " << e.what() << "\n";
-    return 1;
-  }
+  for (const std::string& sequence : folders)
+    if (const int code = RunReal(sequence, repeats, only, detection_scale, icp_source_points))
+      return code;
   return 0;
 }

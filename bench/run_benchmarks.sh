@@ -192,7 +192,7 @@ if [[ -x "$frontend_bench" ]]; then
     >"$out/logs/frontend.txt" 2>&1 || echo "  frontend benchmarks FAILED, see $out/logs/frontend.txt" >&2
 fi
 
-echo "== visual odometry: fr1/xyz against OpenCV, synthetic drift and recall" >&2
+echo "== visual odometry: fr1/xyz and fr1/rpy against OpenCV, synthetic drift and recall" >&2
 odometry_bench="$build/bench/cairn_odometry_bench"
 cairn_heap_tunables="glibc.malloc.hugetlb=1:glibc.malloc.trim_threshold=1073741824:glibc.malloc.mmap_threshold=33554432"
 if [[ -x "$odometry_bench" ]]; then
@@ -201,7 +201,7 @@ if [[ -x "$odometry_bench" ]]; then
   # The heap settings the cairn programs make for themselves (docs/process_tuning.md), here
   # through glibc's tunables, for every method measured (Cairn's and OpenCV's alike).
   GLIBC_TUNABLES="$cairn_heap_tunables" \
-  "$odometry_bench" "$datasets/rgbd/tum_fr1_xyz_first37" --repeats "$repeats" --synthetic "$odometry_frames" \
+  "$odometry_bench" "$datasets/rgbd/tum_fr1_xyz_first37" "$datasets/rgbd/tum_fr1_rpy_first200" --repeats "$repeats" --synthetic "$odometry_frames" \
     >"$out/raw/odometry.jsonl" 2>"$out/logs/odometry.txt" ||
     echo "  odometry benchmark FAILED, see $out/logs/odometry.txt" >&2
 fi

@@ -4,4 +4,4 @@
 # folder (services/nodes/pipeline.h), the benchmarks and the tests; the DDS nodes do not use it.
 file(GLOB CAIRN_EVALUATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 cairn_add_module(evaluation SOURCES ${CAIRN_EVALUATION_SOURCES}
-  PUBLIC_DEPS cairn::graph cairn::frontend nlohmann_json::nlohmann_json)
+  PUBLIC_DEPS cairn::graph cairn::frontend cairn::local_mapping nlohmann_json::nlohmann_json)

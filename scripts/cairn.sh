@@ -3,7 +3,7 @@
 #   demo      runs Cairn's main job on its built-in data
 #   test      runs every test (Release build)
 #   sanitize  runs the core libraries' test suites under AddressSanitizer + UBSan (graph, backend,
-#             store, frontend, evaluation; skips the slow benchmark-file tests). The datasets suite
+#             store, frontend, local_mapping, evaluation; skips the slow benchmark-file tests). The datasets suite
 #             is left out: it runs the programs, which would put the whole project under the
 #             sanitizers (its library is built instrumented and exercised by the other suites).
 #   lint      clang-format check of every C++ file and clang-tidy (.clang-tidy) over the libraries
@@ -36,7 +36,7 @@ case "$what" in
     dir="$here/build-sanitize"
     cmake -S "$here" -B "$dir" -G Ninja -DCAIRN_SANITIZE=ON -DCAIRN_BUILD_BENCHMARKS=OFF \
       -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
-    core="graph backend store frontend evaluation loop_closure"
+    core="graph backend store frontend local_mapping evaluation loop_closure"
     targets=()
     # The list first: grep -q on a pipe could end ninja with SIGPIPE, which pipefail would report.
     all_targets="$(ninja -C "$dir" -t targets all)"

@@ -49,7 +49,7 @@ if [[ ! -f "$build/compile_commands.json" ]]; then
 fi
 # The idlc-generated headers must exist for the service sources.
 cmake --build "$build" --target cairn_idl >/dev/null
-libraries="graph backend store frontend datasets evaluation loop_closure services"
+libraries="graph backend store frontend local_mapping datasets evaluation loop_closure services"
 regex="^$here/($(echo $libraries | tr ' ' '|'))/.*\\.cpp\$"
 echo "lint: clang-tidy on the sources of: $libraries"
 checks=()

@@ -27,6 +27,7 @@ cairn_add_test_suite(store LIBS cairn::store cairn::backend cairn::graph)
 # depends on datasets.
 cairn_add_test_suite(frontend LIBS cairn::frontend cairn::evaluation cairn::datasets cairn::graph nlohmann_json::nlohmann_json)
 cairn_add_test_suite(datasets LIBS cairn::datasets cairn::frontend cairn::graph nlohmann_json::nlohmann_json)
+cairn_add_test_suite(local_mapping LIBS cairn::local_mapping cairn::datasets cairn::graph)
 cairn_add_test_suite(evaluation LIBS cairn::evaluation cairn::datasets cairn::graph)
 cairn_add_test_suite(dds LIBS cairn::dds cairn::graph)
 cairn_add_test_suite(cli LIBS cairn::evaluation cairn::backend cairn::datasets cairn::graph nlohmann_json::nlohmann_json)

@@ -17,6 +17,8 @@ OdometryRun RunOdometry(FrameSource& source, VisualOdometry& odometry,
                                 ? options.max_frames
                                 : known;
   OdometryRun run;
+  std::optional<LocalMapper> mapper;
+  if (options.local_map) mapper.emplace(odometry, *options.local_map);
   const auto start = std::chrono::steady_clock::now();
   try {
     for (std::size_t i = 0; total == 0 || i < total; ++i) {
@@ -24,8 +26,8 @@ OdometryRun RunOdometry(FrameSource& source, VisualOdometry& odometry,
       if (!frame) break;
       const FrameTruth* truth = source.LastTruth();
       recall.Expect(truth != nullptr ? *truth : FrameTruth{});
-      const OdometryFrameResult r = odometry.Process(*frame);
-      run.trajectory.push_back({r.timestamp, r.T_world_camera});
+      const OdometryFrameResult r = mapper ? mapper->Process(*frame) : odometry.Process(*frame);
+      run.online_trajectory.push_back({r.timestamp, r.T_world_camera});
       run.stats.Add(i, r);
       run.stats.AddRecall(recall.Last());
       if (options.on_frame) options.on_frame(i, r);
@@ -36,6 +38,13 @@ OdometryRun RunOdometry(FrameSource& source, VisualOdometry& odometry,
     throw;
   }
   odometry.RemoveObserver(&recall);
+  if (mapper) {
+    mapper->Finish();
+    run.trajectory = mapper->FinalTrajectory();
+    run.local_map = mapper->report();
+  } else {
+    run.trajectory = run.online_trajectory;
+  }
   run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() -
                 run.stats.times().evaluation / 1000.0;
   if (run.trajectory.empty()) throw InputError("odometry: the source has no frames");

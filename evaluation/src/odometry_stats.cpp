@@ -13,6 +13,7 @@ json StageTimesJson(const OdometryStageTimes& t, double frames) {
               {"match", t.match / n},
               {"ransac", t.ransac / n},
               {"icp", t.icp / n},
+              {"covisibility", t.covisibility / n},
               {"total", t.total / n},
               {"evaluation", t.evaluation / n}};
 }
@@ -47,6 +48,11 @@ json FrameJson(std::size_t frame, const OdometryFrameResult& r) {
           {"clusters", r.clustered ? json(r.clusters) : json(nullptr)},
           {"matched_clusters", r.clusters_matched ? json(r.matched_clusters) : json(nullptr)},
           {"fallback_reason", r.fallback_reason},
+          {"covisibility", r.is_keyframe ? json{{"candidates", r.covisibility.candidates},
+                                                {"accepted", r.covisibility.accepted},
+                                                {"failed", r.covisibility.failed},
+                                                {"disagreed", r.covisibility.disagreed}}
+                                         : json(nullptr)},
           {"ms", StageTimesJson(r.times, 1.0)}};
 }
 
@@ -65,6 +71,12 @@ void OdometryStats::Add(std::size_t frame, const OdometryFrameResult& r) {
   degenerate_ += r.degenerate ? 1 : 0;
   single_keypoint_frames_ += r.single_keypoints ? 1 : 0;
   dsig_frames_ += r.used_dsig ? 1 : 0;
+  if (r.is_keyframe) {
+    covisibility_.candidates += r.covisibility.candidates;
+    covisibility_.accepted += r.covisibility.accepted;
+    covisibility_.failed += r.covisibility.failed;
+    covisibility_.disagreed += r.covisibility.disagreed;
+  }
   if (!r.fallback_reason.empty()) {
     ++fallbacks_;
     fallback_list_.push_back({{"frame", frame},
@@ -95,6 +107,11 @@ json OdometryStats::Json(std::size_t keyframes, const std::string& mode,
              {"single_keypoint_frames", single_keypoint_frames_},
              {"dsig_frames", dsig_frames_},
              {"fallback_frames", fallback_list_},
+             {"covisibility",
+              {{"candidates", covisibility_.candidates},
+               {"accepted", covisibility_.accepted},
+               {"failed", covisibility_.failed},
+               {"disagreed", covisibility_.disagreed}}},
              {"ms_per_frame", 1000.0 * seconds / n},
              {"stage_ms_per_frame", StageTimesJson(times_, n)},
              {"intrinsics", intrinsics}};

@@ -26,12 +26,51 @@ bool PinholeCamera::HasDistortion() const {
   return false;
 }
 
+namespace {
+
+// OpenCV's radial-tangential model on normalised coordinates (k1, k2, p1, p2, k3).
+Eigen::Vector2d Distort(const std::array<double, 5>& d, double x, double y) {
+  const double r2 = x * x + y * y;
+  const double radial = 1.0 + r2 * (d[0] + r2 * (d[1] + r2 * d[4]));
+  return Eigen::Vector2d(x * radial + 2.0 * d[2] * x * y + d[3] * (r2 + 2.0 * x * x),
+                         y * radial + d[2] * (r2 + 2.0 * y * y) + 2.0 * d[3] * x * y);
+}
+
+// The inverse, by OpenCV's fixed-point iteration (cv::undistortPoints): 20 iterations reach
+// 1e-6 pixels within the image of the TUM calibrations.
+Eigen::Vector2d Undistort(const std::array<double, 5>& d, double xd, double yd) {
+  double x = xd, y = yd;
+  for (int i = 0; i < 20; ++i) {
+    const double r2 = x * x + y * y;
+    const double radial = 1.0 + r2 * (d[0] + r2 * (d[1] + r2 * d[4]));
+    const double dx = 2.0 * d[2] * x * y + d[3] * (r2 + 2.0 * x * x);
+    const double dy = d[2] * (r2 + 2.0 * y * y) + 2.0 * d[3] * x * y;
+    x = (xd - dx) / radial;
+    y = (yd - dy) / radial;
+  }
+  return Eigen::Vector2d(x, y);
+}
+
+}  // namespace
+
 Eigen::Vector2d PinholeCamera::Project(const Eigen::Vector3d& p) const {
-  return Eigen::Vector2d(fx * p.x() / p.z() + cx, fy * p.y() / p.z() + cy);
+  double x = p.x() / p.z(), y = p.y() / p.z();
+  if (HasDistortion()) {
+    const Eigen::Vector2d xy = Distort(distortion, x, y);
+    x = xy.x();
+    y = xy.y();
+  }
+  return Eigen::Vector2d(fx * x + cx, fy * y + cy);
 }
 
 Eigen::Vector3d PinholeCamera::Backproject(double u, double v, double z) const {
-  return Eigen::Vector3d((u - cx) / fx * z, (v - cy) / fy * z, z);
+  double x = (u - cx) / fx, y = (v - cy) / fy;
+  if (HasDistortion()) {
+    const Eigen::Vector2d xy = Undistort(distortion, x, y);
+    x = xy.x();
+    y = xy.y();
+  }
+  return Eigen::Vector3d(x * z, y * z, z);
 }
 
 std::optional<PinholeCamera> PinholeCamera::TumPreset(const std::string& name) {

@@ -2,6 +2,8 @@
 //   [--mode sift|orb|dsig] [--keyframes-out KF.txt] [--graph-out GRAPH.g2o] [--stats-json FILE]
 //   [--frames-json FILE]: runs the frontend (evaluation::RunOdometry) over a TUM-layout folder and
 // writes a pose for every frame (TUM format), the keyframe trajectory and the keyframe pose graph.
+// By default the keyframes form a covisibility graph kept optimised (LocalMapper); --chain: each
+// keyframe registered to its predecessor only, nothing optimised.
 
 #include <iostream>
 #include <optional>
@@ -41,6 +43,9 @@ struct OdometryArgs {
   bool cluster_registration = false;
   double detection_scale = 0;  // 0: the mode's (OdometryOptions::ForMode)
   int icp_stride = 4;
+  bool chain = false;
+  bool no_icp = false;
+  int window = 0;  // 0: CovisibilityOptions' default
   bool quiet = false;
 };
 
@@ -54,9 +59,13 @@ void RunOdometry(const OdometryArgs& args) {
   options.register_with_clusters = args.cluster_registration;
   if (args.detection_scale > 0) options.features.detection_scale = args.detection_scale;
   options.icp_pixel_stride = args.icp_stride;
+  if (args.window > 0) options.covisibility.window_keyframes = args.window;
+  if (args.chain) options.covisibility.window_keyframes = 1;
+  if (args.no_icp) options.refine_with_icp = false;
   VisualOdometry odometry(options);
   evaluation::OdometryRunOptions run_options;
   run_options.max_frames = args.max_frames;
+  if (!args.chain) run_options.local_map = LocalMapperOptions{};
   if (!args.quiet && StderrIsTerminal()) {
     run_options.progress = [](std::size_t done, std::size_t total, const OdometryFrameResult& r,
                               std::size_t keyframes) {
@@ -92,17 +101,27 @@ void RunOdometry(const OdometryArgs& args) {
 
   const double n = static_cast<double>(trajectory.size());
   if (!args.stats_json.empty()) {
-    const json json_stats = stats.Json(keyframes.size(), args.mode, source.IntrinsicsSource(),
-                                       seconds, options.use_clusters);
+    json json_stats = stats.Json(keyframes.size(), args.mode, source.IntrinsicsSource(), seconds,
+                                 options.use_clusters);
+    if (run.local_map)
+      json_stats["local_map"] = {
+          {"window_keyframes", options.covisibility.window_keyframes},
+          {"updates", run.local_map->updates},
+          {"unusable_updates", run.local_map->unusable_updates},
+          {"covisibility_constraints", run.local_map->covisibility_constraints},
+          {"optimizer_ms_per_frame", 1000.0 * run.local_map->seconds / n}};
     CheckedOutputFile file(args.stats_json);
     file.stream() << json_stats.dump(2) << "\n";
     file.Close();
   }
   if (!args.quiet)
     std::cout << "odometry: " << trajectory.size() << " frames, " << keyframes.size()
-              << " keyframes, " << stats.fallbacks() << " fallbacks, "
-              << static_cast<int>(1000.0 * seconds / n) << " ms/frame (" << args.mode << ") -> "
-              << args.out << "\n";
+              << " keyframes, "
+              << (run.local_map ? std::to_string(run.local_map->covisibility_constraints) +
+                                      " covisibility constraints, "
+                                : std::string())
+              << stats.fallbacks() << " fallbacks, " << static_cast<int>(1000.0 * seconds / n)
+              << " ms/frame (" << args.mode << ") -> " << args.out << "\n";
 }
 
 }  // namespace
@@ -144,6 +163,14 @@ void AddOdometryCommand(CLI::App& app) {
                   "ICP uses every n-th depth pixel (rows and columns)")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
+  cmd->add_flag("--chain", args->chain,
+                "Keyframes as a chain, each registered to its predecessor only, no optimisation "
+                "(frame-to-keyframe odometry; default: the covisibility window, optimised)");
+  cmd->add_flag("--no-icp", args->no_icp,
+                "The RANSAC poses as they are, no ICP refinement (to see what ICP adds)");
+  cmd->add_option("--window", args->window,
+                  "Keyframes in the covisibility window, the predecessor included (default 6)")
+      ->check(CLI::Range(1, 64));
   cmd->add_flag("--quiet,-q", args->quiet, "No progress and no summary");
   cmd->callback([args]() { RunOdometry(*args); });
 }

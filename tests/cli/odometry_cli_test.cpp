@@ -39,6 +39,36 @@ class OdometryCli : public ::testing::Test {
 };
 fs::path* OdometryCli::dir_ = nullptr;
 
+// --chain: no optimisation, so the trajectory file holds the poses as given out frame by frame.
+TEST_F(OdometryCli, ChainWritesThePosesAsGivenOut) {
+  const fs::path& d = *dir_;
+  const test::RunResult r =
+      test::RunCairn("odometry --chain --tum " + test::Quote((d / "seq").string()) + " -o " +
+                         test::Quote((d / "chain.txt").string()) + " --stats-json " +
+                         test::Quote((d / "chain.json").string()) + " --frames-json " +
+                         test::Quote((d / "chain.jsonl").string()),
+                     d);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const Trajectory estimate = ReadTumTrajectory((d / "chain.txt").string());
+  std::istringstream frames(test::ReadAll(d / "chain.jsonl"));
+  std::string line;
+  std::size_t index = 0;
+  while (std::getline(frames, line)) {
+    const nlohmann::json f = nlohmann::json::parse(line);
+    ASSERT_LT(index, estimate.size());
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(f["t_world_camera"][k].get<double>(), estimate[index].T_world_body.translation[k],
+                  1e-4);
+    ++index;
+  }
+  EXPECT_EQ(index, estimate.size());
+  const nlohmann::json stats = nlohmann::json::parse(test::ReadAll(d / "chain.json"));
+  EXPECT_FALSE(stats.contains("local_map"));
+  EXPECT_EQ(stats["covisibility"]["accepted"], 0);
+  const Trajectory truth = ReadTumTrajectory((d / "seq" / "groundtruth.txt").string());
+  EXPECT_LT(ComputeAte(truth, estimate).error.rmse, 0.01);
+}
+
 TEST_F(OdometryCli, WritesTrajectoryKeyframesGraphAndStats) {
   const fs::path& d = *dir_;
   const test::RunResult r =
@@ -52,7 +82,8 @@ TEST_F(OdometryCli, WritesTrajectoryKeyframesGraphAndStats) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const Trajectory estimate = ReadTumTrajectory((d / "est.txt").string());
   ASSERT_EQ(estimate.size(), 20u) << "one pose per frame";
-  // One JSON line a frame, with the pose of the trajectory file.
+  // One JSON line a frame, with the pose given out frame by frame: the trajectory file holds the
+  // frames on the keyframes after the final solve, which moves them by millimetres here.
   std::istringstream frames(test::ReadAll(d / "frames.jsonl"));
   std::string line;
   std::size_t index = 0;
@@ -62,8 +93,9 @@ TEST_F(OdometryCli, WritesTrajectoryKeyframesGraphAndStats) {
     EXPECT_EQ(f["frame"], index);
     EXPECT_NEAR(f["timestamp"].get<double>(), estimate[index].timestamp, 1e-6);
     EXPECT_NEAR(f["t_world_camera"][0].get<double>(), estimate[index].T_world_body.translation.x(),
-                1e-4);
+                5e-3);
     EXPECT_EQ(f["registration"] == "first", index == 0) << line;
+    EXPECT_EQ(f["covisibility"].is_null(), !f["is_keyframe"].get<bool>()) << line;
     for (const char* key : {"inliers", "keypoint_matches", "degenerate", "refined_by_icp", "ms"})
       EXPECT_TRUE(f.contains(key)) << key;
     ++index;
@@ -73,10 +105,13 @@ TEST_F(OdometryCli, WritesTrajectoryKeyframesGraphAndStats) {
   EXPECT_LT(ComputeAte(truth, estimate).error.rmse, 0.01);
 
   const nlohmann::json stats = nlohmann::json::parse(test::ReadAll(d / "stats.json"));
-  for (const char* key : {"frames", "keyframes", "clusters_per_frame", "matched_clusters",
-                          "keypoints_kept", "keypoints_dropped", "fallbacks", "ms_per_frame",
-                          "stage_ms_per_frame", "cluster_recall", "keypoint_recall"})
+  for (const char* key :
+       {"frames", "keyframes", "clusters_per_frame", "matched_clusters", "keypoints_kept",
+        "keypoints_dropped", "fallbacks", "ms_per_frame", "stage_ms_per_frame", "cluster_recall",
+        "keypoint_recall", "covisibility", "local_map"})
     EXPECT_TRUE(stats.contains(key)) << key;
+  EXPECT_EQ(stats["local_map"]["unusable_updates"], 0);
+  EXPECT_EQ(stats["local_map"]["updates"].get<int>() + 1, stats["keyframes"].get<int>());
   EXPECT_EQ(stats["frames"], 20);
   EXPECT_GT(stats["keypoint_recall"].get<double>(), 0.0);
 
@@ -84,6 +119,8 @@ TEST_F(OdometryCli, WritesTrajectoryKeyframesGraphAndStats) {
   EXPECT_EQ(keyframes.size(), stats["keyframes"].get<std::size_t>());
   const G2oFile graph = ReadG2o((d / "kf.g2o").string());
   EXPECT_EQ(std::get<PoseGraph3>(graph.graph).NumVertices(), keyframes.size());
+  EXPECT_EQ(std::get<PoseGraph3>(graph.graph).NumConstraints(),
+            keyframes.size() - 1 + stats["covisibility"]["accepted"].get<std::size_t>());
   // The graph goes straight into the optimiser.
   const test::RunResult opt = test::RunCairn("optimize " + test::Quote((d / "kf.g2o").string()) +
                                                  " -o " + test::Quote((d / "opt.g2o").string()),

@@ -438,3 +438,83 @@ TEST(VisualOdometry, BadFramesAreClearErrors) {
 
 }  // namespace
 }  // namespace cairn
+
+namespace cairn {
+namespace {
+
+// Out and back along a straight line (3 cm a frame), every frame a keyframe: the last one is
+// where the first was, inside the covisibility window, so it is registered to every earlier
+// keyframe within the bounds, the first among them, each constraint matching the truth.
+TEST(VisualOdometry, CovisibilityWindowConstrainsAReturnToTheStart) {
+  synthetic::TrajectoryOptions to;
+  to.frames = 4;
+  to.speed = 0.9;  // m/s at 30 fps: 3 cm a frame
+  to.wobble = false;
+  const Trajectory out = synthetic::TraverseTrajectory(6, to);
+  Trajectory truth = out;
+  for (int i = 2; i >= 0; --i)
+    truth.push_back({out.back().timestamp + (3 - i) / 30.0, out[i].T_world_body});
+  OdometryOptions options;
+  options.keyframe_min_matches = 100000;  // every frame a keyframe
+  options.covisibility.window_keyframes = 6;
+  VisualOdometry odometry(options);
+  for (std::size_t i = 0; i < truth.size(); ++i)
+    Process(odometry, SyntheticFrame(truth[i], synthetic::SensorModel::kNone, 1));
+  const auto& kfs = odometry.Keyframes();
+  ASSERT_EQ(kfs.size(), truth.size());
+  EXPECT_TRUE(kfs[0].covisibility_constraints.empty());
+  EXPECT_TRUE(kfs[1].covisibility_constraints.empty());  // its window holds its predecessor only
+  const OdometryKeyframe& last = kfs.back();
+  std::set<VertexId> from;
+  for (const Constraint3& c : last.covisibility_constraints) {
+    from.insert(c.from);
+    EXPECT_EQ(c.to, last.id);
+    EXPECT_NE(c.from, last.id - 1);  // the predecessor is the chain's constraint
+    const Pose3 T_truth =
+        truth[static_cast<std::size_t>(c.from)].T_world_body.inverse() * truth.back().T_world_body;
+    EXPECT_LT((c.T_from_to.translation - T_truth.translation).norm(), 2e-3) << "from " << c.from;
+    EXPECT_LT((T_truth.inverse() * c.T_from_to).angle(), 2e-3) << "from " << c.from;
+    EXPECT_GT(c.information.diagonal().minCoeff(), 0.0);
+  }
+  EXPECT_EQ(from.count(0), 1u) << "the return to the start is not constrained to keyframe 0";
+  EXPECT_GE(last.covisibility_constraints.size(), 4u);  // keyframes 0..4 all see the start
+}
+
+// Window 1 is the chain: no keyframe gets a covisibility constraint.
+TEST(VisualOdometry, CovisibilityWindowOfOneIsTheChain) {
+  synthetic::TrajectoryOptions to;
+  to.frames = 4;
+  to.speed = 0.9;
+  const Trajectory truth = synthetic::TraverseTrajectory(6, to);
+  OdometryOptions options;
+  options.keyframe_min_matches = 100000;
+  options.covisibility.window_keyframes = 1;
+  VisualOdometry odometry(options);
+  for (const StampedPose& pose : truth)
+    Process(odometry, SyntheticFrame(pose, synthetic::SensorModel::kNone, 1));
+  for (const OdometryKeyframe& kf : odometry.Keyframes())
+    EXPECT_TRUE(kf.covisibility_constraints.empty());
+}
+
+TEST(VisualOdometry, SetKeyframePosesMovesTheReferenceOfLaterFrames) {
+  synthetic::TrajectoryOptions to;
+  to.frames = 3;
+  to.speed = 0.3;
+  const Trajectory truth = synthetic::TraverseTrajectory(6, to);
+  VisualOdometry odometry;
+  Process(odometry, SyntheticFrame(truth[0], synthetic::SensorModel::kNone, 1));
+  const Pose3 moved(Eigen::Quaterniond(Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ())),
+                    Eigen::Vector3d(1, 2, 3));
+  odometry.SetKeyframePoses({{0, moved}});
+  EXPECT_LT((odometry.Keyframes()[0].T_world_camera.translation - moved.translation).norm(), 1e-12);
+  const OdometryFrameResult r =
+      Process(odometry, SyntheticFrame(truth[1], synthetic::SensorModel::kNone, 1));
+  ASSERT_EQ(r.keyframe_id, 0);
+  const Pose3 T_truth = truth[0].T_world_body.inverse() * truth[1].T_world_body;
+  const Pose3 T_moved_current = moved.inverse() * r.T_world_camera;
+  EXPECT_LT((T_moved_current.translation - T_truth.translation).norm(), 2e-3);
+  EXPECT_THROW(odometry.SetKeyframePoses({{5, moved}}), InputError);
+}
+
+}  // namespace
+}  // namespace cairn

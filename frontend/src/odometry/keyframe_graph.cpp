@@ -7,6 +7,8 @@ PoseGraph3 KeyframeGraph(const std::vector<OdometryKeyframe>& keyframes) {
   for (const OdometryKeyframe& kf : keyframes) {
     graph.vertices[kf.id] = kf.T_world_camera;
     if (kf.constraint_from_previous) graph.constraints.push_back(*kf.constraint_from_previous);
+    graph.constraints.insert(graph.constraints.end(), kf.covisibility_constraints.begin(),
+                             kf.covisibility_constraints.end());
   }
   if (!keyframes.empty()) graph.fixed.insert(keyframes.front().id);
   return graph;

@@ -50,4 +50,11 @@ void KeyframeStore::Add(OdometryKeyframe keyframe) {
   }
 }
 
+void KeyframeStore::SetPose(int id, const Pose3& T_world_camera) {
+  if (id < 0 || id >= static_cast<int>(keyframes_.size()))
+    throw InputError("keyframe store: no keyframe " + std::to_string(id) + " (the store has " +
+                     std::to_string(keyframes_.size()) + ")");
+  keyframes_[static_cast<std::size_t>(id)].T_world_camera = T_world_camera;
+}
+
 }  // namespace cairn

@@ -1,6 +1,7 @@
 #include "cairn/frontend/visual_odometry.h"
 
 #include <algorithm>
+#include <deque>
 #include <memory>
 #include <optional>
 #include <string>
@@ -51,7 +52,9 @@ struct VisualOdometry::Impl {
   KeyframeStore keyframes{options.keyframe_store};
   std::vector<OdometryObserver*> observers;
   FramePtr keyframe;  // the last keyframe's frame (the reference of the next frames)
-  FramePtr previous;  // the previous frame
+  // The covisibility window: the newest keyframes' frames (ids with them), the last = `keyframe`.
+  std::deque<std::pair<int, FramePtr>> window;
+  FramePtr previous;                                 // the previous frame
   std::optional<Pose3> T_previous_current_velocity;  // last inter-frame motion, for the fallback
   int frames_since_keyframe = 0;
 
@@ -172,6 +175,13 @@ struct VisualOdometry::Impl {
     kf.camera = current->frame.camera;
     kf.image = current->frame.image;
     kf.depth = current->frame.depth;
+    if (!window.empty()) {  // the window before the predecessor (which gave the pose or failed)
+      std::vector<CovisibleKeyframe> earlier;
+      for (std::size_t i = 0; i + 1 < window.size(); ++i)
+        earlier.push_back({window[i].first, window[i].second.get()});
+      kf.covisibility_constraints = RegisterToCovisibleKeyframes(earlier, *current, kf.id, options,
+                                                                 &out->covisibility, &out->times);
+    }
     if (T_keyframe_current) {
       Constraint3 c;
       c.from = keyframes.back().id;
@@ -184,6 +194,9 @@ struct VisualOdometry::Impl {
     }
     out->is_keyframe = true;
     out->keyframe_id = kf.id;
+    window.emplace_back(kf.id, current);
+    while (static_cast<int>(window.size()) > std::max(1, options.covisibility.window_keyframes))
+      window.pop_front();
     keyframes.Add(std::move(kf));
     keyframe = current;
     frames_since_keyframe = -1;  // Finish() counts this frame
@@ -199,6 +212,22 @@ struct VisualOdometry::Impl {
     previous = current;
     ++frames_since_keyframe;
     out->times.total = MillisecondsSince(start);
+  }
+
+  void SetKeyframePoses(const std::vector<std::pair<int, Pose3>>& T_world_keyframe) {
+    for (const auto& [id, pose] : T_world_keyframe)
+      if (id < 0 || id >= static_cast<int>(keyframes.size()))
+        throw InputError("VisualOdometry::SetKeyframePoses: no keyframe " + std::to_string(id));
+    // A previous frame that is not the last keyframe moves with it (later frames start from it).
+    const bool previous_follows = previous && keyframe && previous != keyframe;
+    const Pose3 T_keyframe_previous =
+        previous_follows ? keyframe->T_world_camera.inverse() * previous->T_world_camera : Pose3();
+    for (const auto& [id, pose] : T_world_keyframe) {
+      keyframes.SetPose(id, pose);
+      for (auto& [window_id, frame] : window)
+        if (window_id == id) frame->T_world_camera = pose;
+    }
+    if (previous_follows) previous->T_world_camera = keyframe->T_world_camera * T_keyframe_previous;
   }
 
   // The observers, after the steps; their time is the result's `evaluation`, outside `total`.
@@ -224,6 +253,9 @@ void VisualOdometry::AddObserver(OdometryObserver* observer) {
 void VisualOdometry::RemoveObserver(OdometryObserver* observer) {
   auto& o = impl_->observers;
   o.erase(std::remove(o.begin(), o.end(), observer), o.end());
+}
+void VisualOdometry::SetKeyframePoses(const std::vector<std::pair<int, Pose3>>& T_world_keyframe) {
+  impl_->SetKeyframePoses(T_world_keyframe);
 }
 const std::vector<OdometryKeyframe>& VisualOdometry::Keyframes() const {
   return impl_->keyframes.All();

@@ -87,8 +87,14 @@ struct FrontendNode::Impl {
       if (!c.weak) record.clusters.push_back(Summarise(c));  // the landmarks
     keyframe_writer.Write(dds::ToIdl(record).msg);
 
-    if (!kf.constraint_from_previous) return;
-    const Constraint3& c = *kf.constraint_from_previous;
+    if (kf.constraint_from_previous)
+      WriteConstraint(*kf.constraint_from_previous, kf.timestamp, kf.constraint_is_fallback);
+    for (const Constraint3& c : kf.covisibility_constraints)
+      WriteConstraint(c, kf.timestamp, false);
+  }
+
+  void WriteConstraint(const Constraint3& c, double stamp, bool fallback) {
+    const RobotId robot = options.node.robot;
     ConstraintRecord constraint;
     constraint.from = {robot, c.from};
     constraint.to = {robot, c.to};
@@ -98,8 +104,8 @@ struct FrontendNode::Impl {
     constraint.information = 0.5 * (c.information + c.information.transpose());
     constraint.producer = robot;
     constraint.sequence = ++constraint_sequence;
-    constraint.stamp = kf.timestamp;
-    constraint.fallback = kf.constraint_is_fallback;
+    constraint.stamp = stamp;
+    constraint.fallback = fallback;
     constraint_writer.Write(dds::ToIdl(constraint).msg);
   }
 

@@ -5,11 +5,13 @@
 
 #include <cstddef>
 #include <functional>
+#include <optional>
 
 #include "cairn/evaluation/odometry_stats.h"
 #include "cairn/frontend/frame.h"
 #include "cairn/frontend/visual_odometry.h"
 #include "cairn/graph/trajectory.h"
+#include "cairn/local_mapping/local_mapper.h"
 
 namespace cairn::evaluation {
 
@@ -20,10 +22,18 @@ struct OdometryRunOptions {
   std::function<void(std::size_t, std::size_t, const OdometryFrameResult&, std::size_t)> progress;
   // Called after each frame with its 0-based index and result (per-frame output).
   std::function<void(std::size_t, const OdometryFrameResult&)> on_frame;
+  // With it, the frames go through a LocalMapper (the covisibility graph in the backend's
+  // incremental optimiser) and the trajectory is the final one on the optimised keyframes;
+  // without, the odometry's own poses (each frame on its keyframe, the keyframes a chain).
+  std::optional<LocalMapperOptions> local_map;
 };
 
 struct OdometryRun {
-  Trajectory trajectory;  // T_world_camera of every frame, at the frame's timestamp
+  // T_world_camera of every frame, at the frame's timestamp: with a local map, after its final
+  // solve (LocalMapper::FinalTrajectory); `online_trajectory` has the poses as they were given out.
+  Trajectory trajectory;
+  Trajectory online_trajectory;
+  std::optional<LocalMapperReport> local_map;
   OdometryStats stats;
   double seconds = 0.0;  // wall time of the odometry, without the recall evaluation's
 };

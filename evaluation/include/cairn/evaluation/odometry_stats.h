@@ -43,6 +43,7 @@ class OdometryStats {
   long cluster_matching_frames_ = 0, clustered_frames_ = 0, icp_degenerate_ = 0;
   nlohmann::json fallback_list_ = nlohmann::json::array();
   nlohmann::json degenerate_list_ = nlohmann::json::array();
+  CovisibilityReport covisibility_;  // summed over the keyframes
   RecallCounts cluster_recall_, keypoint_recall_, appearance_cluster_recall_;
   bool has_recall_ = false, has_appearance_ = false;
 };

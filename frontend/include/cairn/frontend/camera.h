@@ -26,9 +26,13 @@ struct PinholeCamera {
   bool IsValid(std::string* error) const;
   bool HasDistortion() const;
 
-  // Undistorted projection of a point in the camera frame (z > 0) to pixels.
+  // The pixel where a point in the camera frame (z > 0) appears: the pinhole projection through
+  // the distortion (OpenCV's model) when there is one.
   Eigen::Vector2d Project(const Eigen::Vector3d& p_camera) const;
-  // The camera-frame point at pixel (u, v) with depth z (along the optical axis), undistorted.
+  // The camera-frame point seen at pixel (u, v) with depth z (along the optical axis): the pixel
+  // undistorted (the inverse of Project's distortion, OpenCV's iteration), then scaled to z.
+  // Depth images registered to the colour image (TUM, OpenNI) hold z per colour pixel, so the same
+  // ray serves both.
   Eigen::Vector3d Backproject(double u, double v, double z) const;
 
   // The TUM RGB-D calibrations by name: "fr1", "fr2", "fr3", "ros-default" (640x480).

@@ -9,7 +9,8 @@
 
 namespace cairn {
 
-// The keyframes and their odometry constraints as a pose graph (vertex = keyframe id, value = the
+// The keyframes and their odometry constraints (from the predecessor and from the covisibility
+// window) as a pose graph (vertex = keyframe id, value = the
 // frontend's estimate T_world_camera), the first keyframe fixed.
 PoseGraph3 KeyframeGraph(const std::vector<OdometryKeyframe>& keyframes);
 

@@ -36,6 +36,9 @@ struct OdometryKeyframe {
   cv::Mat depth;
   std::optional<Constraint3> constraint_from_previous;
   bool constraint_is_fallback = false;
+  // Constraints from earlier keyframes of the covisibility window (from = that keyframe's id,
+  // to = this id), besides constraint_from_previous (covisibility.h).
+  std::vector<Constraint3> covisibility_constraints;
 
   bool HasImages() const { return !image.empty(); }
   bool HasFeatures() const { return !features.empty() || !depth_features.empty(); }
@@ -67,6 +70,8 @@ class KeyframeStore {
   const std::vector<OdometryKeyframe>& All() const { return keyframes_; }
   const OdometryKeyframe& back() const { return keyframes_.back(); }
   bool empty() const { return keyframes_.empty(); }
+  /// Sets keyframe `id`'s T_world_camera; throws InputError for an id not in the store.
+  void SetPose(int id, const Pose3& T_world_camera);
   std::size_t size() const { return keyframes_.size(); }
   /// Sum of OdometryKeyframe::Bytes over the store (at most max_bytes, unless the last keyframe
   /// alone and the images exceed it).

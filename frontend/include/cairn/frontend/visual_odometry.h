@@ -14,9 +14,11 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cairn/frontend/cluster_matching.h"
+#include "cairn/frontend/covisibility.h"
 #include "cairn/frontend/depth_clusters.h"
 #include "cairn/frontend/dsig.h"
 #include "cairn/frontend/features.h"
@@ -128,6 +130,9 @@ struct OdometryOptions {
   double fallback_information = 1.0;
   // The keyframes' memory bound (odometry_keyframe.h).
   KeyframeStoreOptions keyframe_store;
+  // The covisibility window: a new keyframe is registered to the recent keyframes that see the
+  // same part of the scene, not only to its predecessor (covisibility.h).
+  CovisibilityOptions covisibility;
 
   /// The defaults of a mode (mode set, everything else as above except): kOrb, the fast mode,
   /// trades a little accuracy for time, with the intensity keypoints detected at half size
@@ -143,6 +148,9 @@ struct OdometryOptions {
 struct OdometryStageTimes {
   double detect_intensity = 0, detect_depth = 0, cluster = 0, match = 0, ransac = 0, icp = 0,
          total = 0;
+  // A new keyframe's registrations to its covisible keyframes (inside `total`; their matching,
+  // RANSAC and ICP are counted here, not in match / ransac / icp).
+  double covisibility = 0;
   double evaluation = 0;  // the observers (OdometryObserver::OnFrame), outside `total`
   OdometryStageTimes& operator+=(const OdometryStageTimes& o);
 };
@@ -175,6 +183,8 @@ struct OdometryFrameResult {
   int keypoint_matches = 0;
   int inliers = 0;
   bool refined_by_icp = false;  // ICP refined the registration that gave the pose
+  // A new keyframe's covisibility registrations (zero on other frames).
+  CovisibilityReport covisibility;
   OdometryStageTimes times;
 };
 
@@ -191,6 +201,11 @@ class VisualOdometry {
   /// removed first). Observers run in the order they were added.
   void AddObserver(OdometryObserver* observer);
   void RemoveObserver(OdometryObserver* observer);
+
+  /// Moves keyframes to new estimates T_world_camera (the backend's optimised window): the stored
+  /// keyframes and, for those still in the covisibility window, the references later frames are
+  /// registered to, so the next poses follow. Unknown ids throw InputError (nothing changed).
+  void SetKeyframePoses(const std::vector<std::pair<int, Pose3>>& T_world_keyframe);
 
   const std::vector<OdometryKeyframe>& Keyframes() const;
   const KeyframeStore& keyframe_store() const;
