@@ -492,6 +492,20 @@ def tables(results, groups):
                   f"{r.get('rpe_1s_rotation_rmse_deg', float('nan')):.2f} | "
                   f"{r['ms_per_frame_median']:.1f} |")
             w("")
+            staged = [r for r in real if "stages_ms_per_frame" in r]
+            if staged:
+                stages = ["detect_intensity", "detect_depth", "cluster", "match", "ransac", "icp",
+                          "covisibility", "total"]
+                w("Cairn's stage times on the real frames (ms per frame, mean over the frames of "
+                  "the median run; `covisibility` is the new keyframes' registrations to their "
+                  "window, `total` the frontend's wall time without the optimiser):\n")
+                w("| sequence | method | " + " | ".join(stages) + " |")
+                w("|---|---|" + "---|" * len(stages))
+                for r in staged:
+                    t = r["stages_ms_per_frame"]
+                    w(f"| {r.get('sequence', '')} | {r['method']} | " +
+                      " | ".join(f"{t.get(k, float('nan')):.1f}" for k in stages) + " |")
+                w("")
         if synthetic:
             w("### Visual odometry on synthetic sequences (drift without loop closure, recall)\n")
             w("Default rubble scene, 640x480, SIFT mode. Error = position error of the last frame (and the "

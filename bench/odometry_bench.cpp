@@ -112,13 +112,14 @@ nlohmann::json StagesJson(const cairn::OdometryStageTimes& t) {
           {"match", t.match},
           {"ransac", t.ransac},
           {"icp", t.icp},
+          {"covisibility", t.covisibility},
           {"total", t.total},
           {"evaluation", t.evaluation}};
 }
 
 cairn::OdometryStageTimes Scaled(cairn::OdometryStageTimes t, double factor) {
   for (double* v : {&t.detect_intensity, &t.detect_depth, &t.cluster, &t.match, &t.ransac, &t.icp,
-                    &t.total, &t.evaluation})
+                    &t.covisibility, &t.total, &t.evaluation})
     *v *= factor;
   return t;
 }

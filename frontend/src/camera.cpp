@@ -1,6 +1,7 @@
 #include "cairn/frontend/camera.h"
 
 #include <cmath>
+#include <utility>
 
 namespace cairn {
 
@@ -36,17 +37,26 @@ Eigen::Vector2d Distort(const std::array<double, 5>& d, double x, double y) {
                          y * radial + d[2] * (r2 + 2.0 * y * y) + 2.0 * d[3] * x * y);
 }
 
-// The inverse, by OpenCV's fixed-point iteration (cv::undistortPoints): 20 iterations reach
-// 1e-6 pixels within the image of the TUM calibrations.
+// The inverse, by Newton's method on D(x) = xd from x = xd (the model's 2x2 Jacobian): within the
+// image of the TUM calibrations 3-5 steps reach 1e-12 in normalised coordinates.
 Eigen::Vector2d Undistort(const std::array<double, 5>& d, double xd, double yd) {
+  const double k1 = d[0], k2 = d[1], p1 = d[2], p2 = d[3], k3 = d[4];
   double x = xd, y = yd;
   for (int i = 0; i < 20; ++i) {
     const double r2 = x * x + y * y;
-    const double radial = 1.0 + r2 * (d[0] + r2 * (d[1] + r2 * d[4]));
-    const double dx = 2.0 * d[2] * x * y + d[3] * (r2 + 2.0 * x * x);
-    const double dy = d[2] * (r2 + 2.0 * y * y) + 2.0 * d[3] * x * y;
-    x = (xd - dx) / radial;
-    y = (yd - dy) / radial;
+    const double radial = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3));
+    const double dradial = k1 + r2 * (2.0 * k2 + 3.0 * r2 * k3);  // d radial / d r2
+    const double fx = x * radial + 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x) - xd;
+    const double fy = y * radial + p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y - yd;
+    const double a = radial + 2.0 * x * x * dradial + 2.0 * p1 * y + 6.0 * p2 * x;  // dfx/dx
+    const double b = 2.0 * x * y * dradial + 2.0 * p1 * x + 2.0 * p2 * y;  // dfx/dy = dfy/dx
+    const double c = radial + 2.0 * y * y * dradial + 6.0 * p1 * y + 2.0 * p2 * x;  // dfy/dy
+    const double det = a * c - b * b;
+    if (!(std::abs(det) > 1e-12)) break;  // outside the model's invertible range
+    const double step_x = (c * fx - b * fy) / det, step_y = (a * fy - b * fx) / det;
+    x -= step_x;
+    y -= step_y;
+    if (std::abs(step_x) + std::abs(step_y) < 1e-13) break;
   }
   return Eigen::Vector2d(x, y);
 }
@@ -65,12 +75,42 @@ Eigen::Vector2d PinholeCamera::Project(const Eigen::Vector3d& p) const {
 
 Eigen::Vector3d PinholeCamera::Backproject(double u, double v, double z) const {
   double x = (u - cx) / fx, y = (v - cy) / fy;
+  if (pixel_rays) {
+    const int iu = static_cast<int>(u), iv = static_cast<int>(v);
+    if (iu == u && iv == v && iu >= 0 && iv >= 0 && iu < width && iv < height) {
+      const std::size_t i = 2 * (static_cast<std::size_t>(iv) * static_cast<std::size_t>(width) +
+                                 static_cast<std::size_t>(iu));
+      return Eigen::Vector3d((*pixel_rays)[i] * z, (*pixel_rays)[i + 1] * z, z);
+    }
+  }
   if (HasDistortion()) {
     const Eigen::Vector2d xy = Undistort(distortion, x, y);
     x = xy.x();
     y = xy.y();
   }
   return Eigen::Vector3d(x * z, y * z, z);
+}
+
+bool PinholeCamera::SameCalibration(const PinholeCamera& o) const {
+  return width == o.width && height == o.height && fx == o.fx && fy == o.fy && cx == o.cx &&
+         cy == o.cy && distortion == o.distortion;
+}
+
+PinholeCamera PinholeCamera::WithPixelRays() const {
+  if (!HasDistortion() || pixel_rays) return *this;
+  PinholeCamera c = *this;
+  c.pixel_rays.reset();
+  auto rays = std::make_shared<std::vector<float>>(2 * static_cast<std::size_t>(width) *
+                                                   static_cast<std::size_t>(height));
+  std::size_t i = 0;
+  for (int v = 0; v < height; ++v)
+    for (int u = 0; u < width; ++u) {
+      const Eigen::Vector3d p = c.Backproject(u, v, 1.0);
+      (*rays)[i++] = static_cast<float>(p.x());
+      (*rays)[i++] = static_cast<float>(p.y());
+    }
+  c.pixel_rays = std::move(rays);
+  return c;
 }
 
 std::optional<PinholeCamera> PinholeCamera::TumPreset(const std::string& name) {

@@ -1,6 +1,7 @@
 // The camera model against OpenCV's: projection through the distortion and its inverse.
 #include "cairn/frontend/camera.h"
 
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -45,6 +46,25 @@ TEST(PinholeCamera, BackprojectInvertsTheDistortionOverTheImage) {
       EXPECT_NEAR(p.x() / p.z(), normalised[0].x, 1e-7);
       EXPECT_NEAR(p.y() / p.z(), normalised[0].y, 1e-7);
     }
+}
+
+// The pixel-ray table gives the rays Backproject computes (float precision), at integer pixels;
+// other pixels and the calibration are unchanged.
+TEST(PinholeCamera, PixelRaysGiveTheComputedRays) {
+  const PinholeCamera camera = *PinholeCamera::TumPreset("fr1");
+  const PinholeCamera with_rays = camera.WithPixelRays();
+  ASSERT_TRUE(with_rays.pixel_rays);
+  EXPECT_TRUE(with_rays.SameCalibration(camera));
+  EXPECT_EQ(with_rays.pixel_rays->size(), 2u * 640u * 480u);
+  for (const auto& [u, v] : std::vector<std::pair<double, double>>{
+           {0, 0}, {639, 479}, {320, 240}, {17, 402}, {12.5, 33.25}, {-3, 5}, {700, 10}}) {
+    const Eigen::Vector3d a = camera.Backproject(u, v, 2.5), b = with_rays.Backproject(u, v, 2.5);
+    EXPECT_NEAR((a - b).norm(), 0.0, 2e-6) << u << ", " << v;
+  }
+  PinholeCamera other = camera;
+  other.distortion[0] += 1e-3;
+  EXPECT_FALSE(other.SameCalibration(camera));
+  EXPECT_FALSE(PinholeCamera().WithPixelRays().pixel_rays);  // no distortion, no table
 }
 
 TEST(PinholeCamera, WithoutDistortionItIsThePinhole) {

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 #include "cairn/datasets/synthetic/sensor_models.h"
 #include "cairn/datasets/synthetic/trajectories.h"
@@ -514,6 +515,51 @@ TEST(VisualOdometry, SetKeyframePosesMovesTheReferenceOfLaterFrames) {
   const Pose3 T_moved_current = moved.inverse() * r.T_world_camera;
   EXPECT_LT((T_moved_current.translation - T_truth.translation).norm(), 2e-3);
   EXPECT_THROW(odometry.SetKeyframePoses({{5, moved}}), InputError);
+}
+
+}  // namespace
+}  // namespace cairn
+
+namespace cairn {
+namespace {
+
+// Motion blur and depth holes on one frame of a traverse: the frame gets a pose within 1 cm and
+// 0.5 degrees of the truth, or its fallback says why; never a silent wrong pose.
+TEST(VisualOdometry, BlurredFrameWithDepthHolesGetsAUsablePoseOrAMarkedFallback) {
+  synthetic::TrajectoryOptions to;
+  to.frames = 4;
+  to.speed = 0.3;
+  const Trajectory truth = synthetic::TraverseTrajectory(6, to);
+  for (const int blur_px : {9, 25}) {
+    VisualOdometry odometry;
+    for (std::size_t i = 0; i < truth.size(); ++i) {
+      synthetic::SimulatedFrame simulated =
+          SyntheticFrame(truth[i], synthetic::SensorModel::kKinect, 50 + i);
+      if (i == 2) {
+        // Horizontal motion blur over blur_px pixels, and 40 % of the depth pixels lost in
+        // 8x8 blocks.
+        cv::Mat kernel = cv::Mat::zeros(1, blur_px, CV_32F);
+        kernel.setTo(1.0f / static_cast<float>(blur_px));
+        cv::filter2D(simulated.frame.image, simulated.frame.image, -1, kernel);
+        cv::RNG rng(3);
+        for (int v = 0; v < simulated.frame.depth.rows; v += 8)
+          for (int u = 0; u < simulated.frame.depth.cols; u += 8)
+            if (rng.uniform(0.0, 1.0) < 0.4)
+              simulated.frame
+                  .depth(cv::Rect(u, v, 8, 8) &
+                         cv::Rect(0, 0, simulated.frame.depth.cols, simulated.frame.depth.rows))
+                  .setTo(0.0f);
+      }
+      const OdometryFrameResult r = Process(odometry, simulated);
+      if (i != 2) continue;
+      const Pose3 T_truth = truth[0].T_world_body.inverse() * truth[i].T_world_body;
+      const Pose3 error = T_truth.inverse() * r.T_world_camera;
+      const bool usable = error.translation.norm() < 0.01 && error.angle() < 0.5 * M_PI / 180.0;
+      EXPECT_TRUE(usable || !r.fallback_reason.empty())
+          << "blur " << blur_px << " px: " << 1000 * error.translation.norm() << " mm, "
+          << error.angle() * 180.0 / M_PI << " deg off, and no fallback reported";
+    }
+  }
 }
 
 }  // namespace

@@ -51,7 +51,7 @@ inline float ValueNoise(double x, double y, std::uint32_t seed) {
   return top + (bottom - top) * ty;
 }
 
-enum class TextureKind { kNoise, kChecker, kSpeckle };
+enum class TextureKind { kNoise, kChecker, kSpeckle, kPlain };
 
 struct FaceTexture {
   TextureKind kind = TextureKind::kNoise;
@@ -91,6 +91,10 @@ FaceTexture MakeFaceTexture(const Primitive& p, int face) {
   }
   t.c1 = t.c1.cwiseMin(1.0f);
   t.c2 = r3 < 0.5f ? Eigen::Vector3f(0.9f, 0.9f, 0.85f) : Eigen::Vector3f(0.02f, 0.02f, 0.025f);
+  if (p.textureless) {
+    t.kind = TextureKind::kPlain;
+    t.grain = 0.0f;
+  }
   switch (t.kind) {
     case TextureKind::kNoise:
       t.cell = 0.015 + 0.03 * r4;
@@ -100,6 +104,8 @@ FaceTexture MakeFaceTexture(const Primitive& p, int face) {
       break;
     case TextureKind::kSpeckle:
       t.cell = 0.008 + 0.012 * r4;
+      break;
+    case TextureKind::kPlain:
       break;
   }
   return t;
@@ -151,6 +157,8 @@ Eigen::Vector3f EvalTexture(const FaceTexture& t, double s, double u) {
       }
       break;
     }
+    case TextureKind::kPlain:
+      return color;  // the face colour alone, no grain
   }
   // Fine grain everywhere (3 mm cells): the high-frequency detail keypoint detectors need.
   const float g = ValueNoise(s * 333.0, u * 333.0, t.seed ^ 0x6A41u);

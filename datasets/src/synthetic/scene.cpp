@@ -419,7 +419,7 @@ Primitive ParsePrimitive(const json& j, const std::string& name, const std::stri
   if (!j.is_object()) Fail(name, where, "must be an object");
   CheckKeys(j, name, where,
             {"kind", "role", "position", "rotation_vector", "quaternion", "size", "object_id",
-             "face_colors", "texture_seeds"});
+             "face_colors", "texture_seeds", "textureless"});
   Primitive p;
   if (!j.contains("kind") || !j["kind"].is_string())
     Fail(name, where + ".kind", "must be \"box\" or \"cylinder\"");
@@ -482,6 +482,10 @@ Primitive ParsePrimitive(const json& j, const std::string& name, const std::stri
       p.face_texture_seeds[f] = static_cast<std::uint32_t>(Integer(
           s[f], name, where + ".texture_seeds[" + std::to_string(f) + "]", 0, 4294967295LL));
   }
+  if (j.contains("textureless")) {
+    if (!j["textureless"].is_boolean()) Fail(name, where + ".textureless", "must be true or false");
+    p.textureless = j["textureless"].get<bool>();
+  }
   return p;
 }
 
@@ -499,6 +503,7 @@ json PrimitiveJson(const Primitive& p) {
   for (const auto& c : p.face_colors) colors.push_back({c.x(), c.y(), c.z()});
   j["face_colors"] = colors;
   j["texture_seeds"] = p.face_texture_seeds;
+  if (p.textureless) j["textureless"] = true;
   return j;
 }
 

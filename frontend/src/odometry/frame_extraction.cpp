@@ -33,8 +33,7 @@ const cv::Mat& FrameExtractor::Foreground(ProcessedFrame& d) const {
   return d.foreground;
 }
 
-ProcessedFrame FrameExtractor::DetectKeypoints(const Frame& frame,
-                                               OdometryStageTimes* times) const {
+ProcessedFrame FrameExtractor::DetectKeypoints(const Frame& frame, OdometryStageTimes* times) {
   ProcessedFrame data;
   // What the later steps read (headers only; the sensor's raw fringe and amplitude images are not
   // kept alive).
@@ -42,7 +41,10 @@ ProcessedFrame FrameExtractor::DetectKeypoints(const Frame& frame,
   data.frame.image = frame.image;
   data.frame.depth = frame.depth;
   data.frame.valid = frame.valid;
-  data.frame.camera = frame.camera;
+  // The camera with its pixel rays, built once per calibration (distorted cameras only).
+  if (!prepared_camera_ || !prepared_camera_->SameCalibration(frame.camera))
+    prepared_camera_ = frame.camera.WithPixelRays();
+  data.frame.camera = *prepared_camera_;
   data.frame.source = frame.source;
   data.valid = frame.ValidMask();
   if (options_.mode == OdometryMode::kDsig) return data;
@@ -53,7 +55,7 @@ ProcessedFrame FrameExtractor::DetectKeypoints(const Frame& frame,
                            detector_.options().detector != DetectorKind::kOrb;
   const cv::Mat priority = prioritised ? Foreground(data) : cv::Mat();
   data.features = detector_.Detect(IntensityImage(frame), cv::Mat(), frame.depth, data.valid,
-                                   frame.camera, priority);
+                                   data.frame.camera, priority);
   times->detect_intensity = MillisecondsSince(start);
   if (!options_.use_clusters)
     for (const Keypoint& k : data.features.keypoints)

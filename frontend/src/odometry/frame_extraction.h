@@ -1,6 +1,8 @@
 #pragma once
 // The odometry's first steps on a frame (seed 000 Sect. 3.2): intensity keypoints, then, where
 // they are needed, depth keypoints and landmark clusters. Internal.
+#include <optional>
+
 #include "cairn/frontend/features.h"
 #include "cairn/frontend/processed_frame.h"
 #include "cairn/frontend/visual_odometry.h"
@@ -13,7 +15,7 @@ class FrameExtractor {
 
   /// The frame's value with its intensity keypoints (none in mode dsig); with use_clusters off,
   /// the keypoint counts in clustering.
-  ProcessedFrame DetectKeypoints(const Frame& frame, OdometryStageTimes* times) const;
+  ProcessedFrame DetectKeypoints(const Frame& frame, OdometryStageTimes* times);
   /// Depth keypoints on the foreground's depth grey image and the landmark clusters; once per
   /// frame (nothing when already clustered, with use_clusters off or in mode dsig).
   void ExtractClusters(ProcessedFrame& frame, OdometryStageTimes* times) const;
@@ -22,6 +24,7 @@ class FrameExtractor {
   const cv::Mat& Foreground(ProcessedFrame& frame) const;
 
   const OdometryOptions& options_;
+  std::optional<PinholeCamera> prepared_camera_;  // the last frames' camera with its pixel rays
   FeatureDetector detector_;
   FeatureDetector
       depth_detector_;  // on the depth grey image: low contrast, no cap (little texture)

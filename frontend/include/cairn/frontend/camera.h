@@ -5,8 +5,10 @@
 // its origin at the centre of the top-left pixel (OpenCV's convention).
 
 #include <array>
+#include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -21,10 +23,19 @@ struct PinholeCamera {
   double cy = 239.5;
   // OpenCV order k1, k2, p1, p2, k3; all zero = no distortion.
   std::array<double, 5> distortion{};
+  // The undistorted normalised rays (x, y at z = 1) of every integer pixel, row-major, when
+  // WithPixelRays() built them: Backproject at an integer pixel then reads the table instead of
+  // inverting the distortion (the dense loops over a depth image). Shared between copies; not part
+  // of the calibration (SameCalibration, IsValid and camera.json ignore it).
+  std::shared_ptr<const std::vector<float>> pixel_rays;
 
   // False, with the field named, for non-positive sizes or focal lengths, non-finite values.
   bool IsValid(std::string* error) const;
   bool HasDistortion() const;
+  // Equal size, intrinsics and distortion.
+  bool SameCalibration(const PinholeCamera& other) const;
+  // A copy with pixel_rays built (a camera without distortion needs none and is returned as it is).
+  PinholeCamera WithPixelRays() const;
 
   // The pixel where a point in the camera frame (z > 0) appears: the pinhole projection through
   // the distortion (OpenCV's model) when there is one.

@@ -65,6 +65,9 @@ struct Primitive {
   // renderer.h FaceAlbedo) and its parameters.
   std::vector<Eigen::Vector3d> face_colors;
   std::vector<std::uint32_t> face_texture_seeds;
+  // Every face one flat colour: no pattern, no grain (a painted wall with nothing to detect; the
+  // texture seeds are kept but not used).
+  bool textureless = false;
 
   int FaceCount() const { return kind == PrimitiveKind::kBox ? 6 : 3; }
   std::int32_t FaceId(int face) const { return object_id * 16 + face; }
@@ -103,7 +106,8 @@ Scene GenerateRubbleScene(const SceneOptions& options);
 //     "primitives": [ {"kind": "box" | "cylinder", "role": "box", "position": [x, y, z],
 //                      "rotation_vector": [rx, ry, rz]  (or "quaternion": [qx, qy, qz, qw]),
 //                      "size": [sx, sy, sz], "object_id": 7,
-//                      "face_colors": [[r, g, b], ...], "texture_seeds": [s, ...]}, ... ]
+//                      "face_colors": [[r, g, b], ...], "texture_seeds": [s, ...],
+//                      "textureless": false}, ... ]
 //   }
 // "generator" generates a rubble scene; "primitives" are appended after it (object ids default to
 // the next free id; colours and texture seeds default to values derived from the id).
