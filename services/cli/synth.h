@@ -19,6 +19,12 @@ struct SynthArgs {
   double speed_mm_s = 15.0;
   double fps = 30.0;
   bool raw_trajectory = false;
+  // TUM file placed inside the scene (datasets' PlaceTrajectory) instead of re-anchored.
+  bool place = false;
+  double place_height = -1;  // < 0: the recording's mean height
+  double place_scale = 0;    // 0: 1, or less to fit the room
+  double place_tilt_deg = 0;
+  double place_yaw_deg = 0;
   bool quiet = false;
 };
 

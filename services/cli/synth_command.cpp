@@ -1,4 +1,5 @@
 // cairn synth --out DIR [--scene FILE | --seed N] [--trajectory loop|traverse|FILE] [--frames N]
+//   [--place [--place-height M] [--place-scale S] [--place-tilt DEG] [--place-yaw DEG]]
 //             [--sensor none|kinect|tof|structured-light] [--width W --height H]:
 // renders a synthetic rubble sequence into a TUM-layout folder
 // (cairn/datasets/synthetic/sequence.h).
@@ -18,6 +19,7 @@
 #include "cairn/datasets/synthetic/scene.h"
 #include "cairn/datasets/synthetic/sequence.h"
 #include "cairn/datasets/synthetic/trajectories.h"
+#include "cairn/datasets/synthetic/trajectory_placement.h"
 #include "cairn/graph/error.h"
 #include "cli/commands.h"
 #include "cli/synth.h"
@@ -65,9 +67,22 @@ void RunSynth(const SynthArgs& args, bool seed_given) {
   topt.frames = args.frames;
   topt.fps = args.fps;
   topt.speed = args.speed_mm_s / 1000.0;
-  topt.anchor = !args.raw_trajectory;
-  const Trajectory trajectory = MakeTrajectory(args.trajectory, scene.room_size, topt);
+  topt.anchor = !args.raw_trajectory && !args.place;
+  Trajectory trajectory = MakeTrajectory(args.trajectory, scene.room_size, topt);
   if (trajectory.empty()) throw InputError("--trajectory: no poses");
+  std::string placement_text;
+  if (args.place) {
+    if (args.trajectory == "loop" || args.trajectory == "traverse")
+      throw InputError("--place: only for a TUM trajectory file (--trajectory FILE)");
+    PlacementOptions placement_options;
+    if (args.place_height >= 0) placement_options.height = args.place_height;
+    placement_options.scale = args.place_scale;
+    placement_options.tilt_deg = args.place_tilt_deg;
+    placement_options.yaw_deg = args.place_yaw_deg;
+    Placement placement;
+    trajectory = PlaceTrajectory(trajectory, scene, placement_options, &placement);
+    placement_text = placement.Describe();
+  }
 
   SequenceOptions options;
   options.camera = SyntheticCamera(args.width, args.height, model);
@@ -97,6 +112,7 @@ void RunSynth(const SynthArgs& args, bool seed_given) {
               << args.out << " in " << static_cast<int>(total * 10 + 0.5) / 10.0 << " s (render "
               << static_cast<int>(1000 * stats.render_seconds / stats.frames) << " ms/frame, write "
               << static_cast<int>(1000 * stats.write_seconds / stats.frames) << " ms/frame)\n";
+    if (!placement_text.empty()) std::cout << "synth: " << placement_text << "\n";
   }
 }
 
@@ -134,6 +150,28 @@ void AddSynthCommand(CLI::App& app) {
   cmd->add_flag(
       "--raw-trajectory", args->raw_trajectory,
       "TUM file: keep its world frame (default: move its first pose to the traverse start)");
+  auto* place = cmd->add_flag(
+      "--place", args->place,
+      "TUM file: put the recorded motion inside the scene: centred in the room, scaled down only "
+      "to fit 1 m inside the walls, at its recorded height (world z up), raised until every "
+      "camera is 0.25 m clear of the scene; the summary says how");
+  place->excludes(cmd->get_option("--raw-trajectory"));
+  cmd->add_option("--place-height", args->place_height,
+                  "With --place: mean camera height, m (default: the recording's)")
+      ->check(CLI::Range(0.0, 2.4))
+      ->needs(place);
+  cmd->add_option("--place-scale", args->place_scale,
+                  "With --place: scale of the positions (default: 1, or less to fit)")
+      ->check(CLI::Range(0.01, 10.0))
+      ->needs(place);
+  cmd->add_option("--place-tilt", args->place_tilt_deg,
+                  "With --place: extra downward pitch of every camera, degrees")
+      ->check(CLI::Range(-90.0, 90.0))
+      ->needs(place);
+  cmd->add_option("--place-yaw", args->place_yaw_deg,
+                  "With --place: turn the motion about the vertical, degrees")
+      ->check(CLI::Range(-360.0, 360.0))
+      ->needs(place);
   cmd->add_flag("--quiet,-q", args->quiet, "No progress and no summary");
   cmd->callback([args, seed]() {
     if (args->frames == 0 && (args->trajectory == "loop" || args->trajectory == "traverse"))
