@@ -1,6 +1,6 @@
-// cairn landmarks --tum DIR --frame K [--out FILE.png] [--mode sift|orb]: runs the frontend up to
-// frame K and draws that frame's keypoints, landmark clusters and its cluster matches to the
-// keyframe it was registered to, side by side (evaluation/landmark_picture.h).
+// cairn landmarks --tum DIR --frame K [--out FILE.png] [--mode sift|orb] [--max-matches N]: runs
+// the frontend up to frame K and draws that frame's keypoints, landmark clusters and its cluster
+// matches to the keyframe it was registered to, side by side (evaluation/landmark_picture.h).
 
 #include <iostream>
 #include <map>
@@ -24,6 +24,7 @@ struct LandmarksArgs {
   std::string out = "landmarks.png";
   std::string mode = "sift";
   std::string intrinsics;
+  std::size_t max_matches = 80;
 };
 
 void RunLandmarks(const LandmarksArgs& args) {
@@ -35,6 +36,9 @@ void RunLandmarks(const LandmarksArgs& args) {
                      std::to_string(source.Size()) + " frames");
   OdometryOptions options =
       OdometryOptions::ForMode(*OdometryModeFromString(args.mode));  // --mode: IsMember
+  // The frame's registration to its keyframe is all the picture shows: the covisibility window's
+  // registrations and the optimiser change neither the keyframes nor that registration.
+  options.covisibility.window_keyframes = 1;
   VisualOdometry odometry(options);
   FrameDetailObserver detail_observer(options.ransac.inlier_threshold_m);
   std::map<int, std::size_t> keyframe_frame;  // keyframe id -> frame index
@@ -57,7 +61,11 @@ void RunLandmarks(const LandmarksArgs& args) {
         &odometry.Keyframes().at(static_cast<std::size_t>(detail.reference_keyframe));
   }
   const evaluation::LandmarkPicture picture =
-      evaluation::DrawLandmarkPicture(current, args.frame, detail, reference);
+      evaluation::DrawLandmarkPicture(current, args.frame, detail, reference, [&] {
+        evaluation::LandmarkPictureOptions o;
+        o.max_matches = args.max_matches;
+        return o;
+      }());
   if (!cv::imwrite(args.out, picture.image)) throw InputError("cannot write " + args.out);
   std::cout << "landmarks: " << picture.caption << " -> " << args.out << "\n";
 }
@@ -75,6 +83,10 @@ void AddLandmarksCommand(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::IsMember({"sift", "orb", "dsig"}));
   cmd->add_option("--intrinsics", args->intrinsics, "fr1, fr2, fr3, ros-default or a camera.json");
+  cmd->add_option("--max-matches", args->max_matches,
+                  "Match lines drawn at most (an even sample, the disagreeing ones first)")
+      ->check(CLI::Range(0, 100000))
+      ->capture_default_str();
   cmd->callback([args]() { RunLandmarks(*args); });
 }
 
