@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cairn/backend/optimizer.h"
 #include "cairn/evaluation/odometry_run.h"
 #include "cairn/frontend/keyframe_graph.h"
 #include "cairn/frontend/tum_rgbd_source.h"
@@ -45,6 +46,7 @@ struct OdometryArgs {
   int icp_stride = 4;
   bool chain = false;
   bool no_icp = false;
+  std::string graph_loss = "none";
   int window = 0;  // 0: CovisibilityOptions' default
   bool quiet = false;
 };
@@ -65,7 +67,12 @@ void RunOdometry(const OdometryArgs& args) {
   VisualOdometry odometry(options);
   evaluation::OdometryRunOptions run_options;
   run_options.max_frames = args.max_frames;
-  if (!args.chain) run_options.local_map = LocalMapperOptions{};
+  if (!args.chain) {
+    LocalMapperOptions mapper;
+    mapper.optimizer.solver.loss_by_kind[static_cast<std::size_t>(ConstraintKind::kOdometry)] =
+        *RobustLossFromString(args.graph_loss);  // --graph-loss: checked by its validator
+    run_options.local_map = mapper;
+  }
   if (!args.quiet && StderrIsTerminal()) {
     run_options.progress = [](std::size_t done, std::size_t total, const OdometryFrameResult& r,
                               std::size_t keyframes) {
@@ -168,6 +175,18 @@ void AddOdometryCommand(CLI::App& app) {
                 "(frame-to-keyframe odometry; default: the covisibility window, optimised)");
   cmd->add_flag("--no-icp", args->no_icp,
                 "The RANSAC poses as they are, no ICP refinement (to see what ICP adds)");
+  cmd->add_option("--graph-loss", args->graph_loss,
+                  "Robust loss on the keyframe graph's constraints: none, huber[:S], cauchy[:S] "
+                  "(S in standard deviations of the registrations' information)")
+      ->capture_default_str()
+      ->check(CLI::Validator(
+          [](const std::string& text) {
+            return RobustLossFromString(text) ? std::string()
+                                              : "'" + text +
+                                                    "' is not a loss (none, huber[:S], "
+                                                    "cauchy[:S], S > 0)";
+          },
+          "LOSS"));
   cmd->add_option("--window", args->window,
                   "Keyframes in the covisibility window, the predecessor included (default 6)")
       ->check(CLI::Range(1, 64));

@@ -59,10 +59,31 @@ std::size_t LandmarkPoints(ProcessedFrame& frame, const OdometryOptions& options
                                      : SourceCloud(frame, true, options, times).size();
 }
 
-// ICP on the depth clouds from the RANSAC pose; the result keeps the RANSAC estimate and its
-// information when ICP does not converge or jumps away from it.
+// The median distance of the keypoint pairs under `T_reference_current`, metres.
+double MedianPairDistance(const std::vector<Eigen::Vector3d>& points_reference,
+                          const std::vector<Eigen::Vector3d>& points_current,
+                          const Pose3& T_reference_current) {
+  std::vector<double> d;
+  d.reserve(points_current.size());
+  for (std::size_t i = 0; i < points_current.size(); ++i)
+    d.push_back((points_reference[i] - T_reference_current * points_current[i]).norm());
+  if (d.empty()) return 0.0;
+  auto middle = d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2);
+  std::nth_element(d.begin(), middle, d.end());
+  return *middle;
+}
+
+// ICP on the depth clouds from the RANSAC pose. The result keeps the RANSAC estimate and its
+// information when ICP fails, or when it both moved far from RANSAC's pose (3 inlier thresholds,
+// 0.05 rad) and RANSAC's inlier pairs no longer agree with it (their median distance under the ICP
+// pose above the inlier threshold): a lock onto a wrong surface does both. Over long baselines the
+// keypoints' depth noise (~z^2) makes RANSAC's pose coarse, several centimetres at a few metres,
+// and ICP moves far from it to the right pose, with the inliers still agreeing; on blurred real
+// frames the inliers' 3D points are poor while ICP stays near.
 void RefineWithIcp(ProcessedFrame& reference, ProcessedFrame& current,
-                   const OdometryOptions& options, RegistrationResult* result,
+                   const OdometryOptions& options,
+                   const std::vector<Eigen::Vector3d>& inliers_reference,
+                   const std::vector<Eigen::Vector3d>& inliers_current, RegistrationResult* result,
                    OdometryStageTimes* times) {
   // On the landmark points (seed 000 Eq. 8) when both frames have enough of them.
   const std::size_t min_points = static_cast<std::size_t>(options.min_landmark_icp_points);
@@ -75,10 +96,18 @@ void RefineWithIcp(ProcessedFrame& reference, ProcessedFrame& current,
   const auto start = StageClock::now();
   const IcpResult icp = AlignPointToPlane(source, target, result->T_reference_current, options.icp);
   times->icp += MillisecondsSince(start);
-  if (!icp.converged()) return;
-  // ICP must stay near the keypoint solution: a jump means it locked onto a wrong surface.
+  // An ICP stopped by its iteration limit has still lowered its cost from the RANSAC pose at
+  // every round (a long baseline converges slowly): its iterate is used when it passes the check.
+  if (!icp.converged() && icp.termination != IcpTermination::kMaxIterations) return;
+  // A wrong surface both moves ICP away from the keypoints' estimate and moves their inliers
+  // apart; ICP is kept when either stays: near RANSAC's pose, or the inliers still agree.
   const Pose3 change = result->T_reference_current.inverse() * icp.T_target_source;
-  if (change.translation.norm() > 3.0 * options.ransac.inlier_threshold_m || change.angle() > 0.05)
+  const bool near_keypoint_pose =
+      change.translation.norm() <= 3.0 * options.ransac.inlier_threshold_m &&
+      change.angle() <= 0.05;
+  if (!near_keypoint_pose &&
+      MedianPairDistance(inliers_reference, inliers_current, icp.T_target_source) >
+          options.ransac.inlier_threshold_m)
     return;
   result->T_reference_current = icp.T_target_source;
   result->refined_by_icp = true;
@@ -132,11 +161,15 @@ RegistrationResult RegisterKeypoints(ProcessedFrame& reference, ProcessedFrame& 
   }
   result.termination = RegistrationTermination::kConverged;
   result.T_reference_current = ransac.T_a_b;
-  std::vector<Eigen::Vector3d> inlier_points;
-  for (int i : ransac.inliers) inlier_points.push_back(points_current[static_cast<std::size_t>(i)]);
+  std::vector<Eigen::Vector3d> inlier_points, inlier_reference;
+  for (int i : ransac.inliers) {
+    inlier_points.push_back(points_current[static_cast<std::size_t>(i)]);
+    inlier_reference.push_back(points_reference[static_cast<std::size_t>(i)]);
+  }
   result.information =
       PointPairInformation(inlier_points, std::max(ransac.inlier_rmse_m, options.icp.min_sigma_m));
-  if (options.refine_with_icp) RefineWithIcp(reference, current, options, &result, times);
+  if (options.refine_with_icp)
+    RefineWithIcp(reference, current, options, inlier_reference, inlier_points, &result, times);
   return result;
 }
 
