@@ -48,11 +48,11 @@ json FrameJson(std::size_t frame, const OdometryFrameResult& r) {
           {"clusters", r.clustered ? json(r.clusters) : json(nullptr)},
           {"matched_clusters", r.clusters_matched ? json(r.matched_clusters) : json(nullptr)},
           {"fallback_reason", r.fallback_reason},
-          {"covisibility", r.is_keyframe ? json{{"candidates", r.covisibility.candidates},
-                                                {"accepted", r.covisibility.accepted},
-                                                {"failed", r.covisibility.failed},
-                                                {"disagreed", r.covisibility.disagreed}}
-                                         : json(nullptr)},
+          {"covisibility", r.covisibility.ran ? json{{"candidates", r.covisibility.candidates},
+                                                     {"accepted", r.covisibility.accepted},
+                                                     {"failed", r.covisibility.failed},
+                                                     {"disagreed", r.covisibility.disagreed}}
+                                              : json(nullptr)},
           {"ms", StageTimesJson(r.times, 1.0)}};
 }
 
@@ -71,7 +71,8 @@ void OdometryStats::Add(std::size_t frame, const OdometryFrameResult& r) {
   degenerate_ += r.degenerate ? 1 : 0;
   single_keypoint_frames_ += r.single_keypoints ? 1 : 0;
   dsig_frames_ += r.used_dsig ? 1 : 0;
-  if (r.is_keyframe) {
+  if (r.covisibility.ran) {
+    covisibility_.ran = true;
     covisibility_.candidates += r.covisibility.candidates;
     covisibility_.accepted += r.covisibility.accepted;
     covisibility_.failed += r.covisibility.failed;
@@ -107,11 +108,6 @@ json OdometryStats::Json(std::size_t keyframes, const std::string& mode,
              {"single_keypoint_frames", single_keypoint_frames_},
              {"dsig_frames", dsig_frames_},
              {"fallback_frames", fallback_list_},
-             {"covisibility",
-              {{"candidates", covisibility_.candidates},
-               {"accepted", covisibility_.accepted},
-               {"failed", covisibility_.failed},
-               {"disagreed", covisibility_.disagreed}}},
              {"ms_per_frame", 1000.0 * seconds / n},
              {"stage_ms_per_frame", StageTimesJson(times_, n)},
              {"intrinsics", intrinsics}};
@@ -122,6 +118,12 @@ json OdometryStats::Json(std::size_t keyframes, const std::string& mode,
         static_cast<double>(clusters_) / static_cast<double>(clustered_frames_);
     stats["clustered_frames"] = clustered_frames_;
   }
+  // The covisibility step ran on some keyframe (not with a window of 1, `--chain`).
+  if (covisibility_.ran)
+    stats["covisibility"] = {{"candidates", covisibility_.candidates},
+                             {"accepted", covisibility_.accepted},
+                             {"failed", covisibility_.failed},
+                             {"disagreed", covisibility_.disagreed}};
   if (cluster_matching_frames_ > 0) {
     stats["matched_clusters"] = matched_clusters_;
     stats["matched_clusters_per_frame"] =

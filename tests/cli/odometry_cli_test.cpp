@@ -64,7 +64,7 @@ TEST_F(OdometryCli, ChainWritesThePosesAsGivenOut) {
   EXPECT_EQ(index, estimate.size());
   const nlohmann::json stats = nlohmann::json::parse(test::ReadAll(d / "chain.json"));
   EXPECT_FALSE(stats.contains("local_map"));
-  EXPECT_EQ(stats["covisibility"]["accepted"], 0);
+  EXPECT_FALSE(stats.contains("covisibility"));  // the stage did not run: absent, not 0
   const Trajectory truth = ReadTumTrajectory((d / "seq" / "groundtruth.txt").string());
   EXPECT_LT(ComputeAte(truth, estimate).error.rmse, 0.01);
 }
@@ -95,7 +95,8 @@ TEST_F(OdometryCli, WritesTrajectoryKeyframesGraphAndStats) {
     EXPECT_NEAR(f["t_world_camera"][0].get<double>(), estimate[index].T_world_body.translation.x(),
                 5e-3);
     EXPECT_EQ(f["registration"] == "first", index == 0) << line;
-    EXPECT_EQ(f["covisibility"].is_null(), !f["is_keyframe"].get<bool>()) << line;
+    // The covisibility step runs on keyframes whose window holds more than their predecessor.
+    if (!f["covisibility"].is_null()) EXPECT_TRUE(f["is_keyframe"].get<bool>()) << line;
     for (const char* key : {"inliers", "keypoint_matches", "degenerate", "refined_by_icp", "ms"})
       EXPECT_TRUE(f.contains(key)) << key;
     ++index;
@@ -105,10 +106,9 @@ TEST_F(OdometryCli, WritesTrajectoryKeyframesGraphAndStats) {
   EXPECT_LT(ComputeAte(truth, estimate).error.rmse, 0.01);
 
   const nlohmann::json stats = nlohmann::json::parse(test::ReadAll(d / "stats.json"));
-  for (const char* key :
-       {"frames", "keyframes", "clusters_per_frame", "matched_clusters", "keypoints_kept",
-        "keypoints_dropped", "fallbacks", "ms_per_frame", "stage_ms_per_frame", "cluster_recall",
-        "keypoint_recall", "covisibility", "local_map"})
+  for (const char* key : {"frames", "keyframes", "clusters_per_frame", "matched_clusters",
+                          "keypoints_kept", "keypoints_dropped", "fallbacks", "ms_per_frame",
+                          "stage_ms_per_frame", "cluster_recall", "keypoint_recall", "local_map"})
     EXPECT_TRUE(stats.contains(key)) << key;
   EXPECT_EQ(stats["local_map"]["unusable_updates"], 0);
   EXPECT_EQ(stats["local_map"]["updates"].get<int>() + 1, stats["keyframes"].get<int>());
@@ -119,8 +119,11 @@ TEST_F(OdometryCli, WritesTrajectoryKeyframesGraphAndStats) {
   EXPECT_EQ(keyframes.size(), stats["keyframes"].get<std::size_t>());
   const G2oFile graph = ReadG2o((d / "kf.g2o").string());
   EXPECT_EQ(std::get<PoseGraph3>(graph.graph).NumVertices(), keyframes.size());
-  EXPECT_EQ(std::get<PoseGraph3>(graph.graph).NumConstraints(),
-            keyframes.size() - 1 + stats["covisibility"]["accepted"].get<std::size_t>());
+  EXPECT_EQ(
+      std::get<PoseGraph3>(graph.graph).NumConstraints(),
+      keyframes.size() - 1 +
+          (stats.contains("covisibility") ? stats["covisibility"]["accepted"].get<std::size_t>()
+                                          : 0u));
   // The graph goes straight into the optimiser.
   const test::RunResult opt = test::RunCairn("optimize " + test::Quote((d / "kf.g2o").string()) +
                                                  " -o " + test::Quote((d / "opt.g2o").string()),

@@ -21,6 +21,8 @@ std::vector<Constraint3> RegisterToCovisibleKeyframes(const std::vector<Covisibl
                                                       const OdometryOptions& options,
                                                       CovisibilityReport* report,
                                                       OdometryStageTimes* times) {
+  if (window.empty()) return {};
+  report->ran = true;
   const auto start = internal::StageClock::now();
   const CovisibilityOptions& o = options.covisibility;
   OdometryOptions keypoints_only = options;
