@@ -75,12 +75,15 @@ Eigen::Vector2d PinholeCamera::Project(const Eigen::Vector3d& p) const {
 
 Eigen::Vector3d PinholeCamera::Backproject(double u, double v, double z) const {
   double x = (u - cx) / fx, y = (v - cy) / fy;
-  if (pixel_rays) {
+  // In range before the casts (a NaN or huge coordinate fails the comparisons).
+  if (pixel_rays && u >= 0.0 && v >= 0.0 && u < width && v < height) {
     const int iu = static_cast<int>(u), iv = static_cast<int>(v);
-    if (iu == u && iv == v && iu >= 0 && iv >= 0 && iu < width && iv < height) {
+    const PixelRays& t = *pixel_rays;
+    if (iu == u && iv == v && t.width == width && t.height == height && t.fx == fx && t.fy == fy &&
+        t.cx == cx && t.cy == cy && t.distortion == distortion) {
       const std::size_t i = 2 * (static_cast<std::size_t>(iv) * static_cast<std::size_t>(width) +
                                  static_cast<std::size_t>(iu));
-      return Eigen::Vector3d((*pixel_rays)[i] * z, (*pixel_rays)[i + 1] * z, z);
+      return Eigen::Vector3d(t.rays[i] * z, t.rays[i + 1] * z, z);
     }
   }
   if (HasDistortion()) {
@@ -97,19 +100,30 @@ bool PinholeCamera::SameCalibration(const PinholeCamera& o) const {
 }
 
 PinholeCamera PinholeCamera::WithPixelRays() const {
-  if (!HasDistortion() || pixel_rays) return *this;
+  if (!HasDistortion()) return *this;
+  if (pixel_rays && pixel_rays->width == width && pixel_rays->height == height &&
+      pixel_rays->fx == fx && pixel_rays->fy == fy && pixel_rays->cx == cx &&
+      pixel_rays->cy == cy && pixel_rays->distortion == distortion)
+    return *this;
   PinholeCamera c = *this;
   c.pixel_rays.reset();
-  auto rays = std::make_shared<std::vector<float>>(2 * static_cast<std::size_t>(width) *
-                                                   static_cast<std::size_t>(height));
+  auto table = std::make_shared<PixelRays>();
+  table->width = width;
+  table->height = height;
+  table->fx = fx;
+  table->fy = fy;
+  table->cx = cx;
+  table->cy = cy;
+  table->distortion = distortion;
+  table->rays.resize(2 * static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
   std::size_t i = 0;
   for (int v = 0; v < height; ++v)
     for (int u = 0; u < width; ++u) {
       const Eigen::Vector3d p = c.Backproject(u, v, 1.0);
-      (*rays)[i++] = static_cast<float>(p.x());
-      (*rays)[i++] = static_cast<float>(p.y());
+      table->rays[i++] = static_cast<float>(p.x());
+      table->rays[i++] = static_cast<float>(p.y());
     }
-  c.pixel_rays = std::move(rays);
+  c.pixel_rays = std::move(table);
   return c;
 }
 

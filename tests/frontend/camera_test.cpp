@@ -55,7 +55,7 @@ TEST(PinholeCamera, PixelRaysGiveTheComputedRays) {
   const PinholeCamera with_rays = camera.WithPixelRays();
   ASSERT_TRUE(with_rays.pixel_rays);
   EXPECT_TRUE(with_rays.SameCalibration(camera));
-  EXPECT_EQ(with_rays.pixel_rays->size(), 2u * 640u * 480u);
+  EXPECT_EQ(with_rays.pixel_rays->rays.size(), 2u * 640u * 480u);
   for (const auto& [u, v] : std::vector<std::pair<double, double>>{
            {0, 0}, {639, 479}, {320, 240}, {17, 402}, {12.5, 33.25}, {-3, 5}, {700, 10}}) {
     const Eigen::Vector3d a = camera.Backproject(u, v, 2.5), b = with_rays.Backproject(u, v, 2.5);
@@ -64,6 +64,14 @@ TEST(PinholeCamera, PixelRaysGiveTheComputedRays) {
   PinholeCamera other = camera;
   other.distortion[0] += 1e-3;
   EXPECT_FALSE(other.SameCalibration(camera));
+  // A copy edited after the table was built does not read the stale table.
+  PinholeCamera edited = with_rays;
+  edited.width = 320;
+  edited.fx = 300.0;
+  PinholeCamera fresh = edited;
+  fresh.pixel_rays.reset();
+  EXPECT_NEAR((edited.Backproject(10, 10, 1.0) - fresh.Backproject(10, 10, 1.0)).norm(), 0.0,
+              1e-12);
   EXPECT_FALSE(PinholeCamera().WithPixelRays().pixel_rays);  // no distortion, no table
 }
 

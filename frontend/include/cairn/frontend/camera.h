@@ -26,8 +26,10 @@ struct PinholeCamera {
   // The undistorted normalised rays (x, y at z = 1) of every integer pixel, row-major, when
   // WithPixelRays() built them: Backproject at an integer pixel then reads the table instead of
   // inverting the distortion (the dense loops over a depth image). Shared between copies; not part
-  // of the calibration (SameCalibration, IsValid and camera.json ignore it).
-  std::shared_ptr<const std::vector<float>> pixel_rays;
+  // of the calibration (SameCalibration, IsValid and camera.json ignore it). A table built for
+  // another calibration (a copy whose intrinsics were changed afterwards) is not used.
+  struct PixelRays;
+  std::shared_ptr<const PixelRays> pixel_rays;
 
   // False, with the field named, for non-positive sizes or focal lengths, non-finite values.
   bool IsValid(std::string* error) const;
@@ -45,6 +47,13 @@ struct PinholeCamera {
   // Depth images registered to the colour image (TUM, OpenNI) hold z per colour pixel, so the same
   // ray serves both.
   Eigen::Vector3d Backproject(double u, double v, double z) const;
+
+  struct PixelRays {
+    int width = 0, height = 0;
+    double fx = 0, fy = 0, cx = 0, cy = 0;
+    std::array<double, 5> distortion{};
+    std::vector<float> rays;  // 2 per pixel
+  };
 
   // The TUM RGB-D calibrations by name: "fr1", "fr2", "fr3", "ros-default" (640x480).
   static std::optional<PinholeCamera> TumPreset(const std::string& name);
