@@ -49,7 +49,8 @@ if(CAIRN_BUILD_BENCHMARKS)
 endif()
 
 # ---- exported CMake package: find_package(cairn) gives every module: cairn::graph, cairn::backend,
-# cairn::store, cairn::frontend, cairn::datasets, cairn::dds, cairn::nodes ----
+# cairn::store, cairn::frontend, cairn::local_mapping, cairn::datasets, cairn::evaluation, cairn::dds,
+# cairn::nodes ----
 include(CMakePackageConfigHelpers)
 install(EXPORT cairnTargets NAMESPACE cairn:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cairn)
 configure_package_config_file(cmake/cairnConfig.cmake.in
