@@ -79,8 +79,7 @@ Eigen::Vector3d PinholeCamera::Backproject(double u, double v, double z) const {
   if (pixel_rays && u >= 0.0 && v >= 0.0 && u < width && v < height) {
     const int iu = static_cast<int>(u), iv = static_cast<int>(v);
     const PixelRays& t = *pixel_rays;
-    if (iu == u && iv == v && t.width == width && t.height == height && t.fx == fx && t.fy == fy &&
-        t.cx == cx && t.cy == cy && t.distortion == distortion) {
+    if (iu == u && iv == v && t.calibration.SameCalibration(*this)) {
       const std::size_t i = 2 * (static_cast<std::size_t>(iv) * static_cast<std::size_t>(width) +
                                  static_cast<std::size_t>(iu));
       return Eigen::Vector3d(t.rays[i] * z, t.rays[i + 1] * z, z);
@@ -100,29 +99,19 @@ bool PinholeCamera::SameCalibration(const PinholeCamera& o) const {
 }
 
 PinholeCamera PinholeCamera::WithPixelRays() const {
-  if (!HasDistortion()) return *this;
-  if (pixel_rays && pixel_rays->width == width && pixel_rays->height == height &&
-      pixel_rays->fx == fx && pixel_rays->fy == fy && pixel_rays->cx == cx &&
-      pixel_rays->cy == cy && pixel_rays->distortion == distortion)
+  if (!HasDistortion() || (pixel_rays && pixel_rays->calibration.SameCalibration(*this)))
     return *this;
-  PinholeCamera c = *this;
-  c.pixel_rays.reset();
   auto table = std::make_shared<PixelRays>();
-  table->width = width;
-  table->height = height;
-  table->fx = fx;
-  table->fy = fy;
-  table->cx = cx;
-  table->cy = cy;
-  table->distortion = distortion;
-  table->rays.resize(2 * static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
-  std::size_t i = 0;
+  table->calibration = *this;
+  table->calibration.pixel_rays.reset();
+  table->rays.reserve(2 * static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
   for (int v = 0; v < height; ++v)
     for (int u = 0; u < width; ++u) {
-      const Eigen::Vector3d p = c.Backproject(u, v, 1.0);
-      table->rays[i++] = static_cast<float>(p.x());
-      table->rays[i++] = static_cast<float>(p.y());
+      const Eigen::Vector3d p = table->calibration.Backproject(u, v, 1.0);
+      table->rays.push_back(static_cast<float>(p.x()));
+      table->rays.push_back(static_cast<float>(p.y()));
     }
+  PinholeCamera c = *this;
   c.pixel_rays = std::move(table);
   return c;
 }

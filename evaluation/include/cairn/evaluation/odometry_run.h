@@ -30,7 +30,8 @@ struct OdometryRunOptions {
 
 struct OdometryRun {
   // T_world_camera of every frame, at the frame's timestamp: with a local map, after its final
-  // solve (LocalMapper::FinalTrajectory); `online_trajectory` has the poses as they were given out.
+  // solve (LocalMapper::FinalTrajectory); `online_trajectory`: each frame's pose as Process
+  // returned it.
   Trajectory trajectory;
   Trajectory online_trajectory;
   std::optional<LocalMapperReport> local_map;

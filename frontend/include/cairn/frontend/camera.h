@@ -27,7 +27,7 @@ struct PinholeCamera {
   // WithPixelRays() built them: Backproject at an integer pixel then reads the table instead of
   // inverting the distortion (the dense loops over a depth image). Shared between copies; not part
   // of the calibration (SameCalibration, IsValid and camera.json ignore it). A table built for
-  // another calibration (a copy whose intrinsics were changed afterwards) is not used.
+  // a calibration other than the camera's (SameCalibration) is not used.
   struct PixelRays;
   std::shared_ptr<const PixelRays> pixel_rays;
 
@@ -48,15 +48,14 @@ struct PinholeCamera {
   // ray serves both.
   Eigen::Vector3d Backproject(double u, double v, double z) const;
 
-  struct PixelRays {
-    int width = 0, height = 0;
-    double fx = 0, fy = 0, cx = 0, cy = 0;
-    std::array<double, 5> distortion{};
-    std::vector<float> rays;  // 2 per pixel
-  };
-
   // The TUM RGB-D calibrations by name: "fr1", "fr2", "fr3", "ros-default" (640x480).
   static std::optional<PinholeCamera> TumPreset(const std::string& name);
+};
+
+/// The table of PinholeCamera::pixel_rays and the calibration it was computed for.
+struct PinholeCamera::PixelRays {
+  PinholeCamera calibration;  // its own pixel_rays empty
+  std::vector<float> rays;    // x, y per pixel, row-major
 };
 
 }  // namespace cairn

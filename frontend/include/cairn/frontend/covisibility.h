@@ -3,8 +3,8 @@
 // keyframe is registered not only to its predecessor but to every recent keyframe whose estimated
 // pose sees the same part of the scene, and every registration accepted becomes a constraint with
 // its information. The backend's incremental optimiser then keeps the window consistent (the
-// local mapper, local_mapping/), so one bad registration between neighbours no longer stays in the
-// map until a loop closes.
+// local mapper, local_mapping/): one bad registration between neighbours is outweighed by the
+// other constraints of the window.
 #include <string>
 #include <vector>
 
@@ -34,7 +34,8 @@ struct CovisibilityOptions {
 
 /// What the covisibility step did for one new keyframe.
 struct CovisibilityReport {
-  bool ran = false;  // the window held keyframes before the predecessor (never with a window of 1)
+  bool ran = false;    // true when the window held keyframes before the predecessor (false for a
+                       // window of 1)
   int candidates = 0;  // keyframes of the window within the bounds (the predecessor not counted)
   int accepted = 0;    // registrations that became constraints
   int failed = 0;      // registrations that did not converge or kept too few inliers
