@@ -112,6 +112,7 @@ nlohmann::json StagesJson(const cairn::OdometryStageTimes& t) {
           {"match", t.match},
           {"ransac", t.ransac},
           {"icp", t.icp},
+          {"reprojection", t.reprojection},
           {"covisibility", t.covisibility},
           {"total", t.total},
           {"evaluation", t.evaluation}};
@@ -119,7 +120,7 @@ nlohmann::json StagesJson(const cairn::OdometryStageTimes& t) {
 
 cairn::OdometryStageTimes Scaled(cairn::OdometryStageTimes t, double factor) {
   for (double* v : {&t.detect_intensity, &t.detect_depth, &t.cluster, &t.match, &t.ransac, &t.icp,
-                    &t.covisibility, &t.total, &t.evaluation})
+                    &t.reprojection, &t.covisibility, &t.total, &t.evaluation})
     *v *= factor;
   return t;
 }

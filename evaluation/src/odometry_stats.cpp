@@ -13,6 +13,7 @@ json StageTimesJson(const OdometryStageTimes& t, double frames) {
               {"match", t.match / n},
               {"ransac", t.ransac / n},
               {"icp", t.icp / n},
+              {"reprojection", t.reprojection / n},
               {"covisibility", t.covisibility / n},
               {"total", t.total / n},
               {"evaluation", t.evaluation / n}};
@@ -41,6 +42,7 @@ json FrameJson(std::size_t frame, const OdometryFrameResult& r) {
           {"keypoint_matches", r.keypoint_matches},
           {"inliers", r.inliers},
           {"refined_by_icp", r.refined_by_icp},
+          {"refined_by_reprojection", r.refined_by_reprojection},
           {"degenerate", r.degenerate},
           {"degenerate_direction", r.degenerate_direction},
           {"icp_degenerate", r.icp_degenerate},

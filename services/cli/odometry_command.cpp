@@ -46,6 +46,7 @@ struct OdometryArgs {
   int icp_stride = 4;
   bool chain = false;
   bool no_icp = false;
+  bool no_reprojection = false;
   std::string graph_loss = "none";
   int window = 0;  // 0: CovisibilityOptions' default
   bool quiet = false;
@@ -64,6 +65,7 @@ void RunOdometry(const OdometryArgs& args) {
   if (args.window > 0) options.covisibility.window_keyframes = args.window;
   if (args.chain) options.covisibility.window_keyframes = 1;
   if (args.no_icp) options.refine_with_icp = false;
+  if (args.no_reprojection) options.refine_with_reprojection = false;
   VisualOdometry odometry(options);
   evaluation::OdometryRunOptions run_options;
   run_options.max_frames = args.max_frames;
@@ -175,6 +177,9 @@ void AddOdometryCommand(CLI::App& app) {
                 "(frame-to-keyframe odometry; default: the covisibility window, optimised)");
   cmd->add_flag("--no-icp", args->no_icp,
                 "The RANSAC poses as they are, no ICP refinement (to see what ICP adds)");
+  cmd->add_flag("--no-reprojection", args->no_reprojection,
+                "No refinement on the keypoints' reprojection errors after ICP (to see what it "
+                "adds)");
   cmd->add_option("--graph-loss", args->graph_loss,
                   "Robust loss on the keyframe graph's constraints: none, huber[:S], cauchy[:S] "
                   "(S in standard deviations of the registrations' information)")

@@ -97,8 +97,12 @@ TEST_F(OdometryCli, WritesTrajectoryKeyframesGraphAndStats) {
     EXPECT_EQ(f["registration"] == "first", index == 0) << line;
     // The covisibility step runs on keyframes whose window holds more than their predecessor.
     if (!f["covisibility"].is_null()) EXPECT_TRUE(f["is_keyframe"].get<bool>()) << line;
-    for (const char* key : {"inliers", "keypoint_matches", "degenerate", "refined_by_icp", "ms"})
+    for (const char* key : {"inliers", "keypoint_matches", "degenerate", "refined_by_icp",
+                            "refined_by_reprojection", "ms"})
       EXPECT_TRUE(f.contains(key)) << key;
+    // Every frame after the first registered by its keypoints: the reprojection refinement ran.
+    if (index > 0 && f["registration"] == "keyframe" && !f["used_dsig"].get<bool>())
+      EXPECT_TRUE(f["refined_by_reprojection"].get<bool>()) << line;
     ++index;
   }
   EXPECT_EQ(index, 20u);

@@ -1,9 +1,11 @@
 // The keypoint path of Register (registration.h): matches with depth on both sides -> three-point
-// RANSAC -> point-to-plane ICP from the RANSAC pose.
+// RANSAC -> point-to-plane ICP from the RANSAC pose -> the reprojection refinement.
 #include <algorithm>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "cairn/frontend/reprojection_refinement.h"
 #include "cairn/frontend/rigid_ransac.h"
 #include "point_pair_information.h"
 #include "registration_steps.h"
@@ -119,6 +121,28 @@ void RefineWithIcp(ProcessedFrame& reference, ProcessedFrame& current,
                             : icp.information;
 }
 
+// The pose refined on the inliers' reprojection errors in both images, with the pose's information
+// so far (ICP's or RANSAC's) as the prior; the information stays the prior's. Nothing when the
+// refinement does not converge.
+void RefineWithReprojection(const ProcessedFrame& current, const OdometryOptions& options,
+                            std::vector<Eigen::Vector3d> inliers_reference,
+                            std::vector<Eigen::Vector3d> inliers_current,
+                            RegistrationResult* result, OdometryStageTimes* times) {
+  const auto start = StageClock::now();
+  ReprojectionPairs pairs;
+  pairs.points_a = std::move(inliers_reference);
+  pairs.points_b = std::move(inliers_current);
+  pairs.focal_x = current.frame.camera.fx;
+  pairs.focal_y = current.frame.camera.fy;
+  const ReprojectionRefinementResult refined = RefineByReprojection(
+      pairs, result->T_reference_current, result->information, options.reprojection);
+  times->reprojection += MillisecondsSince(start);
+  if (!refined.converged) return;
+  result->T_reference_current = refined.T_a_b;
+  result->refined_by_reprojection = true;
+  result->reprojection_rms_px = refined.rms_px;
+}
+
 }  // namespace
 
 RegistrationResult RegisterKeypoints(ProcessedFrame& reference, ProcessedFrame& current,
@@ -170,6 +194,9 @@ RegistrationResult RegisterKeypoints(ProcessedFrame& reference, ProcessedFrame& 
       PointPairInformation(inlier_points, std::max(ransac.inlier_rmse_m, options.icp.min_sigma_m));
   if (options.refine_with_icp)
     RefineWithIcp(reference, current, options, inlier_reference, inlier_points, &result, times);
+  if (options.refine_with_reprojection)
+    RefineWithReprojection(current, options, std::move(inlier_reference), std::move(inlier_points),
+                           &result, times);
   return result;
 }
 

@@ -56,6 +56,7 @@ OdometryStageTimes& OdometryStageTimes::operator+=(const OdometryStageTimes& o) 
   match += o.match;
   ransac += o.ransac;
   icp += o.icp;
+  reprojection += o.reprojection;
   covisibility += o.covisibility;
   total += o.total;
   evaluation += o.evaluation;

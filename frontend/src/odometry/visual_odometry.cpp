@@ -121,6 +121,7 @@ struct VisualOdometry::Impl {
       out->fallback_reason = "keypoints: " + to_keyframe.keypoint_message + "; registered by dSig";
     CopyDegeneracy(to_keyframe, out);
     out->refined_by_icp = to_keyframe.refined_by_icp;
+    out->refined_by_reprojection = to_keyframe.refined_by_reprojection;
     current->T_world_camera = keyframe->T_world_camera * to_keyframe.T_reference_current;
     if (internal::NeedsNewKeyframe(to_keyframe, options.keyframe_min_matches))
       AddKeyframe(current, to_keyframe.T_reference_current, to_keyframe.information, false, out);
@@ -143,6 +144,7 @@ struct VisualOdometry::Impl {
       out->fallback_reason = "keyframe: " + to_keyframe.message;
       CopyDegeneracy(to_previous, out);
       out->refined_by_icp = to_previous.refined_by_icp;
+      out->refined_by_reprojection = to_previous.refined_by_reprojection;
       current->T_world_camera = previous->T_world_camera * to_previous.T_reference_current;
       // Information of the chain: the weaker link dominates (a conservative approximation).
       AddKeyframe(current, T_keyframe_previous * to_previous.T_reference_current,

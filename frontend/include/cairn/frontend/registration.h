@@ -59,6 +59,10 @@ struct RegistrationResult {
   int inliers = 0;           // RANSAC's inliers
   int matched_clusters = 0;  // clusters associated (0 when a frame has none)
   bool refined_by_icp = false;
+  // The reprojection refinement moved the pose (OdometryOptions::refine_with_reprojection), and
+  // the RMS of the inliers' reprojection errors at its solution, px (0 when it did not run).
+  bool refined_by_reprojection = false;
+  double reprojection_rms_px = 0.0;
   // The registration leaves a direction unconstrained: its ICP found one (IcpResult::degenerate)
   // and no keypoint RANSAC pins it (dSig's pose only starts the ICP). `degenerate_direction` names
   // it (DescribeDirection; "" when not degenerate).

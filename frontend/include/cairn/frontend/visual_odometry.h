@@ -26,6 +26,7 @@
 #include "cairn/frontend/icp.h"
 #include "cairn/frontend/odometry_keyframe.h"
 #include "cairn/frontend/odometry_observer.h"
+#include "cairn/frontend/reprojection_refinement.h"
 #include "cairn/frontend/rigid_ransac.h"
 #include "cairn/graph/pose.h"
 
@@ -113,6 +114,12 @@ struct OdometryOptions {
     return o;
   }();
   bool refine_with_icp = true;
+  // The keypoint registration's pose (ICP's, or RANSAC's when ICP did not refine it) refined on
+  // the RANSAC inliers' reprojection errors in both images, with that pose's information as the
+  // prior (reprojection_refinement.h): the pixels pin the rotation, which depth noise growing as
+  // z^2 leaves loose in a 3D fit. The information handed to the keyframe graph stays the prior's.
+  bool refine_with_reprojection = true;
+  ReprojectionRefinementOptions reprojection;
   DsigOptions dsig;
   bool dsig_fallback = true;  // try dSig when keypoint registration fails (sift / orb)
   RigidRansacOptions dsig_ransac = {0.05, 1000, 0.999, 8};  // grid keypoints are poorly localised
@@ -148,6 +155,7 @@ struct OdometryOptions {
 struct OdometryStageTimes {
   double detect_intensity = 0, detect_depth = 0, cluster = 0, match = 0, ransac = 0, icp = 0,
          total = 0;
+  double reprojection = 0;  // the reprojection refinement after ICP (inside `total`)
   // A new keyframe's registrations to its covisible keyframes (inside `total`; their matching,
   // RANSAC and ICP are counted here, not in match / ransac / icp).
   double covisibility = 0;
@@ -183,6 +191,7 @@ struct OdometryFrameResult {
   int keypoint_matches = 0;
   int inliers = 0;
   bool refined_by_icp = false;  // ICP refined the registration that gave the pose
+  bool refined_by_reprojection = false;  // and the keypoints' reprojection errors refined it
   // A new keyframe's covisibility registrations (zero on other frames).
   CovisibilityReport covisibility;
   OdometryStageTimes times;
