@@ -40,23 +40,16 @@ std::optional<OdometryMode> OdometryModeFromString(const std::string& text);  //
 
 struct OdometryOptions {
   OdometryMode mode = OdometryMode::kSift;
-  // The intensity keypoints; the detector follows `mode` (sift / orb). features.detection_scale 0.5
-  // is the fast choice: on the fr1/xyz frames the same ATE (5.37 mm) at about 40 % of the SIFT
-  // mode's time, but on the 300-frame synthetic loop (5 cm per frame) the drift grows from 1.2 % to
-  // 2.1 % of the path (cairn_odometry_bench), so full size stays the default. The depth keypoints
-  // are always detected at full size (thin silhouettes). features.priority_features: up to 1500
-  // keypoints more on the depth foreground, for the clusters, the strongest there among the 3000
-  // strongest detections (priority_candidates), beyond the 1500 strongest the registration matches
-  // (the floor and the checkerboards take most of those and left some objects 3 of their 48
-  // keypoints). The registration keeps its keypoints: with the budget given to the foreground first
-  // instead, the floor lost its keypoints and the demo's 120-frame loop fell back three times, ATE
-  // 7 mm -> 0.38 m. Measured with cairn_odometry_bench --synthetic 300 (--priority-features 0 for
-  // without): loop recall 73.4 -> 77.3 % (Kinect), 73.6 -> 77.6 % (structured light), drift 0.20 /
-  // 0.26 %; loop Kinect, first 100 frames (bench/cluster_recall_bench.cpp): 457 clusters matched
-  // right instead of 371. fr1/xyz ATE 5.00 mm either way, SIFT 76 -> 88 ms a frame (the foreground
-  // mask 2.4 ms, the candidates' descriptors the rest). Among all detections (priority_candidates
-  // 0) a second SIFT pyramid costs 21 ms a frame more. The fast (orb) mode has no priority
-  // keypoints.
+  // The intensity keypoints; the detector follows `mode` (sift / orb). features.detection_scale
+  // stays 1 (full size): half size is faster but drifts more on the synthetic loop. The depth
+  // keypoints are always detected at full size (thin silhouettes). features.priority_features: up
+  // to 1500 keypoints more on the depth foreground, for the clusters, the strongest there among
+  // the 3000 strongest detections (priority_candidates), beyond the 1500 strongest the
+  // registration matches (the floor and the checkerboards take most of those and leave some
+  // objects a few keypoints). The registration keeps its keypoints: with the budget given to the
+  // foreground first, the floor loses its keypoints and the registration falls back. The fast
+  // (orb) mode has no priority keypoints. docs/benchmark_notes.md (2026-12-13/14) has the
+  // measurements behind these choices.
   FeatureOptions features = [] {
     FeatureOptions f;
     f.priority_features = 1500;
@@ -91,20 +84,16 @@ struct OdometryOptions {
   // ICP refinement: the reference's whole sampled cloud is the target (prepared once per keyframe),
   // at most max_source_points of the frame's are the source (a 640x480 frame sampled every 4th
   // pixel has ~19000; ICP's cost is about linear in the source points).
-  // Three settings remove the systematic errors measured per keyframe step against the synthetic
-  // truth (cairn_odometry_bench --per-frame), which grew with the baseline and made up the drift:
+  // Three settings against the systematic errors of a keyframe step (docs/benchmark_notes.md,
+  // 2026-12-13, has the measurements that chose them and the source-point count):
   //  - boundary_ratio: the clouds are sampled on the pixel grid, so the reference's boundary
   //    points (image border, depth shadows) are recognised and left out; with them, the source
-  //    points outside the reference's view were pulled to its border, a one-sided force that
-  //    biased the rotation in proportion to the non-overlapping part;
+  //    points outside the reference's view are pulled to its border, a one-sided force that biases
+  //    the rotation in proportion to the non-overlapping part;
   //  - huber_k: depth outliers within d_max (mixed pixels, mis-decoded fringes of the structured
-  //    light) no longer weigh quadratically;
-  //  - depth_noise_weighting: the depth noise of these sensors grows as z^2, so far points (fr1/xyz
-  //    spans 0.7-3 m) weigh less.
-  // With them the drift stays far below 1 % on the four 300-frame sequences, fr1/xyz reaches
-  // ~5.0 mm ATE. Source points: on the 240-frame demo loop (`cairn demo`'s input) 4500 points
-  // give an ATE of 39 mm, 6000 give 7.9 mm, 9000 give 4.6 mm and 12000 6.5 mm; fr1/xyz is 5.0 mm
-  // with all of them, and 9000 cost about 2 ms per frame more than 4500.
+  //    light) do not weigh quadratically;
+  //  - depth_noise_weighting: the depth noise of these sensors grows as z^2, so far points weigh
+  //    less.
   IcpOptions icp = [] {
     IcpOptions o;
     o.max_source_points = 9000;
@@ -130,8 +119,8 @@ struct OdometryOptions {
   int min_inliers = 12;                // fewer RANSAC inliers: the registration failed
   int keyframe_min_matches = 60;       // fewer inliers against the keyframe: new keyframe
   // Best-Bin-First leaves visited per query when matching every keypoint against the reference
-  // for the registration (the cluster matching keeps matching.flann_checks): 32 gives the same
-  // poses as 64 on fr1/xyz and the synthetic sequences at ~60 % of the SIFT matching time.
+  // for the registration (the cluster matching keeps matching.flann_checks); 32 gave the same poses
+  // as 64 in less time (docs/benchmark_notes.md, 2026-12-13).
   int registration_flann_checks = 32;
   // Weak information of a constant-velocity fallback (per unit: 1/m^2, 1/rad^2).
   double fallback_information = 1.0;
@@ -144,10 +133,7 @@ struct OdometryOptions {
   /// The defaults of a mode (mode set, everything else as above except): kOrb, the fast mode,
   /// trades a little accuracy for time, with the intensity keypoints detected at half size
   /// (features.detection_scale 0.5) and ICP stopped at steps of 0.3 mm / 0.3 mrad (tolerances 3e-4
-  /// instead of 1e-5). Measured with cairn_odometry_bench: fr1/xyz ATE 5.00 mm either way, at about
-  /// 18 instead of 24 ms a frame; on the 300-frame synthetic loop the final error 0.43 % instead of
-  /// 0.34 % of the path (Kinect) and 0.19 % instead of 0.25 % (structured light), one fallback
-  /// each.
+  /// instead of 1e-5); docs/benchmark_notes.md (2026-12-13) has what that cost and saved.
   static OdometryOptions ForMode(OdometryMode mode);
 };
 
