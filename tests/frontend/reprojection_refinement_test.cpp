@@ -6,8 +6,8 @@
 #include <random>
 #include <vector>
 
-#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
+#include <Eigen/Eigenvalues>
 
 #include "cairn/frontend/rigid_ransac.h"
 #include "cairn/graph/error.h"

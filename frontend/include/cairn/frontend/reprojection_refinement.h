@@ -34,10 +34,10 @@ struct ReprojectionRefinementResult {
   // T_a_b * Pose3(Exp(omega), dt): J^T W J with the residuals in standard deviations, plus the
   // prior's.
   Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();
-  int pairs = 0;             // used at the solution
-  int iterations = 0;        // Gauss-Newton steps taken
-  double rms_px = 0.0;       // reprojection residual RMS at the solution, px (both images)
-  std::string message;       // why it did not converge ("" when it did)
+  int pairs = 0;        // used at the solution
+  int iterations = 0;   // Gauss-Newton steps taken
+  double rms_px = 0.0;  // reprojection residual RMS at the solution, px (both images)
+  std::string message;  // why it did not converge ("" when it did)
 };
 
 /// The keypoint pairs of one registration and what is already known of it.

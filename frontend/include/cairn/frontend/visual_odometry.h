@@ -176,7 +176,7 @@ struct OdometryFrameResult {
       0;  // of those, before the guided pass (= matched_clusters without it)
   int keypoint_matches = 0;
   int inliers = 0;
-  bool refined_by_icp = false;  // ICP refined the registration that gave the pose
+  bool refined_by_icp = false;           // ICP refined the registration that gave the pose
   bool refined_by_reprojection = false;  // and the keypoints' reprojection errors refined it
   // A new keyframe's covisibility registrations (zero on other frames).
   CovisibilityReport covisibility;
