@@ -75,7 +75,8 @@ Eigen::Vector2d PinholeCamera::Project(const Eigen::Vector3d& p) const {
 
 Eigen::Vector3d PinholeCamera::Backproject(double u, double v, double z) const {
   double x = (u - cx) / fx, y = (v - cy) / fy;
-  // In range before the casts (a NaN or huge coordinate fails the comparisons).
+  // The range check comes first: it rejects NaN and out-of-range coordinates, for which the
+  // integer casts below are undefined.
   if (pixel_rays && u >= 0.0 && v >= 0.0 && u < width && v < height) {
     const int iu = static_cast<int>(u), iv = static_cast<int>(v);
     const PixelRays& t = *pixel_rays;

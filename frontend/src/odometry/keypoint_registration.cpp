@@ -76,12 +76,12 @@ double MedianPairDistance(const std::vector<Eigen::Vector3d>& points_reference,
 }
 
 // ICP on the depth clouds from the RANSAC pose. The result keeps the RANSAC estimate and its
-// information when ICP fails, or when it both moved far from RANSAC's pose (3 inlier thresholds,
-// 0.05 rad) and RANSAC's inlier pairs no longer agree with it (their median distance under the ICP
-// pose above the inlier threshold): a lock onto a wrong surface does both. Over long baselines the
-// keypoints' depth noise (~z^2) makes RANSAC's pose coarse, several centimetres at a few metres,
-// and ICP moves far from it to the right pose, with the inliers still agreeing; on blurred real
-// frames the inliers' 3D points are poor while ICP stays near.
+// information when ICP fails, or when ICP's pose is both far from RANSAC's (more than 3 inlier
+// thresholds or 0.05 rad) and rejected by RANSAC's inlier pairs (their median distance under it
+// above the inlier threshold): a lock onto a wrong surface does both. A far ICP pose that the
+// inliers accept is kept, because RANSAC's pose is coarse over long baselines (keypoint depth
+// noise ~z^2); a near one is kept even when the inliers' 3D points are poor (blurred frames).
+// docs/frontend_pipeline.md, "When ICP's pose is kept", has the measurements.
 void RefineWithIcp(ProcessedFrame& reference, ProcessedFrame& current,
                    const OdometryOptions& options,
                    const std::vector<Eigen::Vector3d>& inliers_reference,

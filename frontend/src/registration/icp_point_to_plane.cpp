@@ -19,6 +19,7 @@
 #include <opencv2/core/utility.hpp>
 
 #include "cairn/graph/error.h"
+#include "skew.h"
 
 // Perturbation convention (the one the backend's RelativePose3Residual reads an information with):
 // T_target_source = T_hat * delta, delta = Pose3(Exp(omega), dt), tangent [dt, omega], so delta is
@@ -348,12 +349,6 @@ NormalEquations Linearize(const std::vector<Correspondence>& pairs, const Pose3&
   return equations;
 }
 
-Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
-  return m;
-}
-
 // The normal equations in a unit-free tangent [u, phi]: u the translation of the centroid c of the
 // associated source points, phi the rotation about c times their RMS radius L, so that every
 // direction is a point displacement in metres and the eigenvalues compare across directions
@@ -370,7 +365,7 @@ UnitFreeEquations ToUnitFree(const NormalEquations& equations) {
   const double radius_sq = equations.sum_p_sq / count - centroid.squaredNorm();
   const double radius = radius_sq > 0.0 ? std::sqrt(radius_sq) : 1.0;
   UnitFreeEquations unit_free;
-  unit_free.A.topRightCorner<3, 3>() = Skew(centroid) / radius;
+  unit_free.A.topRightCorner<3, 3>() = internal::Skew(centroid) / radius;
   unit_free.A.bottomRightCorner<3, 3>() = Eigen::Matrix3d::Identity() / radius;
   unit_free.solver.compute(unit_free.A.transpose() * equations.H * unit_free.A / count);
   return unit_free;

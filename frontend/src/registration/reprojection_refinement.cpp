@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 
 #include "cairn/graph/error.h"
+#include "skew.h"
 
 namespace cairn {
 namespace {
@@ -42,12 +43,6 @@ void CheckInput(const ReprojectionPairs& pairs, const Matrix6d& prior_informatio
   require(options.translation_tolerance_m >= 0.0 && options.rotation_tolerance_rad >= 0.0,
           "tolerances must not be negative");
   require(options.min_pairs >= 3, "min_pairs must be at least 3");
-}
-
-Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
-  return m;
 }
 
 struct NormalEquations {
@@ -102,10 +97,10 @@ NormalEquations Linearize(const ReprojectionPairs& pairs, const Pose3& T_a_b,
         options.pixel_sigma * (pairs.keypoint_scale.empty() ? 1.0 : pairs.keypoint_scale[i]);
     const Eigen::Vector3d x_a = T_a_b * p_b;
     Matrix36d J_a;
-    J_a << R, -R * Skew(p_b);
+    J_a << R, -R * internal::Skew(p_b);
     const Eigen::Vector3d x_b = T_b_a * p_a;
     Matrix36d J_b;
-    J_b << -Eigen::Matrix3d::Identity(), Skew(x_b);
+    J_b << -Eigen::Matrix3d::Identity(), internal::Skew(x_b);
     NormalEquations pair;
     if (!AddReprojection(x_a, J_a, p_a, pairs, sigma_px, options.huber_k, &pair) ||
         !AddReprojection(x_b, J_b, p_b, pairs, sigma_px, options.huber_k, &pair))

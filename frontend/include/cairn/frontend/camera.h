@@ -52,7 +52,7 @@ struct PinholeCamera {
   static std::optional<PinholeCamera> TumPreset(const std::string& name);
 };
 
-/// The table of PinholeCamera::pixel_rays and the calibration it was computed for.
+/// A pixel-ray table (PinholeCamera::pixel_rays): the calibration it holds rays for, and the rays.
 struct PinholeCamera::PixelRays {
   PinholeCamera calibration;  // its own pixel_rays empty
   std::vector<float> rays;    // x, y per pixel, row-major

@@ -34,8 +34,8 @@ struct CovisibilityOptions {
 
 /// What the covisibility step did for one new keyframe.
 struct CovisibilityReport {
-  bool ran = false;    // true when the window held keyframes before the predecessor (false for a
-                       // window of 1)
+  bool ran = false;    // the window holds keyframes besides the predecessor (never with a window
+                       // of 1)
   int candidates = 0;  // keyframes of the window within the bounds (the predecessor not counted)
   int accepted = 0;    // registrations that became constraints
   int failed = 0;      // registrations that did not converge or kept too few inliers
