@@ -494,7 +494,7 @@ def tables(results, groups):
             w("")
             staged = [r for r in real if "stages_ms_per_frame" in r]
             if staged:
-                stages = ["detect_intensity", "detect_depth", "cluster", "match", "ransac", "icp",
+                stages = ["depth_time", "detect_intensity", "detect_depth", "cluster", "match", "ransac", "icp",
                           "reprojection", "covisibility", "total"]
                 w("Cairn's stage times on the real frames (ms per frame, mean over the frames of "
                   "the median run; `covisibility` is the new keyframes' registrations to their "

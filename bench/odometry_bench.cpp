@@ -15,8 +15,10 @@
 //                        [--icp-depth-weighting 0|1] [--icp-tolerance T] [--icp-max-iterations N]
 //                        [--synthetic-mode sift|orb|dsig]
 //                        [--trajectory traverse|loop] [--sensor MODEL] [--per-frame FILE] [--cache
-//                        DIR]
+//                        DIR] [--trajectories DIR]
 //
+// --trajectories DIR (real): each method's trajectory of its median run, as a TUM file named
+// SEQUENCE_METHOD.txt in DIR, for plotting or evaluating with other tools.
 // --cache DIR (synthetic): the rendered frames (image, depth, validity, true pose; no object ids,
 // so no recall and no per-frame clusters) are kept in DIR and read from there by later runs, for
 // quick experiments on the drift. The reported figures come from runs without it.
@@ -106,7 +108,8 @@ double CpuMilliseconds() {
 }
 
 nlohmann::json StagesJson(const cairn::OdometryStageTimes& t) {
-  return {{"detect_intensity", t.detect_intensity},
+  return {{"depth_time", t.depth_time},
+          {"detect_intensity", t.detect_intensity},
           {"detect_depth", t.detect_depth},
           {"cluster", t.cluster},
           {"match", t.match},
@@ -119,8 +122,8 @@ nlohmann::json StagesJson(const cairn::OdometryStageTimes& t) {
 }
 
 cairn::OdometryStageTimes Scaled(cairn::OdometryStageTimes t, double factor) {
-  for (double* v : {&t.detect_intensity, &t.detect_depth, &t.cluster, &t.match, &t.ransac, &t.icp,
-                    &t.reprojection, &t.covisibility, &t.total, &t.evaluation})
+  for (double* v : {&t.depth_time, &t.detect_intensity, &t.detect_depth, &t.cluster, &t.match,
+                    &t.ransac, &t.icp, &t.reprojection, &t.covisibility, &t.total, &t.evaluation})
     *v *= factor;
   return t;
 }
@@ -393,7 +396,7 @@ void RunSynthetic(std::size_t frames, const std::string& only_trajectory,
 
 // The real frames of one TUM folder: every method on the same frames, one JSON line each.
 int RunReal(const std::string& folder, int repeats, const std::string& only, double detection_scale,
-            int icp_source_points) {
+            int icp_source_points, const std::string& trajectories_dir) {
   if (!std::filesystem::exists(folder)) {
     std::cerr << "odometry_bench: " << folder
               << " not found (the shared datasets are absent); skipped\n";
@@ -468,6 +471,15 @@ int RunReal(const std::string& folder, int repeats, const std::string& only, dou
           {"repeats", repeats}};
       if (median.stages) line["stages_ms_per_frame"] = StagesJson(*median.stages);
       if (median.keyframes >= 0) line["keyframes"] = median.keyframes;
+      if (!trajectories_dir.empty()) {
+        std::string file =
+            std::filesystem::path(folder).filename().string() + "_" + m.name + ".txt";
+        std::replace(file.begin(), file.end(), ' ', '_');
+        std::filesystem::create_directories(trajectories_dir);
+        const std::string path = (std::filesystem::path(trajectories_dir) / file).string();
+        cairn::WriteTumTrajectory(path, median.trajectory);
+        line["trajectory_file"] = path;
+      }
       std::cout << line.dump() << std::endl;
     }
   } catch (const std::exception& e) {
@@ -489,6 +501,7 @@ int main(int argc, char** argv) {
   std::string only;            // run only the real-frame methods whose name contains this
   std::string only_trajectory, only_sensor;  // synthetic: "traverse" | "loop", a sensor model name
   std::string per_frame_path;                // synthetic: per-frame errors (JSON lines)
+  std::string trajectories_dir;              // real: each method's trajectory (TUM files)
   std::string cache_dir;                     // synthetic: rendered frames kept here
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -512,6 +525,8 @@ int main(int argc, char** argv) {
       per_frame_path = argv[++i];
     else if (a == "--cache" && i + 1 < argc)
       cache_dir = argv[++i];
+    else if (a == "--trajectories" && i + 1 < argc)
+      trajectories_dir = argv[++i];
     else if (a == "--icp-huber" && i + 1 < argc)
       g_icp_huber = std::atof(argv[++i]);
     else if (a == "--icp-boundary" && i + 1 < argc)
@@ -558,7 +573,8 @@ int main(int argc, char** argv) {
   }
   if (!real) return 0;
   for (const std::string& sequence : folders)
-    if (const int code = RunReal(sequence, repeats, only, detection_scale, icp_source_points))
+    if (const int code =
+            RunReal(sequence, repeats, only, detection_scale, icp_source_points, trajectories_dir))
       return code;
   return 0;
 }

@@ -7,7 +7,8 @@ using nlohmann::json;
 
 json StageTimesJson(const OdometryStageTimes& t, double frames) {
   const double n = frames > 0 ? frames : 1.0;
-  return json{{"detect_intensity", t.detect_intensity / n},
+  return json{{"depth_time", t.depth_time / n},
+              {"detect_intensity", t.detect_intensity / n},
               {"detect_depth", t.detect_depth / n},
               {"cluster", t.cluster / n},
               {"match", t.match / n},

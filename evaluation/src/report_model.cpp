@@ -412,8 +412,8 @@ std::vector<std::pair<std::string, double>> StageTimes(const RunData& run) {
   }
   // Pipeline order for the frontend's stages (its JSON writer sorts keys), other stages after
   // them in file order, then the frame total and the evaluation outside it.
-  static const char* const kOrder[] = {"detect_intensity", "detect_depth", "cluster", "match",
-                                       "ransac",           "icp"};
+  static const char* const kOrder[] = {"depth_time", "detect_intensity", "detect_depth", "cluster",
+                                       "match",      "ransac",           "icp"};
   auto rank = [](const std::string& stage) {
     for (std::size_t k = 0; k < std::size(kOrder); ++k) {
       if (stage == kOrder[k]) return k;

@@ -330,6 +330,7 @@ Frame TumRgbdSource::Load(std::size_t index, FrameTruth* truth) const {
 
   Frame f;
   f.timestamp = e.rgb_timestamp;
+  f.depth_time_offset_s = e.depth_timestamp - e.rgb_timestamp;
   f.camera = camera_;
   f.source = rgb_path.string();
   FrameTruth loaded_truth;

@@ -47,6 +47,7 @@ struct OdometryArgs {
   bool chain = false;
   bool no_icp = false;
   bool no_reprojection = false;
+  bool depth_time_compensation = false;
   std::string graph_loss = "none";
   int window = 0;  // 0: CovisibilityOptions' default
   bool quiet = false;
@@ -66,6 +67,7 @@ void RunOdometry(const OdometryArgs& args) {
   if (args.chain) options.covisibility.window_keyframes = 1;
   if (args.no_icp) options.refine_with_icp = false;
   if (args.no_reprojection) options.refine_with_reprojection = false;
+  if (args.depth_time_compensation) options.compensate_depth_time = true;
   VisualOdometry odometry(options);
   evaluation::OdometryRunOptions run_options;
   run_options.max_frames = args.max_frames;
@@ -177,6 +179,9 @@ void AddOdometryCommand(CLI::App& app) {
                 "(frame-to-keyframe odometry; default: the covisibility window, optimised)");
   cmd->add_flag("--no-icp", args->no_icp,
                 "The RANSAC poses as they are, no ICP refinement (to see what ICP adds)");
+  cmd->add_flag("--depth-time-compensation", args->depth_time_compensation,
+                "Move each depth image to its colour image's capture time (depth.txt's stamps) "
+                "with the last inter-frame motion (off by default)");
   cmd->add_flag("--no-reprojection", args->no_reprojection,
                 "No refinement on the keypoints' reprojection errors after ICP (to see what it "
                 "adds)");

@@ -14,6 +14,7 @@
 #include "cairn/datasets/synthetic/trajectories.h"
 #include "cairn/evaluation/recall_observer.h"
 #include "cairn/frontend/depth_clusters.h"
+#include "cairn/frontend/depth_time_compensation.h"
 #include "cairn/frontend/frame_detail_observer.h"
 #include "cairn/frontend/visual_odometry.h"
 #include "cairn/graph/error.h"
@@ -560,6 +561,63 @@ TEST(VisualOdometry, BlurredFrameWithDepthHolesGetsAUsablePoseOrAMarkedFallback)
           << error.angle() * 180.0 / M_PI << " deg off, and no fallback reported";
     }
   }
+}
+
+}  // namespace
+}  // namespace cairn
+
+namespace cairn {
+namespace {
+
+// Depth captured 15 ms before or after the colour image, in the pattern of TUM's fr1/xyz, on a
+// camera moving sideways at 0.3 m/s (4.5 mm between the two captures). Returns the RMS error of
+// the frames' positions relative to frame 6, once the velocity comes from moved depth only: the
+// first frames have no velocity (or one from depth not moved), and the constant offset this gives
+// the whole trajectory (below 5 mm here) is not measured.
+double OffsetDepthRelativeRms(bool compensate, double* depth_time_ms) {
+  synthetic::TrajectoryOptions to;
+  to.frames = 16;
+  to.speed = 0.3;
+  to.wobble = false;
+  const Trajectory truth = synthetic::TraverseTrajectory(6, to);
+  const Pose3 T_step = truth[0].T_world_body.inverse() * truth[1].T_world_body;  // constant
+  OdometryOptions options;
+  options.compensate_depth_time = compensate;
+  VisualOdometry odometry(options);
+  std::vector<Pose3> estimates;
+  *depth_time_ms = 0;
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    const double offset_s = (i % 3 == 1 ? 0.015 : -0.015);
+    const Pose3 T_colour_depth = ScaleMotion(T_step, 1.0 / to.fps, offset_s);
+    synthetic::SimulatedFrame colour = SyntheticFrame(truth[i], synthetic::SensorModel::kNone, 1);
+    const synthetic::SimulatedFrame depth =
+        SyntheticFrame({truth[i].timestamp, truth[i].T_world_body * T_colour_depth},
+                       synthetic::SensorModel::kNone, 1);
+    colour.frame.depth = depth.frame.depth;
+    colour.frame.valid = depth.frame.valid;
+    colour.frame.depth_time_offset_s = offset_s;
+    const OdometryFrameResult r = odometry.Process(colour.frame);
+    *depth_time_ms += r.times.depth_time;
+    estimates.push_back(r.T_world_camera);
+  }
+  double sum_squared = 0;
+  constexpr std::size_t kFirst = 6;
+  for (std::size_t i = kFirst + 1; i < truth.size(); ++i) {
+    const Pose3 T_truth = truth[kFirst].T_world_body.inverse() * truth[i].T_world_body;
+    const Pose3 T_estimate = estimates[kFirst].inverse() * estimates[i];
+    sum_squared += (T_estimate.translation - T_truth.translation).squaredNorm();
+  }
+  return std::sqrt(sum_squared / static_cast<double>(truth.size() - kFirst - 1));
+}
+
+TEST(VisualOdometry, DepthCapturedAtAnotherInstantIsMovedToTheColourImage) {
+  double time_on = 0, time_off = 0;
+  const double on = OffsetDepthRelativeRms(true, &time_on);
+  const double off = OffsetDepthRelativeRms(false, &time_off);
+  EXPECT_LT(on, 1e-3) << "without: " << off;
+  EXPECT_LT(on, 0.3 * off) << "without: " << off;
+  EXPECT_GT(time_on, 0.0);  // the step ran and is timed
+  EXPECT_EQ(time_off, 0.0);
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "frame_extraction.h"
 
+#include "cairn/frontend/depth_time_compensation.h"
 #include "stage_clock.h"
 
 namespace cairn::internal {
@@ -33,7 +34,9 @@ const cv::Mat& FrameExtractor::Foreground(ProcessedFrame& d) const {
   return d.foreground;
 }
 
-ProcessedFrame FrameExtractor::DetectKeypoints(const Frame& frame, OdometryStageTimes* times) {
+ProcessedFrame FrameExtractor::DetectKeypoints(const Frame& frame,
+                                               const std::optional<Pose3>& T_colour_depth,
+                                               OdometryStageTimes* times) {
   ProcessedFrame data;
   // What the later steps read (headers only; the sensor's raw fringe and amplitude images are not
   // kept alive).
@@ -46,7 +49,14 @@ ProcessedFrame FrameExtractor::DetectKeypoints(const Frame& frame, OdometryStage
     prepared_camera_ = frame.camera.WithPixelRays();
   data.frame.camera = *prepared_camera_;
   data.frame.source = frame.source;
-  data.valid = frame.ValidMask();
+  if (T_colour_depth) {  // the moved depth holds the trusted pixels only: no mask needed
+    const auto moving = StageClock::now();
+    data.frame.depth =
+        MoveDepthToColourTime(frame.depth, frame.valid, data.frame.camera, *T_colour_depth);
+    data.frame.valid = cv::Mat();
+    times->depth_time += MillisecondsSince(moving);
+  }
+  data.valid = data.frame.ValidMask();
   if (options_.mode == OdometryMode::kDsig) return data;
   const auto start = StageClock::now();
   // The extra keypoint budget goes to the depth foreground, where the landmark clusters form.
@@ -54,7 +64,7 @@ ProcessedFrame FrameExtractor::DetectKeypoints(const Frame& frame, OdometryStage
                            options_.features.max_features > 0 &&
                            detector_.options().detector != DetectorKind::kOrb;
   const cv::Mat priority = prioritised ? Foreground(data) : cv::Mat();
-  data.features = detector_.Detect(IntensityImage(frame), cv::Mat(), frame.depth, data.valid,
+  data.features = detector_.Detect(IntensityImage(frame), cv::Mat(), data.frame.depth, data.valid,
                                    data.frame.camera, priority);
   times->detect_intensity = MillisecondsSince(start);
   if (!options_.use_clusters)

@@ -15,7 +15,10 @@ class FrameExtractor {
 
   /// The frame's value with its intensity keypoints (none in mode dsig); with use_clusters off,
   /// the keypoint counts in clustering.
-  ProcessedFrame DetectKeypoints(const Frame& frame, OdometryStageTimes* times);
+  /// T_colour_depth: the depth capture's pose in the colour capture's camera frame, when the depth
+  /// is to be moved to the colour image's instant first (MoveDepthToColourTime).
+  ProcessedFrame DetectKeypoints(const Frame& frame, const std::optional<Pose3>& T_colour_depth,
+                                 OdometryStageTimes* times);
   /// Depth keypoints on the foreground's depth grey image and the landmark clusters; once per
   /// frame (nothing when already clustered, with use_clusters off or in mode dsig).
   void ExtractClusters(ProcessedFrame& frame, OdometryStageTimes* times) const;

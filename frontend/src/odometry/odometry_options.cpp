@@ -57,6 +57,7 @@ OdometryStageTimes& OdometryStageTimes::operator+=(const OdometryStageTimes& o) 
   ransac += o.ransac;
   icp += o.icp;
   reprojection += o.reprojection;
+  depth_time += o.depth_time;
   covisibility += o.covisibility;
   total += o.total;
   evaluation += o.evaluation;

@@ -1,6 +1,7 @@
 #include "cairn/frontend/visual_odometry.h"
 
 #include <algorithm>
+#include <cmath>
 #include <deque>
 #include <memory>
 #include <optional>
@@ -8,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "cairn/frontend/depth_time_compensation.h"
 #include "cairn/graph/error.h"
 #include "frame_extraction.h"
 #include "keyframe_rule.h"
@@ -19,6 +21,8 @@ namespace {
 using internal::MillisecondsSince;
 using internal::StageClock;
 using Information = Eigen::Matrix<double, 6, 6>;
+// Inter-frame motions in the velocity that moves a depth image to its colour image's time.
+constexpr std::size_t kDepthTimeMotions = 4;
 
 void CheckFrame(const Frame& frame) {
   const std::string name = frame.source.empty() ? "frame" : "frame " + frame.source;
@@ -56,6 +60,9 @@ struct VisualOdometry::Impl {
   std::deque<std::pair<int, FramePtr>> window;
   FramePtr previous;                                 // the previous frame
   std::optional<Pose3> T_previous_current_velocity;  // last inter-frame motion, for the fallback
+  // The last inter-frame motions with the time each took (s), oldest first, at most
+  // kDepthTimeMotions: the velocity that moves the depth (DepthCapturePose).
+  std::deque<std::pair<Pose3, double>> recent_motions;
   int frames_since_keyframe = 0;
 
   explicit Impl(const OdometryOptions& o) : options(o) {}
@@ -68,8 +75,8 @@ struct VisualOdometry::Impl {
     OdometryFrameResult out;
     out.timestamp = frame.timestamp;
     // 1. Keypoints on the intensity image; 2. depth keypoints and landmark clusters where needed.
-    const FramePtr current =
-        std::make_shared<ProcessedFrame>(extractor.DetectKeypoints(frame, &out.times));
+    const FramePtr current = std::make_shared<ProcessedFrame>(
+        extractor.DetectKeypoints(frame, DepthCapturePose(frame), &out.times));
     if (NeedsClusters()) extractor.ExtractClusters(*current, &out.times);
 
     if (!keyframe) {  // the first frame: the origin and the first keyframe
@@ -101,6 +108,25 @@ struct VisualOdometry::Impl {
     Finish(current, &out, start);
     Notify(*current, reference.get(), reference_id, &to_keyframe, &out);
     return out;
+  }
+
+  // The depth capture's pose in the colour capture's camera frame at the velocity of the last
+  // frames' motion, when the depth is to be moved (offset set, compensation on, a motion known).
+  // Over several frames, because each pose carries the error of its own depth's move: over one
+  // frame, depth offsets that jump by about a frame interval (fr1/xyz) would feed back almost
+  // undamped.
+  std::optional<Pose3> DepthCapturePose(const Frame& frame) const {
+    if (!options.compensate_depth_time || frame.depth_time_offset_s == 0.0 ||
+        !std::isfinite(frame.depth_time_offset_s) || recent_motions.empty())
+      return std::nullopt;
+    Pose3 motion;
+    double interval_s = 0;
+    for (const auto& [T_step, step_s] : recent_motions) {
+      motion = motion * T_step;
+      interval_s += step_s;
+    }
+    if (!(interval_s > 0.0)) return std::nullopt;
+    return ScaleMotion(motion, interval_s, frame.depth_time_offset_s);
   }
 
   bool NeedsClusters() const {
@@ -205,8 +231,12 @@ struct VisualOdometry::Impl {
   }
 
   void Finish(const FramePtr& current, OdometryFrameResult* out, StageClock::time_point start) {
-    if (previous)
+    if (previous) {
       T_previous_current_velocity = previous->T_world_camera.inverse() * current->T_world_camera;
+      recent_motions.emplace_back(*T_previous_current_velocity,
+                                  current->frame.timestamp - previous->frame.timestamp);
+      if (recent_motions.size() > kDepthTimeMotions) recent_motions.pop_front();
+    }
     out->T_world_camera = current->T_world_camera;
     out->clustering = current->clustering;
     out->clusters = LandmarkCount(current->clusters);

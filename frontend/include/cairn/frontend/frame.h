@@ -22,6 +22,9 @@ struct Frame {
   // Per-pixel validity/quality mask CV_8UC1 (255 = the depth is trusted). Empty = every pixel with
   // finite positive depth is valid.
   cv::Mat valid;
+  // When the depth was captured, seconds after `timestamp` (the image's capture; negative:
+  // before). 0 for sensors that capture both at once; TUM's fr1 pairs differ by up to 17 ms.
+  double depth_time_offset_s = 0.0;
   PinholeCamera camera;
 
   // Optional: time-of-flight amplitude CV_32FC1 (sensor units).

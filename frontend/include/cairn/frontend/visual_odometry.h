@@ -109,6 +109,11 @@ struct OdometryOptions {
   // z^2 leaves loose in a 3D fit. The information handed to the keyframe graph stays the prior's.
   bool refine_with_reprojection = true;
   ReprojectionRefinementOptions reprojection;
+  // When set, a depth image captured at another instant than the colour image
+  // (Frame::depth_time_offset_s) is moved to the colour image's instant with the last inter-frame
+  // motion as the velocity (depth_time_compensation.h), before any step reads it. Off by default:
+  // docs/benchmark_notes.md (2026-12-25) has what it gave on the real sequences.
+  bool compensate_depth_time = false;
   DsigOptions dsig;
   bool dsig_fallback = true;  // try dSig when keypoint registration fails (sift / orb)
   RigidRansacOptions dsig_ransac = {0.05, 1000, 0.999, 8};  // grid keypoints are poorly localised
@@ -142,6 +147,7 @@ struct OdometryStageTimes {
   double detect_intensity = 0, detect_depth = 0, cluster = 0, match = 0, ransac = 0, icp = 0,
          total = 0;
   double reprojection = 0;  // the reprojection refinement after ICP (inside `total`)
+  double depth_time = 0;    // moving the depth to the colour image's instant (inside `total`)
   // A new keyframe's registrations to its covisible keyframes (inside `total`; their matching,
   // RANSAC and ICP are counted here, not in match / ransac / icp).
   double covisibility = 0;
