@@ -16,4 +16,7 @@ target_link_libraries(cairn_odometry_bench PRIVATE opencv_rgbd cairn::evaluation
 target_link_libraries(cairn_backend_load_bench PRIVATE cairn::nodes nlohmann_json::nlohmann_json)
 
 # Landmark cluster recall on the synthetic sequences, with the breakdown of the misses.
+# Registration accuracy by baseline on the real frames.
+target_link_libraries(cairn_registration_bench PRIVATE nlohmann_json::nlohmann_json)
+
 target_link_libraries(cairn_cluster_recall_bench PRIVATE cairn::evaluation nlohmann_json::nlohmann_json)

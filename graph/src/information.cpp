@@ -1,5 +1,7 @@
 #include "cairn/graph/information.h"
 
+#include "cairn/graph/pose.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -56,6 +58,37 @@ bool IsPositiveSemiDefinite(const Eigen::Matrix<double, N, N>& m, double relativ
   const auto& eigenvalues = solver.eigenvalues();
   const double scale = eigenvalues.cwiseAbs().maxCoeff();
   return eigenvalues(0) >= -relative_tolerance * scale;
+}
+
+namespace {
+
+using Matrix6 = Eigen::Matrix<double, 6, 6>;
+
+// The inverse of a symmetric PSD matrix (an information's covariance, or a covariance's
+// information); eigenvalues below 1e-12 of the largest are raised to that bound first.
+Matrix6 RegularisedInverse(const Matrix6& information) {
+  const Eigen::SelfAdjointEigenSolver<Matrix6> eigen(0.5 * (information + information.transpose()));
+  const double floor = std::max(1e-12 * eigen.eigenvalues().cwiseAbs().maxCoeff(), 1e-300);
+  const Eigen::Matrix<double, 6, 1> inverse = eigen.eigenvalues().cwiseMax(floor).cwiseInverse();
+  return eigen.eigenvectors() * inverse.asDiagonal() * eigen.eigenvectors().transpose();
+}
+
+}  // namespace
+
+Matrix6 ComposedInformation(const Matrix6& information_ab, const Pose3& T_b_c,
+                            const Matrix6& information_bc) {
+  const Eigen::Matrix3d Rt = T_b_c.rotation_matrix().transpose();
+  const Eigen::Vector3d& t = T_b_c.translation;
+  Eigen::Matrix3d t_cross;
+  t_cross << 0, -t.z(), t.y(), t.z(), 0, -t.x(), -t.y(), t.x(), 0;
+  Matrix6 J = Matrix6::Zero();
+  J.topLeftCorner<3, 3>() = Rt;
+  J.topRightCorner<3, 3>() = -Rt * t_cross;
+  J.bottomRightCorner<3, 3>() = Rt;
+  const Matrix6 covariance =
+      J * RegularisedInverse(information_ab) * J.transpose() + RegularisedInverse(information_bc);
+  Matrix6 information = RegularisedInverse(covariance);
+  return 0.5 * (information + information.transpose());
 }
 
 template bool RepairToPositiveSemiDefinite<3>(Eigen::Matrix<double, 3, 3>&);

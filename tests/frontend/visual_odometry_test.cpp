@@ -8,6 +8,7 @@
 #include <utility>
 
 #include <gtest/gtest.h>
+#include <Eigen/Eigenvalues>
 #include <opencv2/imgproc.hpp>
 
 #include "cairn/datasets/synthetic/sensor_models.h"
@@ -618,6 +619,57 @@ TEST(VisualOdometry, DepthCapturedAtAnotherInstantIsMovedToTheColourImage) {
   EXPECT_LT(on, 0.3 * off) << "without: " << off;
   EXPECT_GT(time_on, 0.0);  // the step ran and is timed
   EXPECT_EQ(time_off, 0.0);
+}
+
+}  // namespace
+}  // namespace cairn
+
+namespace cairn {
+namespace {
+
+// A traverse fast enough that the second frame's registration to the first falls below the
+// keyframe threshold while the first frame's registration does not (the threshold set between the
+// two inlier counts of a run without the chain): the new keyframe is reached through the previous
+// frame, its constraint within 2 mm and 0.1 degree of the truth, with a positive definite
+// information. Without the option, the weak registration itself is the constraint.
+TEST(VisualOdometry, WeakKeyframeLinkGoesThroughThePreviousFrame) {
+  synthetic::TrajectoryOptions to;
+  to.frames = 3;
+  to.speed = 3.0;  // m/s at 30 fps: 10 cm a frame
+  to.wobble = false;
+  const Trajectory truth = synthetic::TraverseTrajectory(6, to);
+  std::vector<synthetic::SimulatedFrame> frames;
+  for (const StampedPose& pose : truth)
+    frames.push_back(SyntheticFrame(pose, synthetic::SensorModel::kNone, 1));
+
+  OdometryOptions probe;
+  probe.keyframe_min_matches = 0;  // both frames registered to frame 0
+  VisualOdometry probing(probe);
+  std::vector<int> inliers;
+  for (const synthetic::SimulatedFrame& f : frames)
+    inliers.push_back(probing.Process(f.frame).inliers);
+  ASSERT_GT(inliers[1], inliers[2] + 20) << "the second frame's registration is not weaker";
+
+  for (const bool via_previous : {true, false}) {
+    OdometryOptions options;
+    options.keyframe_min_matches = (inliers[1] + inliers[2]) / 2;
+    options.weak_keyframe_link_via_previous = via_previous;
+    VisualOdometry odometry(options);
+    std::vector<OdometryFrameResult> out;
+    for (const synthetic::SimulatedFrame& f : frames) out.push_back(odometry.Process(f.frame));
+    EXPECT_FALSE(out[1].is_keyframe);
+    ASSERT_TRUE(out[2].is_keyframe);
+    EXPECT_EQ(out[2].registration,
+              via_previous ? Registration::kPreviousFrame : Registration::kKeyframe);
+    EXPECT_TRUE(out[2].fallback_reason.empty()) << out[2].fallback_reason;
+    ASSERT_EQ(odometry.Keyframes().size(), 2u);
+    const Constraint3& c = *odometry.Keyframes()[1].constraint_from_previous;
+    const Pose3 T_truth = truth[0].T_world_body.inverse() * truth[2].T_world_body;
+    EXPECT_LT((c.T_from_to.translation - T_truth.translation).norm(), 2e-3) << via_previous;
+    EXPECT_LT((T_truth.inverse() * c.T_from_to).angle(), 0.1 * M_PI / 180.0) << via_previous;
+    using Solver = Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>>;
+    EXPECT_GT(Solver(c.information).eigenvalues().minCoeff(), 0.0);
+  }
 }
 
 }  // namespace

@@ -40,9 +40,18 @@ RegistrationResult Register(ProcessedFrame& reference, ProcessedFrame& current,
                             const OdometryOptions& options, OdometryStageTimes* times) {
   if (options.mode == OdometryMode::kDsig)
     return internal::RegisterDsig(reference, current, options, times);
-  RegistrationResult keypoints = internal::RegisterKeypoints(reference, current, options, times);
+  return internal::WithDsigFallback(reference, current,
+                                    internal::RegisterKeypoints(reference, current, options, times),
+                                    options, times);
+}
+
+namespace internal {
+
+RegistrationResult WithDsigFallback(ProcessedFrame& reference, ProcessedFrame& current,
+                                    RegistrationResult keypoints, const OdometryOptions& options,
+                                    OdometryStageTimes* times) {
   if (keypoints.converged() || !options.dsig_fallback) return keypoints;
-  RegistrationResult dsig = internal::RegisterDsig(reference, current, options, times);
+  RegistrationResult dsig = RegisterDsig(reference, current, options, times);
   if (!dsig.converged()) {
     keypoints.message += "; dSig: " + dsig.message;
     return keypoints;
@@ -54,5 +63,7 @@ RegistrationResult Register(ProcessedFrame& reference, ProcessedFrame& current,
   dsig.matches.single = std::move(keypoints.matches.single);
   return dsig;
 }
+
+}  // namespace internal
 
 }  // namespace cairn

@@ -23,4 +23,11 @@ RegistrationResult RegisterKeypoints(ProcessedFrame& reference, ProcessedFrame& 
 RegistrationResult RegisterDsig(ProcessedFrame& reference, ProcessedFrame& current,
                                 const OdometryOptions& options, OdometryStageTimes* times);
 
+/// `keypoints` (RegisterKeypoints' result) when it converged or dSig is off; otherwise dSig's
+/// registration when it converges (the keypoint matching kept for the observers), else `keypoints`
+/// with dSig's message appended.
+RegistrationResult WithDsigFallback(ProcessedFrame& reference, ProcessedFrame& current,
+                                    RegistrationResult keypoints, const OdometryOptions& options,
+                                    OdometryStageTimes* times);
+
 }  // namespace cairn::internal

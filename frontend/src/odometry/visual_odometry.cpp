@@ -11,8 +11,10 @@
 
 #include "cairn/frontend/depth_time_compensation.h"
 #include "cairn/graph/error.h"
+#include "cairn/graph/information.h"
 #include "frame_extraction.h"
 #include "keyframe_rule.h"
+#include "registration_steps.h"
 #include "stage_clock.h"
 
 namespace cairn {
@@ -63,6 +65,9 @@ struct VisualOdometry::Impl {
   // The last inter-frame motions with the time each took (s), oldest first, at most
   // kDepthTimeMotions: the velocity that moves the depth (DepthCapturePose).
   std::deque<std::pair<Pose3, double>> recent_motions;
+  // The previous frame's registration to the keyframe (pose, information) when it was registered
+  // to it and did not become a keyframe; the current frame's, until Finish.
+  std::optional<std::pair<Pose3, Information>> previous_to_keyframe, current_to_keyframe;
   int frames_since_keyframe = 0;
 
   explicit Impl(const OdometryOptions& o) : options(o) {}
@@ -92,7 +97,20 @@ struct VisualOdometry::Impl {
     // again with the registered motion.
     const FramePtr reference = keyframe;
     const int reference_id = keyframes.back().id;
-    RegistrationResult to_keyframe = Register(*reference, *current, options, &out.times);
+    RegistrationResult to_keyframe =
+        options.mode == OdometryMode::kDsig
+            ? Register(*reference, *current, options, &out.times)
+            : internal::RegisterKeypoints(*reference, *current, options, &out.times);
+    // Keypoints that cannot register the keyframe try the previous frame (the nearest view)
+    // before dSig tries the keyframe.
+    std::optional<RegistrationResult> to_previous;
+    if (!to_keyframe.converged() && options.mode != OdometryMode::kDsig) {
+      if (frames_since_keyframe > 0)
+        to_previous = internal::RegisterKeypoints(*previous, *current, options, &out.times);
+      if (!to_previous || !to_previous->converged())
+        to_keyframe = internal::WithDsigFallback(*reference, *current, std::move(to_keyframe),
+                                                 options, &out.times);
+    }
     out.appearance_matched_clusters = to_keyframe.matched_clusters;
     AssociateClustersWithMotion(*reference, *current, options, &to_keyframe, &out.times);
     out.matched_clusters = to_keyframe.matched_clusters;
@@ -104,7 +122,7 @@ struct VisualOdometry::Impl {
     if (to_keyframe.converged())
       AcceptKeyframeRegistration(current, to_keyframe, &out);
     else
-      RegisterWithoutKeyframe(current, to_keyframe, &out);
+      RegisterWithoutKeyframe(current, to_keyframe, std::move(to_previous), &out);
     Finish(current, &out, start);
     Notify(*current, reference.get(), reference_id, &to_keyframe, &out);
     return out;
@@ -149,20 +167,47 @@ struct VisualOdometry::Impl {
     out->refined_by_icp = to_keyframe.refined_by_icp;
     out->refined_by_reprojection = to_keyframe.refined_by_reprojection;
     current->T_world_camera = keyframe->T_world_camera * to_keyframe.T_reference_current;
-    if (internal::NeedsNewKeyframe(to_keyframe, options.keyframe_min_matches))
-      AddKeyframe(current, to_keyframe.T_reference_current, to_keyframe.information, false, out);
-    else
+    if (!internal::NeedsNewKeyframe(to_keyframe, options.keyframe_min_matches)) {
       out->keyframe_id = keyframes.back().id;
+      current_to_keyframe.emplace(to_keyframe.T_reference_current, to_keyframe.information);
+      return;
+    }
+    // A weak link: the previous frame, registered to the keyframe with more matches, and the frame
+    // registered to it may make a stronger chain.
+    if (options.weak_keyframe_link_via_previous && previous != keyframe && previous_to_keyframe) {
+      RegistrationResult to_previous = Register(*previous, *current, options, &out->times);
+      if (to_previous.converged() && to_previous.inliers > to_keyframe.inliers) {
+        const auto& [T_keyframe_previous, information_keyframe_previous] = *previous_to_keyframe;
+        const Pose3 T_keyframe_current = T_keyframe_previous * to_previous.T_reference_current;
+        out->registration = Registration::kPreviousFrame;
+        out->used_dsig = to_previous.used_dsig();
+        CopyDegeneracy(to_previous, out);
+        out->refined_by_icp = to_previous.refined_by_icp;
+        out->refined_by_reprojection = to_previous.refined_by_reprojection;
+        current->T_world_camera = keyframe->T_world_camera * T_keyframe_current;
+        AddKeyframe(current, T_keyframe_current,
+                    ComposedInformation(information_keyframe_previous,
+                                        to_previous.T_reference_current, to_previous.information),
+                    false, out);
+        return;
+      }
+    }
+    AddKeyframe(current, to_keyframe.T_reference_current, to_keyframe.information, false, out);
   }
 
   // Matching against the keyframe failed: register to the previous frame, else take the
   // constant-velocity guess with a weak information; either way the frame becomes a keyframe, its
   // constraint the chain keyframe -> previous -> current.
+  // `keypoints_to_previous`: the keypoint registration to the previous frame when it was tried.
   void RegisterWithoutKeyframe(const FramePtr& current, const RegistrationResult& to_keyframe,
+                               std::optional<RegistrationResult> keypoints_to_previous,
                                OdometryFrameResult* out) {
     const Pose3 T_keyframe_previous = keyframe->T_world_camera.inverse() * previous->T_world_camera;
     RegistrationResult to_previous;
-    if (frames_since_keyframe > 0)
+    if (keypoints_to_previous)
+      to_previous = internal::WithDsigFallback(
+          *previous, *current, std::move(*keypoints_to_previous), options, &out->times);
+    else if (frames_since_keyframe > 0)
       to_previous = Register(*previous, *current, options, &out->times);
     if (to_previous.converged()) {
       out->registration = Registration::kPreviousFrame;
@@ -237,6 +282,7 @@ struct VisualOdometry::Impl {
                                   current->frame.timestamp - previous->frame.timestamp);
       if (recent_motions.size() > kDepthTimeMotions) recent_motions.pop_front();
     }
+    previous_to_keyframe = std::exchange(current_to_keyframe, std::nullopt);
     out->T_world_camera = current->T_world_camera;
     out->clustering = current->clustering;
     out->clusters = LandmarkCount(current->clusters);

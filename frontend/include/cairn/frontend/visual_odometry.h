@@ -115,7 +115,9 @@ struct OdometryOptions {
   // docs/benchmark_notes.md (2026-12-25) has what it gave on the real sequences.
   bool compensate_depth_time = false;
   DsigOptions dsig;
-  bool dsig_fallback = true;  // try dSig when keypoint registration fails (sift / orb)
+  // try dSig when keypoint registration fails (sift / orb): on the keyframe after the keypoints
+  // failed on both the keyframe and the previous frame, then on the previous frame
+  bool dsig_fallback = true;
   RigidRansacOptions dsig_ransac = {0.05, 1000, 0.999, 8};  // grid keypoints are poorly localised
   IcpOptions dsig_icp;                                      // on the downsampled clouds
   int icp_pixel_stride = 4;            // depth pixels sampled for ICP (every n-th row and column)
@@ -123,6 +125,11 @@ struct OdometryOptions {
   int min_landmark_icp_points = 1500;  // fewer landmark points: ICP on the whole depth image
   int min_inliers = 12;                // fewer RANSAC inliers: the registration failed
   int keyframe_min_matches = 60;       // fewer inliers against the keyframe: new keyframe
+  // A frame that becomes a keyframe by keyframe_min_matches (its registration to the keyframe is
+  // weak) is registered to the previous frame too; when that registration has more inliers, the
+  // new keyframe's pose and constraint are the chain keyframe -> previous frame -> frame, with
+  // the two registrations' information composed (graph/information.h, ComposedInformation).
+  bool weak_keyframe_link_via_previous = true;
   // Best-Bin-First leaves visited per query when matching every keypoint against the reference
   // for the registration (the cluster matching keeps matching.flann_checks); 32 gave the same poses
   // as 64 in less time (docs/benchmark_notes.md, 2026-12-13).

@@ -37,6 +37,16 @@ bool RepairToPositiveSemiDefinite(Eigen::Matrix<double, N, N>& m);
 template <int N>
 bool IsPositiveSemiDefinite(const Eigen::Matrix<double, N, N>& m, double relative_tolerance = 1e-9);
 
+struct Pose3;
+
+// The information of T_a_c = T_a_b * T_b_c from those of its two parts (independent errors, first
+// order, the right perturbation of pose.h): covariance_ac = J covariance_ab J^T + covariance_bc
+// with J = [[R_bc^T, -R_bc^T [t_bc]x], [0, R_bc^T]]. A direction an information leaves
+// unconstrained (eigenvalue below 1e-12 of its largest) is unconstrained in the result too.
+Eigen::Matrix<double, 6, 6> ComposedInformation(const Eigen::Matrix<double, 6, 6>& information_ab,
+                                                const Pose3& T_b_c,
+                                                const Eigen::Matrix<double, 6, 6>& information_bc);
+
 extern template bool RepairToPositiveSemiDefinite<3>(Eigen::Matrix<double, 3, 3>&);
 extern template bool RepairToPositiveSemiDefinite<6>(Eigen::Matrix<double, 6, 6>&);
 extern template bool IsPositiveSemiDefinite<3>(const Eigen::Matrix<double, 3, 3>&, double);
