@@ -5,7 +5,8 @@
 
 Reads RESULTS/runs.csv (one line per `cairn optimize` process), the --stats-json files it names,
 RESULTS/incremental_*.md and raw/incremental_*.csv (the replay benchmark), raw/micro.json (Google
-Benchmark) and ceres_report_*.txt (`cairn optimize -v`). Writes RESULTS/results.md (the tables),
+Benchmark), ceres_report_*.txt (`cairn optimize -v`), raw/odometry.jsonl and
+raw/registration.jsonl (the frontend's benchmarks on real frames). Writes RESULTS/results.md (the tables),
 RESULTS/summary.csv (one line per file and objective) and, with --output, the whole report with
 the machine described.
 """
@@ -524,6 +525,34 @@ def tables(results, groups):
                   f"{r['clusters_per_frame']:.1f} | {100 * r['cluster_recall']:.0f} % "
                   f"({100 * r.get('appearance_cluster_recall', r['cluster_recall']):.0f} %) | "
                   f"{100 * r['keypoint_recall']:.0f} % | {r['odometry_ms_per_frame']:.0f} |")
+            w("")
+
+    # 9. Registration accuracy by baseline on the real frames.
+    registration = os.path.join(results, "raw", "registration.jsonl")
+    if os.path.exists(registration):
+        rows = [json.loads(line) for line in open(registration) if line.strip().startswith("{")]
+        if rows:
+            order = {"0-5 deg": 0, "5-10 deg": 1, "10-20 deg": 2, ">20 deg": 3}
+            rows.sort(key=lambda r: (r["sequence"], r["mode"], r["variant"],
+                                     order.get(r["true_rotation"], 9)))
+            w("### Registration accuracy by baseline on real frames (`cairn_registration_bench`)\n")
+            w("Every 10th frame a reference, each of the next 15 frames registered to it (the "
+              "odometry with the reference kept as its keyframe, no covisibility window), until one "
+              "fails; the error of each registration against the ground truth's relative pose, "
+              "binned by the true rotation between the two views. `full` is the default "
+              "(RANSAC, ICP, reprojection refinement); `no-icp`, `no-reprojection` and `ransac` "
+              "leave steps out. These are the constraints the keyframe graph is built from, "
+              "measured apart from the choice of keyframes.\n")
+            w("| sequence | mode | variant | true rotation | registrations | failed | "
+              "translation median / p90 [mm] | rotation median / p90 [deg] |")
+            w("|---|---|---|---|---|---|---|---|")
+            def cell(r, key, digits):  # null when every registration of the bin failed
+                return "-" if r.get(key) is None else f"{r[key]:.{digits}f}"
+            for r in rows:
+                w(f"| {r['sequence']} | {r['mode']} | {r['variant']} | {r['true_rotation']} | "
+                  f"{r['registrations']} | {r['failed']} | "
+                  f"{cell(r, 'translation_mm_median', 1)} / {cell(r, 'translation_mm_p90', 1)} | "
+                  f"{cell(r, 'rotation_deg_median', 2)} / {cell(r, 'rotation_deg_p90', 2)} |")
             w("")
     return md
 

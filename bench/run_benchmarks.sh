@@ -206,6 +206,17 @@ if [[ -x "$odometry_bench" ]]; then
     echo "  odometry benchmark FAILED, see $out/logs/odometry.txt" >&2
 fi
 
+echo "== registration accuracy by baseline on the real frames (cairn_registration_bench)" >&2
+registration_bench="$build/bench/cairn_registration_bench"
+if [[ -x "$registration_bench" ]]; then
+  : >"$out/raw/registration.jsonl"
+  for mode in sift orb; do
+    "$registration_bench" "$datasets/rgbd/tum_fr1_xyz_first37" "$datasets/rgbd/tum_fr1_rpy_first200" --mode "$mode" \
+      >>"$out/raw/registration.jsonl" 2>>"$out/logs/registration.txt" ||
+      echo "  registration benchmark ($mode) FAILED, see $out/logs/registration.txt" >&2
+  done
+fi
+
 echo "$load_start at the start, $(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null || echo '?') at the end" >"$out/loadavg.txt"
 
 report_args=(--results "$out")
