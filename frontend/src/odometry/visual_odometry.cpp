@@ -180,6 +180,8 @@ struct VisualOdometry::Impl {
         const auto& [T_keyframe_previous, information_keyframe_previous] = *previous_to_keyframe;
         const Pose3 T_keyframe_current = T_keyframe_previous * to_previous.T_reference_current;
         out->registration = Registration::kPreviousFrame;
+        out->keypoint_matches = to_previous.keypoint_matches;
+        out->inliers = to_previous.inliers;
         out->used_dsig = to_previous.used_dsig();
         CopyDegeneracy(to_previous, out);
         out->refined_by_icp = to_previous.refined_by_icp;
@@ -211,6 +213,8 @@ struct VisualOdometry::Impl {
       to_previous = Register(*previous, *current, options, &out->times);
     if (to_previous.converged()) {
       out->registration = Registration::kPreviousFrame;
+      out->keypoint_matches = to_previous.keypoint_matches;
+      out->inliers = to_previous.inliers;
       out->used_dsig = to_previous.used_dsig();
       out->fallback_reason = "keyframe: " + to_keyframe.message;
       CopyDegeneracy(to_previous, out);

@@ -187,6 +187,8 @@ struct OdometryFrameResult {
       0;  // against the keyframe, when both have clusters (the frame's weak ones included)
   int appearance_matched_clusters =
       0;  // of those, before the guided pass (= matched_clusters without it)
+  // Of the registration that gave the pose (registration kKeyframe or kPreviousFrame); of the
+  // failed one to the keyframe for kConstantVelocity.
   int keypoint_matches = 0;
   int inliers = 0;
   bool refined_by_icp = false;           // ICP refined the registration that gave the pose
