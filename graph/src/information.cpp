@@ -77,14 +77,14 @@ Matrix6 RegularisedInverse(const Matrix6& information) {
 
 Matrix6 ComposedInformation(const Matrix6& information_ab, const Pose3& T_b_c,
                             const Matrix6& information_bc) {
-  const Eigen::Matrix3d Rt = T_b_c.rotation_matrix().transpose();
+  const Eigen::Matrix3d R_c_b = T_b_c.rotation_matrix().transpose();
   const Eigen::Vector3d& t = T_b_c.translation;
   Eigen::Matrix3d t_cross;
   t_cross << 0, -t.z(), t.y(), t.z(), 0, -t.x(), -t.y(), t.x(), 0;
   Matrix6 J = Matrix6::Zero();
-  J.topLeftCorner<3, 3>() = Rt;
-  J.topRightCorner<3, 3>() = -Rt * t_cross;
-  J.bottomRightCorner<3, 3>() = Rt;
+  J.topLeftCorner<3, 3>() = R_c_b;
+  J.topRightCorner<3, 3>() = -R_c_b * t_cross;
+  J.bottomRightCorner<3, 3>() = R_c_b;
   const Matrix6 covariance =
       J * RegularisedInverse(information_ab) * J.transpose() + RegularisedInverse(information_bc);
   Matrix6 information = RegularisedInverse(covariance);
