@@ -83,8 +83,8 @@ TEST_P(MoveDepth, MatchesTheDepthRenderedAtTheColourPose) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Camera, MoveDepth, ::testing::Values(false, true),
-                         [](const ::testing::TestParamInfo<bool>& info) {
-                           return info.param ? "Fr1WithDistortion" : "Pinhole";
+                         [](const ::testing::TestParamInfo<bool>& camera_param) {
+                           return camera_param.param ? "Fr1WithDistortion" : "Pinhole";
                          });
 
 TEST(MoveDepthToColourTime, IdentityKeepsTheDepthAndUntrustedPixelsAreDropped) {

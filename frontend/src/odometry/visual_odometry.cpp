@@ -48,6 +48,18 @@ void CopyDegeneracy(const RegistrationResult& registration, OdometryFrameResult*
   out->icp_degenerate = registration.icp_degenerate;
 }
 
+// The frame's pose came through its registration to the previous frame: the result reports it.
+void ReportPreviousFrameRegistration(const RegistrationResult& to_previous,
+                                     OdometryFrameResult* out) {
+  out->registration = Registration::kPreviousFrame;
+  out->keypoint_matches = to_previous.keypoint_matches;
+  out->inliers = to_previous.inliers;
+  out->used_dsig = to_previous.used_dsig();
+  CopyDegeneracy(to_previous, out);
+  out->refined_by_icp = to_previous.refined_by_icp;
+  out->refined_by_reprojection = to_previous.refined_by_reprojection;
+}
+
 }  // namespace
 
 struct VisualOdometry::Impl {
@@ -65,8 +77,9 @@ struct VisualOdometry::Impl {
   // The last inter-frame motions with the time each took (s), oldest first, at most
   // kDepthTimeMotions: the velocity that moves the depth (DepthCapturePose).
   std::deque<std::pair<Pose3, double>> recent_motions;
-  // The previous frame's registration to the keyframe (pose, information) when it was registered
-  // to it and did not become a keyframe; the current frame's, until Finish.
+  // The registration to the keyframe (pose, information) of the previous frame, set when that
+  // frame was registered to the keyframe and is not one itself; current_to_keyframe holds the
+  // current frame's until Finish moves it over.
   std::optional<std::pair<Pose3, Information>> previous_to_keyframe, current_to_keyframe;
   int frames_since_keyframe = 0;
 
@@ -128,11 +141,10 @@ struct VisualOdometry::Impl {
     return out;
   }
 
-  // The depth capture's pose in the colour capture's camera frame at the velocity of the last
-  // frames' motion, when the depth is to be moved (offset set, compensation on, a motion known).
-  // Over several frames, because each pose carries the error of its own depth's move: over one
-  // frame, depth offsets that jump by about a frame interval (fr1/xyz) would feed back almost
-  // undamped.
+  // The depth capture's pose in the colour capture's camera frame at the mean velocity of the
+  // last kDepthTimeMotions inter-frame motions, when the depth is to be moved (offset set,
+  // compensation on, a motion known). Several motions, because each pose carries the error of its
+  // own depth's move and one motion would feed that error back into the next move.
   std::optional<Pose3> DepthCapturePose(const Frame& frame) const {
     if (!options.compensate_depth_time || frame.depth_time_offset_s == 0.0 ||
         !std::isfinite(frame.depth_time_offset_s) || recent_motions.empty())
@@ -179,13 +191,7 @@ struct VisualOdometry::Impl {
       if (to_previous.converged() && to_previous.inliers > to_keyframe.inliers) {
         const auto& [T_keyframe_previous, information_keyframe_previous] = *previous_to_keyframe;
         const Pose3 T_keyframe_current = T_keyframe_previous * to_previous.T_reference_current;
-        out->registration = Registration::kPreviousFrame;
-        out->keypoint_matches = to_previous.keypoint_matches;
-        out->inliers = to_previous.inliers;
-        out->used_dsig = to_previous.used_dsig();
-        CopyDegeneracy(to_previous, out);
-        out->refined_by_icp = to_previous.refined_by_icp;
-        out->refined_by_reprojection = to_previous.refined_by_reprojection;
+        ReportPreviousFrameRegistration(to_previous, out);
         current->T_world_camera = keyframe->T_world_camera * T_keyframe_current;
         AddKeyframe(current, T_keyframe_current,
                     ComposedInformation(information_keyframe_previous,
@@ -197,10 +203,10 @@ struct VisualOdometry::Impl {
     AddKeyframe(current, to_keyframe.T_reference_current, to_keyframe.information, false, out);
   }
 
-  // Matching against the keyframe failed: register to the previous frame, else take the
+  // Matching against the keyframe failed: register to the previous frame (starting from
+  // `keypoints_to_previous`, the keypoints' registration to it, when Process ran it), else take the
   // constant-velocity guess with a weak information; either way the frame becomes a keyframe, its
   // constraint the chain keyframe -> previous -> current.
-  // `keypoints_to_previous`: the keypoint registration to the previous frame when it was tried.
   void RegisterWithoutKeyframe(const FramePtr& current, const RegistrationResult& to_keyframe,
                                std::optional<RegistrationResult> keypoints_to_previous,
                                OdometryFrameResult* out) {
@@ -212,14 +218,8 @@ struct VisualOdometry::Impl {
     else if (frames_since_keyframe > 0)
       to_previous = Register(*previous, *current, options, &out->times);
     if (to_previous.converged()) {
-      out->registration = Registration::kPreviousFrame;
-      out->keypoint_matches = to_previous.keypoint_matches;
-      out->inliers = to_previous.inliers;
-      out->used_dsig = to_previous.used_dsig();
+      ReportPreviousFrameRegistration(to_previous, out);
       out->fallback_reason = "keyframe: " + to_keyframe.message;
-      CopyDegeneracy(to_previous, out);
-      out->refined_by_icp = to_previous.refined_by_icp;
-      out->refined_by_reprojection = to_previous.refined_by_reprojection;
       current->T_world_camera = previous->T_world_camera * to_previous.T_reference_current;
       // Information of the chain: the weaker link dominates (a conservative approximation).
       AddKeyframe(current, T_keyframe_previous * to_previous.T_reference_current,

@@ -1,8 +1,7 @@
 #pragma once
-// Depth images taken at another instant than the colour image they are registered to. A Kinect or
-// an OpenNI/ROS driver stamps the two streams separately: the TUM fr1 pairs differ by up to 17 ms,
-// which at 0.3 m/s or 1 rad/s moves the depth by 5 mm or 1 degree against the colour. The depth is
-// moved to the colour image's instant with the camera's motion between the two instants.
+// Depth images taken at another instant than the colour image they are registered to (a Kinect or
+// an OpenNI/ROS driver stamps the two streams separately): the depth is moved to the colour
+// image's instant with the camera's motion between the two instants.
 
 #include <opencv2/core.hpp>
 

@@ -22,8 +22,8 @@ struct Frame {
   // Per-pixel validity/quality mask CV_8UC1 (255 = the depth is trusted). Empty = every pixel with
   // finite positive depth is valid.
   cv::Mat valid;
-  // When the depth was captured, seconds after `timestamp` (the image's capture; negative:
-  // before). 0 for sensors that capture both at once; TUM's fr1 pairs differ by up to 17 ms.
+  // The depth image's capture time minus `timestamp` (the image's capture), seconds; negative:
+  // the depth was captured first. 0 for sensors that capture both at once.
   double depth_time_offset_s = 0.0;
   PinholeCamera camera;
 
