@@ -32,6 +32,7 @@ add_subdirectory(backend)
 add_subdirectory(store)
 add_subdirectory(frontend)
 add_subdirectory(local_mapping)
+add_subdirectory(loop_closure)
 add_subdirectory(datasets)
 add_subdirectory(evaluation)
 add_subdirectory(idl)
@@ -49,8 +50,8 @@ if(CAIRN_BUILD_BENCHMARKS)
 endif()
 
 # ---- exported CMake package: find_package(cairn) gives every module: cairn::graph, cairn::backend,
-# cairn::store, cairn::frontend, cairn::local_mapping, cairn::datasets, cairn::evaluation, cairn::dds,
-# cairn::nodes ----
+# cairn::store, cairn::frontend, cairn::local_mapping, cairn::loop_closure, cairn::datasets,
+# cairn::evaluation, cairn::dds, cairn::nodes ----
 include(CMakePackageConfigHelpers)
 install(EXPORT cairnTargets NAMESPACE cairn:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cairn)
 configure_package_config_file(cmake/cairnConfig.cmake.in

@@ -19,4 +19,7 @@ target_link_libraries(cairn_backend_load_bench PRIVATE cairn::nodes nlohmann_jso
 # Registration accuracy by baseline on the real frames.
 target_link_libraries(cairn_registration_bench PRIVATE nlohmann_json::nlohmann_json)
 
+# Landmark faces: segmentation purity against the simulator's face ids, the seed's two-visit test.
+target_link_libraries(cairn_face_bench PRIVATE cairn::loop_closure nlohmann_json::nlohmann_json)
+
 target_link_libraries(cairn_cluster_recall_bench PRIVATE cairn::evaluation nlohmann_json::nlohmann_json)

@@ -3,9 +3,10 @@
 #   demo      runs Cairn's main job on its built-in data
 #   test      runs every test (Release build)
 #   sanitize  runs the core libraries' test suites under AddressSanitizer + UBSan (graph, backend,
-#             store, frontend, local_mapping, evaluation; skips the slow benchmark-file tests). The datasets suite
-#             is left out: it runs the programs, which would put the whole project under the
-#             sanitizers (its library is built instrumented and exercised by the other suites).
+#             store, frontend, local_mapping, evaluation, loop_closure; skips the slow
+#             benchmark-file tests). The datasets suite is left out: it runs the programs, which
+#             would put the whole project under the sanitizers (its library is built instrumented
+#             and exercised by the other suites).
 #   lint      clang-format check of every C++ file and clang-tidy (.clang-tidy) over the libraries
 #   bench     builds and runs the benchmarks, writing docs/benchmarks.md tables to build/bench-results
 set -euo pipefail
