@@ -12,7 +12,8 @@ PACKAGES=(
   libgfortran-12-dev      # libgfortran.a: OpenBLAS' LAPACK linked into `cairn` (cmake/CairnStaticSolverStack.cmake)
   libopencv-dev libopencv-contrib-dev   # OpenCV 4.6 with contrib (ximgproc, rgbd)
   libopengv-dev           # three-point RANSAC (threept_arun)
-  libnanoflann-dev        # kd-tree for ICP
+  libnanoflann-dev        # kd-trees: ICP, the loop closure's face signatures
+  libigraph-dev           # maximum cliques: the loop closure's face-configuration consistency
   cyclonedds-dev cyclonedds-tools  # Cyclone DDS 0.10 C API and idlc (the DDS nodes)
   libsqlite3-dev          # durable graph storage of the backend service
   libcli11-dev            # argument parsing

@@ -2,7 +2,7 @@
 #   cairn         graph tools (optimize, graph-sim, eval, report, graph-demo): graph, backend,
 #                 evaluation's trajectory parts and the graph simulator of datasets; OpenCV is not
 #                 loaded (docs/programs.md)
-#   cairn-sensor  sensor tools (synth, decode, odometry, landmarks, node, run, demo): + frontend,
+#   cairn-sensor  sensor tools (synth, decode, odometry, landmarks, node, run, demo, loops): + frontend,
 #                 datasets, nodes, OpenCV; `cairn synth ...` execs it
 add_subdirectory(dds)  # cairn::dds, the C++ layer over Cyclone DDS
 add_subdirectory(nodes)  # cairn::nodes, the backend and frontend nodes
@@ -29,7 +29,7 @@ add_executable(cairn-sensor cli/sensor_main.cpp ${CAIRN_CLI_COMMON} cli/synth_co
   cli/decode_command.cpp cli/odometry_command.cpp
   cli/landmarks_command.cpp cli/node_command.cpp cli/shutdown_signals.cpp
   cli/node_frontend_command.cpp cli/run_command.cpp cli/pipeline_command.cpp
-  cli/demo_pipeline_command.cpp)
+  cli/demo_pipeline_command.cpp cli/loops_command.cpp)
 target_link_libraries(cairn-sensor PRIVATE cairn::evaluation cairn::nodes cairn::datasets cairn::frontend cairn::graph CLI11::CLI11
                       nlohmann_json::nlohmann_json Threads::Threads)
 add_dependencies(cairn cairn-sensor)

@@ -25,5 +25,6 @@ void AddNodeCommand(CLI::App& app);           // node_command.cpp (cairn node ba
 void AddNodeFrontendCommand(CLI::App& node);  // node_frontend_command.cpp (`node frontend`)
 void AddRunCommand(CLI::App& app);            // run_command.cpp (both nodes in one process)
 void AddDemoCommand(CLI::App& app);           // demo_pipeline_command.cpp (the end-to-end demo)
+void AddLoopsCommand(CLI::App& app);          // loops_command.cpp (cairn loops eval)
 
 }  // namespace cairn::cli

@@ -16,7 +16,7 @@
 namespace {
 
 constexpr const char* kSensorCommands[] = {"synth", "decode", "odometry", "landmarks",
-                                           "node",  "run",    "demo"};
+                                           "node",  "run",    "demo",     "loops"};
 
 bool IsSensorCommand(const char* name) {
   for (const char* command : kSensorCommands)
@@ -65,5 +65,6 @@ int main(int argc, char** argv) {
   app.add_subcommand("demo",
                      "End-to-end demo: synthetic loop -> nodes over DDS -> trajectory, map, report "
                      "(run `cairn demo --help`)");
+  app.add_subcommand("loops", "Loop closure: `cairn loops eval` (run `cairn loops --help`)");
   return cairn::cli::ParseAndRun(app, argc, argv);
 }

@@ -20,5 +20,6 @@ int main(int argc, char** argv) {
   cairn::cli::AddNodeCommand(app);
   cairn::cli::AddRunCommand(app);
   cairn::cli::AddDemoCommand(app);
+  cairn::cli::AddLoopsCommand(app);
   return cairn::cli::ParseAndRun(app, argc, argv);
 }

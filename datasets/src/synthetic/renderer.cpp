@@ -58,12 +58,13 @@ struct FaceTexture {
   Eigen::Vector3f c0, c1, c2;  // face colour, contrasting colour, speckle colour
   double cell = 0.05;          // metres: noise base cell / checker square / speckle cell
   float grain = 0.22f;         // amplitude of the 3 mm grain
+  float modulation = 1.0f;     // the checker's brightness modulation, scaled (texture contrast)
   std::uint32_t seed = 0;
 };
 
 float Luma(const Eigen::Vector3f& c) { return 0.2126f * c.x() + 0.7152f * c.y() + 0.0722f * c.z(); }
 
-FaceTexture MakeFaceTexture(const Primitive& p, int face) {
+FaceTexture MakeFaceTexture(const Primitive& p, int face, double contrast) {
   FaceTexture t;
   const std::uint32_t seed = face < static_cast<int>(p.face_texture_seeds.size())
                                  ? p.face_texture_seeds[face]
@@ -95,6 +96,12 @@ FaceTexture MakeFaceTexture(const Primitive& p, int face) {
     t.kind = TextureKind::kPlain;
     t.grain = 0.0f;
   }
+  // Weaker texture: the contrasting and speckle colours move towards the face colour.
+  const float c = static_cast<float>(contrast);
+  t.c1 = t.c0 + c * (t.c1 - t.c0);
+  t.c2 = t.c0 + c * (t.c2 - t.c0);
+  t.grain *= c;
+  t.modulation = c;
   switch (t.kind) {
     case TextureKind::kNoise:
       t.cell = 0.015 + 0.03 * r4;
@@ -138,7 +145,7 @@ Eigen::Vector3f EvalTexture(const FaceTexture& t, double s, double u) {
       color = odd ? t.c1 : t.c0;
       if (r < 0.15f) color = 0.5f * (t.c0 + t.c2);
       const float n = ValueNoise(s / (0.5 * t.cell), u / (0.5 * t.cell), t.seed + 7u);
-      color *= 0.8f + 0.4f * n;
+      color *= 1.0f + t.modulation * (0.4f * n - 0.2f);
       break;
     }
     case TextureKind::kSpeckle: {
@@ -238,7 +245,7 @@ std::uint8_t LinearToSrgb8(float linear) {
 }
 
 Eigen::Vector3f FaceAlbedo(const Primitive& primitive, int face, double s, double t) {
-  return EvalTexture(MakeFaceTexture(primitive, face), s, t);
+  return EvalTexture(MakeFaceTexture(primitive, face, 1.0), s, t);
 }
 
 RenderedView RenderView(const Scene& scene, const PinholeCamera& camera,
@@ -500,7 +507,8 @@ RenderedView RenderView(const Scene& scene, const PinholeCamera& camera,
       }
       auto& tex = textures[rec.primitive];
       if (tex.empty())
-        for (int f = 0; f < prim.FaceCount(); ++f) tex.push_back(MakeFaceTexture(prim, f));
+        for (int f = 0; f < prim.FaceCount(); ++f)
+          tex.push_back(MakeFaceTexture(prim, f, scene.texture_contrast));
       const Eigen::Vector3f albedo = EvalTexture(tex[rec.face], s, t);
       const float lambert =
           static_cast<float>(std::max(0.0, -normal.dot(light)));  // light travels along `light`

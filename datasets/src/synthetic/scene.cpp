@@ -517,9 +517,9 @@ Scene ParseSceneJson(const std::string& text, const std::string& name) {
     throw InputError(name + ": not valid JSON: " + e.what());
   }
   if (!root.is_object()) throw InputError(name + ": the scene must be a JSON object");
-  CheckKeys(
-      root, name, "",
-      {"generator", "primitives", "light_direction", "ambient", "seed", "room_size", "comment"});
+  CheckKeys(root, name, "",
+            {"generator", "primitives", "light_direction", "ambient", "texture_contrast", "seed",
+             "room_size", "comment"});
   if (!root.contains("generator") && !root.contains("primitives"))
     throw InputError(name + ": a scene needs \"generator\" or \"primitives\"");
   Scene scene;
@@ -570,6 +570,11 @@ Scene ParseSceneJson(const std::string& text, const std::string& name) {
     scene.ambient = Number(root["ambient"], name, "ambient");
     if (scene.ambient < 0 || scene.ambient > 1) Fail(name, "ambient", "must be in [0, 1]");
   }
+  if (root.contains("texture_contrast")) {
+    scene.texture_contrast = Number(root["texture_contrast"], name, "texture_contrast");
+    if (!(scene.texture_contrast >= 0 && scene.texture_contrast <= 1))
+      Fail(name, "texture_contrast", "must be in [0, 1]");
+  }
   if (root.contains("primitives")) {
     const json& prims = root["primitives"];
     if (!prims.is_array()) Fail(name, "primitives", "must be an array");
@@ -613,6 +618,7 @@ std::string SceneJsonText(const Scene& scene) {
   const auto& l = scene.light_direction_world;
   root["light_direction"] = {l.x(), l.y(), l.z()};
   root["ambient"] = scene.ambient;
+  if (scene.texture_contrast != 1.0) root["texture_contrast"] = scene.texture_contrast;
   if (!scene.generator || first_explicit < scene.primitives.size()) {
     json prims = json::array();
     for (std::size_t i = first_explicit; i < scene.primitives.size(); ++i)

@@ -26,13 +26,13 @@ struct ColourRegionOptions {
   double intensity_weight = 0.25;
   // The segmentation runs on the image resized by this factor, in (0, 1]; the labels come back at
   // full size.
-  double working_scale = 0.5;
+  double working_scale = 0.25;
   // Gaussian smoothing before the gradients, pixels of the working image, >= 0 (0 = none): it keeps
   // surface texture finer than the faces from breaking them up.
-  double blur_sigma_px = 3.0;
+  double blur_sigma_px = 1.5;
   // Boundary threshold on the largest channel's Sobel magnitude (3x3 kernel, channels in 0-255
   // grey levels, so a step of one grey level between neighbours gives 4), > 0.
-  double edge_threshold = 12.0;
+  double edge_threshold = 20.0;
   // Regions smaller than this share of the image are dropped, in [0, 1).
   double min_area_fraction = 0.004;
 };

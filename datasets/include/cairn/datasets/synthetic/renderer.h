@@ -56,6 +56,7 @@ RenderedView RenderView(const Scene& scene, const PinholeCamera& camera,
 // (1.5-5.5 cm squares) or speckle (dots of 2-6 mm on coarse noise), each mixing the face colour
 // with a contrasting second colour, plus a fine grain (3 mm) everywhere so that SIFT finds
 // keypoints.
+// At full texture contrast (Scene::texture_contrast 1).
 Eigen::Vector3f FaceAlbedo(const Primitive& primitive, int face, double s, double t);
 
 // Linear [0, 1] -> 8-bit sRGB.

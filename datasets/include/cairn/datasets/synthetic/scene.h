@@ -86,6 +86,10 @@ struct Scene {
   std::vector<Primitive> primitives;
   Eigen::Vector3d light_direction_world{0.3, -0.5, -0.8};  // direction the light travels
   double ambient = 0.35;
+  // How strongly every face's texture departs from its colour, in [0, 1]: 1 = the full procedural
+  // textures (made for keypoints on rubble), lower = painted or printed surfaces with regions of
+  // nearly uniform colour (what seed 003's faces need), 0 = plain colours with no texture.
+  double texture_contrast = 1.0;
   std::uint64_t seed = 1;
   // Set by GenerateRubbleScene: the options it was generated from. WriteSceneJson then writes the
   // compact {"generator": {...}} form (plus any primitives appended after the generated ones);
@@ -102,7 +106,7 @@ Scene GenerateRubbleScene(const SceneOptions& options);
 //   {
 //     "generator": {"seed": 1, "room_size": 6.0, "boxes": 90, "cylinders": 16, "slabs": 14,
 //                   "debris": 1200},
-//     "light_direction": [0.3, -0.5, -0.8], "ambient": 0.35,
+//     "light_direction": [0.3, -0.5, -0.8], "ambient": 0.35, "texture_contrast": 1.0,
 //     "primitives": [ {"kind": "box" | "cylinder", "role": "box", "position": [x, y, z],
 //                      "rotation_vector": [rx, ry, rz]  (or "quaternion": [qx, qy, qz, qw]),
 //                      "size": [sx, sy, sz], "object_id": 7,

@@ -1,0 +1,66 @@
+#pragma once
+// The loop detector: each new keyframe becomes a place (faces, keypoints, depth cloud), is
+// searched against the earlier places (place_database.h), and each candidate goes through the
+// configuration reasoning (face_configuration.h) and the geometric verification
+// (loop_verification.h). What happened to each candidate is reported, with its reason when it was
+// rejected.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "cairn/frontend/features.h"
+#include "cairn/frontend/frame.h"
+#include "cairn/loop_closure/face_configuration.h"
+#include "cairn/loop_closure/face_extraction.h"
+#include "cairn/loop_closure/loop_verification.h"
+#include "cairn/loop_closure/place_database.h"
+
+namespace cairn {
+
+struct LoopDetectorOptions {
+  FaceExtractionOptions faces;
+  PlaceSearchOptions search;
+  FaceConfigurationOptions configuration;
+  LoopVerificationOptions verification;
+  int cloud_stride_px = 8;  // depth cloud of a place: every 8th pixel and row (4800 at 640x480)
+  // Accept at most one loop per query (the best verified by score).
+  bool best_only = true;
+};
+
+struct LoopCandidateReport {
+  int place_keyframe_id = 0;
+  RobotId place_robot = 0;
+  double votes = 0.0;
+  int matched_query_faces = 0;
+  int consistent_faces = 0;
+  LoopVerification verification;  // rejection "" and accepted: a loop
+};
+
+struct LoopQueryReport {
+  int keyframe_id = 0;
+  FaceExtractionReport faces;
+  std::vector<LoopCandidateReport> candidates;  // best votes first
+  std::vector<Constraint3> loops;               // accepted (at most one with best_only)
+  double faces_ms = 0.0, retrieval_ms = 0.0, verification_ms = 0.0;
+};
+
+class LoopDetector {
+ public:
+  explicit LoopDetector(LoopDetectorOptions options = {});
+
+  /// Makes a place of the keyframe (its frame with colour and depth, its frontend keypoints with
+  /// 3D points, the odometry's pose and the robot's path length so far), looks for loops to
+  /// earlier places, then adds it to the database.
+  LoopQueryReport Process(RobotId robot, int keyframe_id, const Frame& frame,
+                          const FeatureSet& features, const Pose3& T_world_camera,
+                          double path_length_m);
+
+  const PlaceDatabase& Database() const { return database_; }
+  const LoopDetectorOptions& Options() const { return options_; }
+
+ private:
+  LoopDetectorOptions options_;
+  PlaceDatabase database_;
+};
+
+}  // namespace cairn
