@@ -53,7 +53,9 @@ std::pair<int, double> MajorityFace(const cairn::FrameFaces& faces, int label,
 
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+
+int Run(int argc, char** argv) {
   if (argc < 2) {
     std::cerr << "usage: cairn_face_bench TUM_DIR [--every N] [--visits A,B] ...\n";
     return 2;
@@ -219,4 +221,15 @@ int main(int argc, char** argv) {
     std::cout << visits.dump() << "\n";
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return Run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "cairn_face_bench: " << e.what() << "\n";
+    return 1;
+  }
 }

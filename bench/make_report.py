@@ -6,7 +6,8 @@
 Reads RESULTS/runs.csv (one line per `cairn optimize` process), the --stats-json files it names,
 RESULTS/incremental_*.md and raw/incremental_*.csv (the replay benchmark), raw/micro.json (Google
 Benchmark), ceres_report_*.txt (`cairn optimize -v`), raw/odometry.jsonl and
-raw/registration.jsonl (the frontend's benchmarks on real frames). Writes RESULTS/results.md (the tables),
+raw/registration.jsonl (the frontend's benchmarks on real frames), raw/loops.jsonl and
+raw/faces.jsonl (the loop closure). Writes RESULTS/results.md (the tables),
 RESULTS/summary.csv (one line per file and objective) and, with --output, the whole report with
 the machine described.
 """
@@ -553,6 +554,80 @@ def tables(results, groups):
                   f"{r['registrations']} | {r['failed']} | "
                   f"{cell(r, 'translation_mm_median', 1)} / {cell(r, 'translation_mm_p90', 1)} | "
                   f"{cell(r, 'rotation_deg_median', 2)} / {cell(r, 'rotation_deg_p90', 2)} |")
+            w("")
+    # 10. Loop closure.
+    loops = os.path.join(results, "raw", "loops.jsonl")
+    if os.path.exists(loops):
+        rows = [json.loads(line) for line in open(loops) if line.strip().startswith("{")]
+        if rows:
+            w("### Loop closure (`cairn loops eval`, faces against the bag-of-words baseline)\n")
+            w("The frontend's keyframes (SIFT) of each sequence through the loop detector: `faces` "
+              "(landmark faces, seed 003: signature search, configuration reasoning), `bow` "
+              "(OpenCV's BOWKMeansTrainer vocabulary of 500 words, tf-idf, cosine; trained on a "
+              "second synthetic room for the synthetic loops and on the other real sequence for "
+              "the real ones), `both` (their candidates together); the same verification "
+              "(RANSAC, ICP) for all. A true loop: 30 % depth overlap by the true poses and 1.5 m "
+              "of path apart. Loops `*_loop`: once round the corridor and half a lap again; "
+              "`default` is the rubble scene with its full textures, `room` the same scene at 30 % "
+              "texture contrast, `aliasing` two identical groups of objects in two places "
+              "(datasets/synthetic/aliasing.json). Target: precision 100 %, recall >= 80 %, higher "
+              "recall at 100 % precision than `bow`, loops within 2 cm and 1 degree, faces <= 15 "
+              "ms a keyframe, verification <= 30 ms a candidate.\n")
+            w("| sequence | method | keyframes | with a true loop | accepted | true / false | "
+              "precision | recall | recall at 100 % precision | loop error [mm / deg] | "
+              "faces a keyframe | faces / retrieval [ms a keyframe] | verification [ms a "
+              "candidate] |")
+            w("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+            for r in rows:
+                for name, m in r["methods"].items():
+                    truth = r.get("has_ground_truth", False)
+                    err = "-"
+                    if truth and m.get("loop_translation_error_m") is not None:
+                        err = f"{1000 * m['loop_translation_error_m']:.1f} / {m['loop_rotation_error_deg']:.2f}"
+                    t = m["ms_per_keyframe"]
+                    faces = m["faces"]["faces"] / max(1, m["keyframes"])
+                    w(f"| {r['sequence']} | {name} | {m['keyframes']} | "
+                      f"{m.get('queries_with_true_loop', '-')} | {m['accepted']} | "
+                      f"{m.get('true_positives', '-')} / {m.get('false_positives', '-')} | "
+                      f"{100 * m['precision']:.0f} % | {100 * m['recall']:.0f} % | "
+                      f"{100 * m['recall_at_full_precision']:.0f} % | {err} | "
+                      f"{faces if name != 'bow' else 0:.1f} | {t['faces']:.1f} / {t['retrieval']:.1f} | "
+                      f"{m.get('verification_ms_per_candidate', 0):.1f} |")
+            w("")
+    faces_file = os.path.join(results, "raw", "faces.jsonl")
+    if os.path.exists(faces_file):
+        lines = [json.loads(line) for line in open(faces_file) if line.strip().startswith("{")]
+        counts = [l for l in lines if "regions_per_frame" in l]
+        visits = [l for l in lines if "visits" in l]
+        if counts:
+            w("### Landmark faces per frame (`cairn_face_bench`)\n")
+            w("Every 10th (real: 5th) frame; `purity`: the share of a face's pixels on its majority "
+              "true face (synthetic only), `single`: the share of true faces found as one face "
+              "rather than several. The default settings (RGB, threshold 20 at quarter size), and "
+              "the chroma space (CIELab a, b and L / 4) on the real frames.\n")
+            w("| sequence | colour space | regions | faces | not planar | without depth | purity | "
+              "single | ms a frame |")
+            w("|---|---|---|---|---|---|---|---|---|")
+            for l in counts:
+                purity = f"{l['purity']:.2f}" if "purity" in l else "-"
+                single = f"{l['true_faces_with_one_face']:.2f}" if "purity" in l else "-"
+                w(f"| {os.path.basename(l['sequence'].rstrip('/'))} | {l['colour_space']} | "
+                  f"{l['regions_per_frame']:.1f} | {l['faces_per_frame']:.1f} | "
+                  f"{l['not_planar_per_frame']:.1f} | {l['without_depth_per_frame']:.1f} | {purity} | "
+                  f"{single} | {l['ms_median']:.1f} |")
+            w("")
+        if visits:
+            w("The seed's experiment (Tables 1-2) between two visits of one place (frame 0 of the "
+              "loop and the frame one lap later): of the faces of the first visit with a true partner among the "
+              "second's (same majority true face), how many have that partner at the lowest "
+              "combined (colour + shape) disparity, the lowest colour, the lowest shape:\n")
+            w("| sequence | faces (visits) | with a true partner | lowest combined | lowest colour | "
+              "lowest shape |")
+            w("|---|---|---|---|---|---|")
+            for v, c in zip(visits, [l for l in counts if "purity" in l]):
+                w(f"| {os.path.basename(c['sequence'].rstrip('/'))} | {v['faces'][0]} / {v['faces'][1]} | "
+                  f"{v['with_true_partner']} | {v['partner_lowest_combined']} | "
+                  f"{v['partner_lowest_colour']} | {v['partner_lowest_shape']} |")
             w("")
     return md
 

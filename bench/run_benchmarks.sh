@@ -217,6 +217,63 @@ if [[ -x "$registration_bench" ]]; then
   done
 fi
 
+echo "== loop closure: faces, bag of words and both on synthetic loops and the real frames" >&2
+cairn="$build/services/cairn"
+face_bench="$build/bench/cairn_face_bench"
+if [[ -x "$cairn" ]]; then
+  loops="$out/loops"
+  mkdir -p "$loops"
+  # The bag-of-words vocabularies come from sequences other than the evaluated ones: a second
+  # synthetic room (another seed, denser) for the synthetic loops, the other real sequence for
+  # each real one.
+  printf '{"generator": {"seed": 7, "boxes": 120, "slabs": 20, "debris": 1500}, "texture_contrast": 0.3}\n' >"$loops/train.json"
+  printf '{"generator": {"seed": 1}, "texture_contrast": 0.3}\n' >"$loops/room.json"
+  loop_frames=450
+  ((quick)) && loop_frames=200
+  {
+    "$cairn" synth --out "$loops/train" --scene "$loops/train.json" --trajectory loop --frames 150 -q &&
+      "$cairn" loops vocabulary --tum "$loops/train" -o "$loops/vocabulary_synthetic.yml" &&
+      "$cairn" synth --out "$loops/default_loop" --trajectory loop --frames "$loop_frames" --loop-overlap 0.5 -q &&
+      "$cairn" synth --out "$loops/room_loop" --scene "$loops/room.json" --trajectory loop --frames "$loop_frames" --loop-overlap 0.5 -q &&
+      "$cairn" synth --out "$loops/aliasing_loop" --scene "$here/datasets/synthetic/aliasing.json" --trajectory loop --frames "$loop_frames" --loop-overlap 0.5 -q
+  } >>"$out/logs/loops.txt" 2>&1 || echo "  loop-closure sequences FAILED, see $out/logs/loops.txt" >&2
+  : >"$out/raw/loops.jsonl"
+  for name in default_loop room_loop aliasing_loop; do
+    "$cairn" loops eval --tum "$loops/$name" --method faces,bow,both \
+      --vocabulary "$loops/vocabulary_synthetic.yml" --json "$loops/$name.json" -q \
+      >>"$out/logs/loops.txt" 2>&1 && python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); d["sequence"]=sys.argv[2]; print(json.dumps(d))' "$loops/$name.json" "$name" >>"$out/raw/loops.jsonl" ||
+      echo "  loops eval ($name) FAILED, see $out/logs/loops.txt" >&2
+  done
+  if [[ -d "$datasets/rgbd" ]]; then
+    for pair in "tum_fr1_xyz_first37 tum_fr1_rpy_first200" "tum_fr1_rpy_first200 tum_fr1_xyz_first37"; do
+      read -r evaluated trained <<<"$pair"
+      "$cairn" loops vocabulary --tum "$datasets/rgbd/$trained" -o "$loops/vocabulary_$trained.yml" >>"$out/logs/loops.txt" 2>&1 &&
+        "$cairn" loops eval --tum "$datasets/rgbd/$evaluated" --method faces,bow,both \
+          --vocabulary "$loops/vocabulary_$trained.yml" --json "$loops/$evaluated.json" -q >>"$out/logs/loops.txt" 2>&1 &&
+        python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); d["sequence"]=sys.argv[2]; print(json.dumps(d))' "$loops/$evaluated.json" "$evaluated" >>"$out/raw/loops.jsonl" ||
+        echo "  loops eval ($evaluated) FAILED, see $out/logs/loops.txt" >&2
+    done
+  fi
+  if [[ -x "$face_bench" ]]; then
+    # Faces a frame and their purity; the seed's two-visit experiment on the loops (frame 0 and
+    # the frame one lap later, which passes the start again).
+    : >"$out/raw/faces.jsonl"
+    lap=$((loop_frames * 2 / 3))
+    for sequence in "$loops/default_loop" "$loops/room_loop"; do
+      "$face_bench" "$sequence" --every 10 --visits "0,$lap" >>"$out/raw/faces.jsonl" 2>>"$out/logs/loops.txt" ||
+        echo "  face benchmark ($sequence) FAILED, see $out/logs/loops.txt" >&2
+    done
+    if [[ -d "$datasets/rgbd" ]]; then
+      for s in tum_fr1_xyz_first37 tum_fr1_rpy_first200; do
+        for space in rgb chroma; do
+          "$face_bench" "$datasets/rgbd/$s" --every 5 --colour-space "$space" >>"$out/raw/faces.jsonl" 2>>"$out/logs/loops.txt" ||
+            echo "  face benchmark ($s) FAILED, see $out/logs/loops.txt" >&2
+        done
+      done
+    fi
+  fi
+fi
+
 echo "$load_start at the start, $(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null || echo '?') at the end" >"$out/loadavg.txt"
 
 report_args=(--results "$out")

@@ -2,7 +2,7 @@
 # keyframe lifted into 3D with their colour and shape signatures), the place database, candidate
 # search, configuration reasoning and geometric verification into loop constraints. No DDS header:
 # the batch tools and the tests run it without a network; the services put it on the topics.
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc features2d)  # features2d: bag of words
 find_package(nanoflann REQUIRED)  # kd-tree over the faces' signatures
 # Maximum cliques of the face-consistency graph (PCM's search), libigraph-dev. Through pkg-config:
 # Debian's igraph CMake package names the shared BLAS, LAPACK, ARPACK, GLPK, GMP and libxml2 of

@@ -5,6 +5,7 @@
 #include <set>
 
 #include "cairn/evaluation/svg_plot.h"
+#include "cairn/frontend/features.h"
 #include "cairn/frontend/odometry_observer.h"
 #include "cairn/graph/error.h"
 
@@ -107,20 +108,144 @@ std::vector<std::vector<int>> TrueLoops(const std::vector<KeyframeTruth>& keyfra
   return loops;
 }
 
+BowVocabulary TrainVocabulary(FrameSource& source, OdometryMode mode, int every,
+                              const BowTrainingOptions& options) {
+  if (every < 1) throw InputError("vocabulary: every must be >= 1");
+  // The odometry's intensity keypoints: its feature options, the detector its mode names.
+  FeatureOptions features = OdometryOptions::ForMode(mode).features;
+  features.detector = mode == OdometryMode::kOrb ? DetectorKind::kOrb : DetectorKind::kSift;
+  const FeatureDetector detector(features);
+  std::vector<cv::Mat> descriptors;
+  std::size_t index = 0;
+  while (auto frame = source.Next()) {
+    if (index++ % static_cast<std::size_t>(every) != 0) continue;
+    const FeatureSet f =
+        detector.Detect(IntensityImage(*frame), cv::Mat(), frame->depth,
+                        frame->depth.empty() ? cv::Mat() : frame->ValidMask(), frame->camera);
+    if (!f.descriptors.empty()) descriptors.push_back(f.descriptors);
+  }
+  return BowVocabulary::Train(descriptors, options);
+}
+
+namespace {
+
+// One method's figures from its detector's reports and, when there is truth, the true loops.
+LoopMethodResult Summarise(const std::string& method, const std::vector<LoopQueryReport>& queries,
+                           const std::vector<KeyframeTruth>* truths,
+                           const std::vector<std::vector<int>>* true_loops,
+                           const TrueLoopOptions& truth_options) {
+  LoopMethodResult m;
+  m.method = method;
+  m.keyframes = static_cast<int>(queries.size());
+  for (const LoopQueryReport& q : queries) {
+    m.faces_ms += q.faces_ms;
+    m.retrieval_ms += q.retrieval_ms;
+    m.verification_ms += q.verification_ms;
+    m.faces.regions += q.faces.regions;
+    m.faces.dropped_small += q.faces.dropped_small;
+    m.faces.without_depth += q.faces.without_depth;
+    m.faces.not_planar += q.faces.not_planar;
+    m.faces.oblique += q.faces.oblique;
+    m.faces.faces += q.faces.faces;
+    for (const LoopCandidateReport& c : q.candidates) {
+      ++m.candidates;
+      if (!c.verification.accepted) ++m.rejections[c.verification.rejection];
+    }
+    for (const Constraint3& loop : q.loops) {
+      AcceptedLoop a;
+      a.query_keyframe = static_cast<int>(loop.to);
+      a.place_keyframe = static_cast<int>(loop.from);
+      a.T_place_query = loop.T_from_to;
+      for (const LoopCandidateReport& c : q.candidates)
+        if (c.verification.accepted && c.place_keyframe_id == a.place_keyframe)
+          a.score = c.verification.score;
+      m.loops.push_back(a);
+    }
+  }
+  if (m.candidates > 0) m.verification_ms_per_candidate = m.verification_ms / m.candidates;
+  if (m.keyframes > 0) {
+    m.faces_ms /= m.keyframes;
+    m.retrieval_ms /= m.keyframes;
+    m.verification_ms /= m.keyframes;
+  }
+  m.accepted = static_cast<int>(m.loops.size());
+  if (!truths) return m;
+
+  std::map<int, std::size_t> position;
+  for (std::size_t i = 0; i < truths->size(); ++i) position[(*truths)[i].keyframe_id] = i;
+  std::set<int> positives;
+  for (std::size_t j = 0; j < true_loops->size(); ++j)
+    if (!(*true_loops)[j].empty()) positives.insert((*truths)[j].keyframe_id);
+  m.queries_with_true_loop = static_cast<int>(positives.size());
+  double squared_t = 0.0, squared_r = 0.0;
+  for (AcceptedLoop& a : m.loops) {
+    const KeyframeTruth& q = (*truths)[position.at(a.query_keyframe)];
+    const KeyframeTruth& p = (*truths)[position.at(a.place_keyframe)];
+    // Correct: the views overlap by the truth's rule (whatever the path between them).
+    a.correct = DepthOverlap(p, q, truth_options) >= truth_options.min_overlap;
+    const Pose3 truth = p.T_world_camera.inverse() * q.T_world_camera;
+    const Pose3 error = truth.inverse() * a.T_place_query;
+    a.translation_error_m = error.translation.norm();
+    a.rotation_error_deg = RotationAngleDeg(error.rotation);
+    if (*a.correct) {
+      ++m.true_positives;
+      squared_t += *a.translation_error_m * *a.translation_error_m;
+      squared_r += *a.rotation_error_deg * *a.rotation_error_deg;
+    } else {
+      ++m.false_positives;
+    }
+  }
+  if (m.true_positives > 0) {
+    m.loop_translation_error_m = std::sqrt(squared_t / m.true_positives);
+    m.loop_rotation_error_deg = std::sqrt(squared_r / m.true_positives);
+  }
+  auto recall_of = [&](double threshold) {
+    std::set<int> found;
+    for (const AcceptedLoop& a : m.loops)
+      if (a.score >= threshold && *a.correct && positives.count(a.query_keyframe))
+        found.insert(a.query_keyframe);
+    return positives.empty() ? 0.0 : static_cast<double>(found.size()) / positives.size();
+  };
+  m.precision = m.accepted ? static_cast<double>(m.true_positives) / m.accepted : 1.0;
+  m.recall = recall_of(-1e300);
+  std::set<double> thresholds;
+  for (const AcceptedLoop& a : m.loops) thresholds.insert(a.score);
+  for (auto it = thresholds.rbegin(); it != thresholds.rend(); ++it) {
+    int accepted = 0, correct = 0;
+    for (const AcceptedLoop& a : m.loops)
+      if (a.score >= *it) {
+        ++accepted;
+        correct += *a.correct ? 1 : 0;
+      }
+    const PrecisionRecallPoint point{*it, static_cast<double>(correct) / accepted, recall_of(*it)};
+    m.curve.push_back(point);
+    if (point.precision >= 1.0)
+      m.recall_at_full_precision = std::max(m.recall_at_full_precision, point.recall);
+  }
+  return m;
+}
+
+}  // namespace
+
 LoopEvaluation EvaluateLoops(FrameSource& source, const LoopEvaluationOptions& options) {
+  if (options.methods.empty()) throw InputError("loops eval: no method");
   LoopEvaluation out;
   VisualOdometry odometry(OdometryOptions::ForMode(options.mode));
   KeyframeCatcher catcher;
   odometry.AddObserver(&catcher);
-  LoopDetector detector(options.detector);
-  LoopMethodResult faces;
-  faces.method = "faces";
+  std::vector<LoopDetector> detectors;
+  for (LoopRetrieval method : options.methods) {
+    LoopDetectorOptions o = options.detector;
+    o.retrieval = method;
+    detectors.emplace_back(o, method == LoopRetrieval::kFaces ? nullptr : options.vocabulary);
+  }
+  std::vector<std::vector<LoopQueryReport>> queries(detectors.size());
 
   std::vector<KeyframeTruth> truths;
   bool every_keyframe_has_truth = true;
   std::optional<Pose3> previous_true, previous_estimate;
   double true_path = 0.0, estimated_path = 0.0;
-  std::vector<LoopQueryReport> queries;
+  int keyframes = 0;
   const std::size_t total = source.Size();
   while (auto frame = source.Next()) {
     if (options.max_frames && out.frames >= options.max_frames) break;
@@ -142,9 +267,11 @@ LoopEvaluation EvaluateLoops(FrameSource& source, const LoopEvaluationOptions& o
       estimated_path += (result.T_world_camera.translation - previous_estimate->translation).norm();
     previous_estimate = result.T_world_camera;
     if (catcher.caught) {
+      ++keyframes;
       const int id = result.keyframe_id;
-      queries.push_back(
-          detector.Process(0, id, *frame, catcher.features, result.T_world_camera, estimated_path));
+      for (std::size_t d = 0; d < detectors.size(); ++d)
+        queries[d].push_back(detectors[d].Process(0, id, *frame, catcher.features,
+                                                  result.T_world_camera, estimated_path));
       if (true_pose) {
         truths.push_back(MakeKeyframeTruth(id, *frame, *true_pose, true_path, options.truth));
       } else {
@@ -154,103 +281,20 @@ LoopEvaluation EvaluateLoops(FrameSource& source, const LoopEvaluationOptions& o
         every_keyframe_has_truth = false;
       }
     }
-    if (options.progress) options.progress(out.frames, total, queries.size());
+    if (options.progress) options.progress(out.frames, total, static_cast<std::size_t>(keyframes));
   }
   if (out.frames == 0) throw InputError("loops eval: the sequence has no frames");
-  out.keyframes = static_cast<int>(queries.size());
+  out.keyframes = keyframes;
   out.has_truth = every_keyframe_has_truth && !truths.empty();
-
-  faces.keyframes = out.keyframes;
-  for (const LoopQueryReport& q : queries) {
-    faces.faces_ms += q.faces_ms;
-    faces.retrieval_ms += q.retrieval_ms;
-    faces.verification_ms += q.verification_ms;
-    faces.faces.regions += q.faces.regions;
-    faces.faces.dropped_small += q.faces.dropped_small;
-    faces.faces.without_depth += q.faces.without_depth;
-    faces.faces.not_planar += q.faces.not_planar;
-    faces.faces.oblique += q.faces.oblique;
-    faces.faces.faces += q.faces.faces;
-    for (const LoopCandidateReport& c : q.candidates) {
-      ++faces.candidates;
-      if (!c.verification.accepted) ++faces.rejections[c.verification.rejection];
-    }
-    for (const Constraint3& loop : q.loops) {
-      AcceptedLoop a;
-      a.query_keyframe = static_cast<int>(loop.to);
-      a.place_keyframe = static_cast<int>(loop.from);
-      a.T_place_query = loop.T_from_to;
-      for (const LoopCandidateReport& c : q.candidates)
-        if (c.verification.accepted && c.place_keyframe_id == a.place_keyframe)
-          a.score = c.verification.score;
-      faces.loops.push_back(a);
-    }
-  }
-  if (out.keyframes > 0) {
-    faces.faces_ms /= out.keyframes;
-    faces.retrieval_ms /= out.keyframes;
-    faces.verification_ms /= out.keyframes;
-  }
-  faces.accepted = static_cast<int>(faces.loops.size());
-
+  std::vector<std::vector<int>> true_loops;
   if (out.has_truth) {
-    std::map<int, std::size_t> position;
-    for (std::size_t i = 0; i < truths.size(); ++i) position[truths[i].keyframe_id] = i;
-    const std::vector<std::vector<int>> true_loops = TrueLoops(truths, options.truth);
-    std::set<int> positives;
-    for (std::size_t j = 0; j < true_loops.size(); ++j) {
-      out.true_loop_pairs += static_cast<int>(true_loops[j].size());
-      if (!true_loops[j].empty()) positives.insert(truths[j].keyframe_id);
-    }
-    faces.queries_with_true_loop = static_cast<int>(positives.size());
-    double squared_t = 0.0, squared_r = 0.0;
-    for (AcceptedLoop& a : faces.loops) {
-      const KeyframeTruth& q = truths[position.at(a.query_keyframe)];
-      const KeyframeTruth& p = truths[position.at(a.place_keyframe)];
-      // Correct: the views overlap by the truth's rule (whatever the path between them).
-      a.correct = DepthOverlap(p, q, options.truth) >= options.truth.min_overlap;
-      const Pose3 truth = p.T_world_camera.inverse() * q.T_world_camera;
-      const Pose3 error = truth.inverse() * a.T_place_query;
-      a.translation_error_m = error.translation.norm();
-      a.rotation_error_deg = RotationAngleDeg(error.rotation);
-      if (*a.correct) {
-        ++faces.true_positives;
-        squared_t += *a.translation_error_m * *a.translation_error_m;
-        squared_r += *a.rotation_error_deg * *a.rotation_error_deg;
-      } else {
-        ++faces.false_positives;
-      }
-    }
-    if (faces.true_positives > 0) {
-      faces.loop_translation_error_m = std::sqrt(squared_t / faces.true_positives);
-      faces.loop_rotation_error_deg = std::sqrt(squared_r / faces.true_positives);
-    }
-    auto recall_of = [&](double threshold) {
-      std::set<int> found;
-      for (const AcceptedLoop& a : faces.loops)
-        if (a.score >= threshold && *a.correct && positives.count(a.query_keyframe))
-          found.insert(a.query_keyframe);
-      return positives.empty() ? 0.0 : static_cast<double>(found.size()) / positives.size();
-    };
-    faces.precision =
-        faces.accepted ? static_cast<double>(faces.true_positives) / faces.accepted : 1.0;
-    faces.recall = recall_of(-1e300);
-    std::set<double> thresholds;
-    for (const AcceptedLoop& a : faces.loops) thresholds.insert(a.score);
-    for (auto it = thresholds.rbegin(); it != thresholds.rend(); ++it) {
-      int accepted = 0, correct = 0;
-      for (const AcceptedLoop& a : faces.loops)
-        if (a.score >= *it) {
-          ++accepted;
-          correct += *a.correct ? 1 : 0;
-        }
-      PrecisionRecallPoint point{*it, static_cast<double>(correct) / accepted, recall_of(*it)};
-      faces.curve.push_back(point);
-      if (point.precision >= 1.0)
-        faces.recall_at_full_precision = std::max(faces.recall_at_full_precision, point.recall);
-    }
+    true_loops = TrueLoops(truths, options.truth);
+    for (const auto& l : true_loops) out.true_loop_pairs += static_cast<int>(l.size());
   }
-  out.methods.push_back(std::move(faces));
+  for (std::size_t d = 0; d < detectors.size(); ++d)
+    out.methods.push_back(Summarise(ToString(options.methods[d]), queries[d],
+                                    out.has_truth ? &truths : nullptr,
+                                    out.has_truth ? &true_loops : nullptr, options.truth));
   return out;
 }
 

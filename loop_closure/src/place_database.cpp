@@ -45,6 +45,13 @@ struct PlaceDatabase::Impl {
                                              nanoflann::KDTreeSingleIndexAdaptorParams(10))) {}
 };
 
+bool ExcludedAsRecent(const Place& query, const Place& place, const PlaceSearchOptions& options) {
+  if (place.robot != query.robot) return false;
+  return query.keyframe_id - place.keyframe_id <= options.exclude_recent_keyframes ||
+         query.path_length_m - place.path_length_m < options.exclude_recent_path_m ||
+         place.keyframe_id >= query.keyframe_id;
+}
+
 PlaceDatabase::PlaceDatabase() : impl_(std::make_unique<Impl>()) {}
 PlaceDatabase::~PlaceDatabase() = default;
 PlaceDatabase::PlaceDatabase(PlaceDatabase&&) noexcept = default;
@@ -78,12 +85,7 @@ std::vector<PlaceCandidate> PlaceDatabase::Candidates(const Place& query,
   if (options.neighbours_per_face < 1) throw InputError("place search: neighbours_per_face >= 1");
   std::vector<PlaceCandidate> candidates;
   if (impl_->cloud.points.empty()) return candidates;
-  auto excluded = [&](const Place& p) {
-    if (p.robot != query.robot) return false;
-    return query.keyframe_id - p.keyframe_id <= options.exclude_recent_keyframes ||
-           query.path_length_m - p.path_length_m < options.exclude_recent_path_m ||
-           p.keyframe_id >= query.keyframe_id;
-  };
+  auto excluded = [&](const Place& p) { return ExcludedAsRecent(query, p, options); };
   std::map<std::size_t, PlaceCandidate> by_place;
   std::map<std::size_t, std::set<int>> matched_faces;
   const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(options.neighbours_per_face),

@@ -18,6 +18,7 @@ struct SynthArgs {
   int height = 480;
   double speed_mm_s = 15.0;
   double fps = 30.0;
+  double loop_overlap = 0.1;  // loop: share of the lap driven again at the end, in [0, 1]
   bool raw_trajectory = false;
   // TUM file placed inside the scene (datasets' PlaceTrajectory) instead of re-anchored.
   bool place = false;

@@ -67,6 +67,9 @@ void RunSynth(const SynthArgs& args, bool seed_given) {
   topt.frames = args.frames;
   topt.fps = args.fps;
   topt.speed = args.speed_mm_s / 1000.0;
+  if (!(args.loop_overlap >= 0.0 && args.loop_overlap <= 1.0))
+    throw InputError("--loop-overlap must be in [0, 1]");
+  topt.loop_overlap = args.loop_overlap;
   topt.anchor = !args.raw_trajectory && !args.place;
   Trajectory trajectory = MakeTrajectory(args.trajectory, scene.room_size, topt);
   if (trajectory.empty()) throw InputError("--trajectory: no poses");
@@ -144,6 +147,9 @@ void AddSynthCommand(CLI::App& app) {
       ->check(CLI::Range(16, 8192))
       ->capture_default_str();
   cmd->add_option("--speed", args->speed_mm_s, "Traverse speed, mm/s")->capture_default_str();
+  cmd->add_option("--loop-overlap", args->loop_overlap,
+                  "Loop trajectory: share of the lap driven again at the end (its revisit)")
+      ->capture_default_str();
   cmd->add_option("--fps", args->fps,
                   "Frame rate (built-in trajectories; TUM files are thinned to it)")
       ->capture_default_str();

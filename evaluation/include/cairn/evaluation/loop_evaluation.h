@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -58,6 +59,10 @@ std::vector<std::vector<int>> TrueLoops(const std::vector<KeyframeTruth>& keyfra
 
 struct LoopEvaluationOptions {
   OdometryMode mode = OdometryMode::kSift;
+  // The methods evaluated side by side on the same keyframes, each its own detector with
+  // `detector`'s options and its retrieval; kBow and kBoth need `vocabulary`.
+  std::vector<LoopRetrieval> methods = {LoopRetrieval::kFaces};
+  std::shared_ptr<const BowVocabulary> vocabulary;
   LoopDetectorOptions detector;
   TrueLoopOptions truth;
   // Ground truth from this TUM trajectory (nearest stamp within 0.02 s) instead of the source's.
@@ -82,7 +87,7 @@ struct PrecisionRecallPoint {
 };
 
 struct LoopMethodResult {
-  std::string method;  // "faces"
+  std::string method;  // "faces", "bow", "both"
   int keyframes = 0;
   int queries_with_true_loop = 0;  // with truth
   int accepted = 0, true_positives = 0, false_positives = 0;
@@ -90,6 +95,7 @@ struct LoopMethodResult {
   // Over the accepted true loops: RMS translation (m) and rotation (deg) error.
   double loop_translation_error_m = 0.0, loop_rotation_error_deg = 0.0;
   double faces_ms = 0.0, retrieval_ms = 0.0, verification_ms = 0.0;  // per keyframe (mean)
+  double verification_ms_per_candidate = 0.0;
   int candidates = 0;
   std::map<std::string, int> rejections;  // reason -> candidates
   FaceExtractionReport faces;             // summed over the keyframes
@@ -106,6 +112,11 @@ struct LoopEvaluation {
   int true_loop_pairs = 0;
   std::vector<LoopMethodResult> methods;
 };
+
+/// A bag-of-words vocabulary from the keypoints of every `every`-th frame of `source` (the
+/// features of `mode`'s odometry). Throws InputError when the source gives too few descriptors.
+BowVocabulary TrainVocabulary(FrameSource& source, OdometryMode mode, int every,
+                              const BowTrainingOptions& options = {});
 
 /// Runs the evaluation over `source`. Throws InputError when the source yields no frame or
 /// when the ground truth does not cover a keyframe (truth is then dropped only if none at all).

@@ -24,6 +24,10 @@ struct PlaceSearchOptions {
   int max_candidates = 3;    // the best by votes
 };
 
+/// Whether `place` is in the recent past of `query` (same robot, within
+/// exclude_recent_keyframes or exclude_recent_path_m, or not older than it).
+bool ExcludedAsRecent(const Place& query, const Place& place, const PlaceSearchOptions& options);
+
 /// One face correspondence: query face index, place face index, and their comparison.
 struct FaceCorrespondence {
   int query_face = 0;
