@@ -21,5 +21,7 @@ target_link_libraries(cairn_registration_bench PRIVATE nlohmann_json::nlohmann_j
 
 # Landmark faces: segmentation purity against the simulator's face ids, the seed's two-visit test.
 target_link_libraries(cairn_face_bench PRIVATE cairn::loop_closure nlohmann_json::nlohmann_json)
+# Candidate retrieval over 1,000 and 10,000 places.
+target_link_libraries(cairn_place_retrieval_bench PRIVATE cairn::loop_closure)
 
 target_link_libraries(cairn_cluster_recall_bench PRIVATE cairn::evaluation nlohmann_json::nlohmann_json)

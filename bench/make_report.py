@@ -594,6 +594,18 @@ def tables(results, groups):
                       f"{faces if name != 'bow' else 0:.1f} | {t['faces']:.1f} / {t['retrieval']:.1f} | "
                       f"{m.get('verification_ms_per_candidate', 0):.1f} |")
             w("")
+    retrieval = os.path.join(results, "raw", "retrieval.json")
+    if os.path.exists(retrieval):
+        with open(retrieval) as f:
+            data = json.load(f)
+        w("Candidate retrieval over a synthetic place database (`cairn_place_retrieval_bench`, "
+          "Google Benchmark; target <= 5 ms with 1,000 places, <= 20 ms with 10,000):\n")
+        w("| benchmark | what | time per query [ms] |")
+        w("|---|---|---|")
+        for b in data.get("benchmarks", []):
+            unit = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}[b.get("time_unit", "ns")]
+            w(f"| {b['name']} | {b.get('label', '')} | {b['real_time'] * unit:.2f} |")
+        w("")
     faces_file = os.path.join(results, "raw", "faces.jsonl")
     if os.path.exists(faces_file):
         lines = [json.loads(line) for line in open(faces_file) if line.strip().startswith("{")]

@@ -254,6 +254,11 @@ if [[ -x "$cairn" ]]; then
         echo "  loops eval ($evaluated) FAILED, see $out/logs/loops.txt" >&2
     done
   fi
+  retrieval_bench="$build/bench/cairn_place_retrieval_bench"
+  if [[ -x "$retrieval_bench" ]]; then
+    "$retrieval_bench" --benchmark_out="$out/raw/retrieval.json" --benchmark_out_format=json \
+      >>"$out/logs/loops.txt" 2>&1 || echo "  retrieval benchmark FAILED, see $out/logs/loops.txt" >&2
+  fi
   if [[ -x "$face_bench" ]]; then
     # Faces a frame and their purity; the seed's two-visit experiment on the loops (frame 0 and
     # the frame one lap later, which passes the start again).

@@ -150,6 +150,7 @@ LoopMethodResult Summarise(const std::string& method, const std::vector<LoopQuer
     for (const LoopCandidateReport& c : q.candidates) {
       ++m.candidates;
       if (!c.verification.accepted) ++m.rejections[c.verification.rejection];
+      m.candidate_records.push_back({q.keyframe_id, c.place_keyframe_id, c, std::nullopt});
     }
     for (const Constraint3& loop : q.loops) {
       AcceptedLoop a;
@@ -177,6 +178,9 @@ LoopMethodResult Summarise(const std::string& method, const std::vector<LoopQuer
   for (std::size_t j = 0; j < true_loops->size(); ++j)
     if (!(*true_loops)[j].empty()) positives.insert((*truths)[j].keyframe_id);
   m.queries_with_true_loop = static_cast<int>(positives.size());
+  for (CandidateRecord& c : m.candidate_records)
+    c.true_overlap = DepthOverlap((*truths)[position.at(c.place_keyframe)],
+                                  (*truths)[position.at(c.query_keyframe)], truth_options);
   double squared_t = 0.0, squared_r = 0.0;
   for (AcceptedLoop& a : m.loops) {
     const KeyframeTruth& q = (*truths)[position.at(a.query_keyframe)];
@@ -328,6 +332,7 @@ nlohmann::json ToJson(const LoopEvaluation& e) {
     }
     r["ms_per_keyframe"] = {
         {"faces", m.faces_ms}, {"retrieval", m.retrieval_ms}, {"verification", m.verification_ms}};
+    r["verification_ms_per_candidate"] = m.verification_ms_per_candidate;
     r["candidates"] = m.candidates;
     r["rejections"] = m.rejections;
     r["faces"] = {{"regions", m.faces.regions},
@@ -352,6 +357,37 @@ nlohmann::json ToJson(const LoopEvaluation& e) {
     j["methods"][m.method] = r;
   }
   return j;
+}
+
+std::vector<nlohmann::json> CandidateLines(const LoopEvaluation& e) {
+  std::vector<nlohmann::json> lines;
+  for (const LoopMethodResult& m : e.methods)
+    for (const CandidateRecord& c : m.candidate_records) {
+      const LoopCandidateReport& r = c.report;
+      nlohmann::json j{{"method", m.method},
+                       {"query_keyframe", c.query_keyframe},
+                       {"place_keyframe", c.place_keyframe},
+                       {"from_faces", r.from_faces},
+                       {"from_bow", r.from_bow},
+                       {"votes", r.votes},
+                       {"matched_query_faces", r.matched_query_faces},
+                       {"consistent_faces", r.consistent_faces},
+                       {"bow_score", r.bow_score},
+                       {"keypoint_matches", r.verification.keypoint_matches},
+                       {"inliers", r.verification.inliers},
+                       {"icp_rmse_m", r.verification.icp_rmse_m},
+                       {"overlap", r.verification.overlap},
+                       {"accepted", r.verification.accepted},
+                       {"rejection", r.verification.rejection},
+                       {"detail", r.verification.detail},
+                       {"ms",
+                        {{"match", r.verification.match_ms},
+                         {"ransac", r.verification.ransac_ms},
+                         {"icp", r.verification.icp_ms}}}};
+      if (c.true_overlap) j["true_overlap"] = *c.true_overlap;
+      lines.push_back(j);
+    }
+  return lines;
 }
 
 void WritePrecisionRecallSvg(const LoopEvaluation& e, const std::string& path) {

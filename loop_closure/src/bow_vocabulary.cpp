@@ -78,18 +78,17 @@ BowVocabulary BowVocabulary::Train(const std::vector<cv::Mat>& descriptors_per_i
 }
 
 BowVocabulary BowVocabulary::Load(const std::string& path) {
-  cv::FileStorage fs;
-  try {
-    fs.open(path, cv::FileStorage::READ);
-  } catch (const cv::Exception& e) {
-    throw InputError(path + ": not a vocabulary file (" + e.what() + ")");
-  }
-  if (!fs.isOpened()) throw InputError(path + ": cannot open the vocabulary");
   BowVocabulary v;
-  fs["words"] >> v.words_;
-  fs["idf"] >> v.idf_;
   int type = -1;
-  fs["descriptor_type"] >> type;
+  try {
+    cv::FileStorage fs(path, cv::FileStorage::READ);
+    if (!fs.isOpened()) throw InputError(path + ": cannot open the vocabulary");
+    fs["words"] >> v.words_;
+    fs["idf"] >> v.idf_;
+    fs["descriptor_type"] >> type;
+  } catch (const cv::Exception& e) {
+    throw InputError(path + ": not a vocabulary file (" + e.err + ")");
+  }
   v.descriptor_type_ = type;
   if (v.words_.empty() || v.words_.type() != CV_32F)
     throw InputError(path + ": words: missing or not a CV_32F matrix");

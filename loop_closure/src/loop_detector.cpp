@@ -130,7 +130,10 @@ LoopQueryReport LoopDetector::Process(RobotId robot, int keyframe_id, const Fram
     } else {
       // Faces that did not give a transform do not gate the bag of words' candidate either.
       if (!configuration.T_place_query) configuration = FaceConfiguration{};
-      r.verification = VerifyLoop(place, other, configuration, options_.verification);
+      std::unique_ptr<DescriptorIndex>& index = keypoint_indices_[candidate.place];
+      if (!index && !other.features.empty())
+        index = std::make_unique<DescriptorIndex>(PlaceKeypointIndex(other));
+      r.verification = VerifyLoop(place, other, configuration, options_.verification, index.get());
     }
     report.candidates.push_back(std::move(r));
   }
@@ -147,6 +150,7 @@ LoopQueryReport LoopDetector::Process(RobotId robot, int keyframe_id, const Fram
   report.verification_ms = MsSince(t0);
 
   database_.Add(std::move(place));
+  keypoint_indices_.emplace_back();
   if (vocabulary_) bow_vectors_.push_back(bow);
   return report;
 }

@@ -1,14 +1,18 @@
 #include "cairn/loop_closure/loop_verification.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
-
-#include "cairn/frontend/cluster_matching.h"
+#include <optional>
 
 namespace cairn {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
+
+double MsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
 
 std::vector<int> WithDepth(const FeatureSet& features) {
   std::vector<int> subset;
@@ -26,9 +30,14 @@ IcpOptions VerificationIcpOptions() {
   return o;
 }
 
+DescriptorIndex PlaceKeypointIndex(const Place& place) {
+  return DescriptorIndex(place.features, WithDepth(place.features), 32);
+}
+
 LoopVerification VerifyLoop(const Place& query, const Place& place,
                             const FaceConfiguration& configuration,
-                            const LoopVerificationOptions& options) {
+                            const LoopVerificationOptions& options,
+                            const DescriptorIndex* place_index) {
   LoopVerification out;
   auto reject = [&](const std::string& why, const std::string& detail = "") {
     out.rejection = why;
@@ -38,9 +47,11 @@ LoopVerification VerifyLoop(const Place& query, const Place& place,
   if (query.features.empty() || place.features.empty() ||
       query.features.descriptors.type() != place.features.descriptors.type())
     return reject("no comparable keypoints");
+  auto t0 = std::chrono::steady_clock::now();
+  std::optional<DescriptorIndex> own_index;
+  if (!place_index) place_index = &own_index.emplace(PlaceKeypointIndex(place));
   const std::vector<KeypointMatch> matches =
-      MatchKeypoints(query.features, WithDepth(query.features), place.features,
-                     WithDepth(place.features), options.ratio);
+      place_index->Match(query.features, WithDepth(query.features), options.ratio);
   std::vector<Eigen::Vector3d> points_place, points_query;
   const bool gate = configuration.T_place_query && !configuration.single_face;
   for (const KeypointMatch& m : matches) {
@@ -51,12 +62,15 @@ LoopVerification VerifyLoop(const Place& query, const Place& place,
     points_place.push_back(p);
   }
   out.keypoint_matches = static_cast<int>(points_query.size());
+  out.match_ms = MsSince(t0);
   if (out.keypoint_matches < options.min_inliers)
     return reject("too few keypoint matches", std::to_string(out.keypoint_matches) + " of " +
                                                   std::to_string(options.min_inliers));
   RigidRansacOptions ransac = options.ransac;
   ransac.min_inliers = std::max(ransac.min_inliers, options.min_inliers);
+  t0 = std::chrono::steady_clock::now();
   const RigidRansacResult model = EstimateRigidTransformRansac(points_place, points_query, ransac);
+  out.ransac_ms = MsSince(t0);
   if (!model.converged()) return reject("ransac failed", model.message);
   out.inliers = static_cast<int>(model.inliers.size());
   out.score = out.inliers;
@@ -67,8 +81,13 @@ LoopVerification VerifyLoop(const Place& query, const Place& place,
     const Eigen::Vector3d centroid = model.T_a_b * q.centroid_camera;
     const Eigen::Vector3d normal = model.T_a_b.rotation * q.normal_camera;
     const double angle = std::acos(std::clamp(normal.dot(p.normal_camera), -1.0, 1.0)) * 180 / kPi;
-    if ((centroid - p.centroid_camera).norm() <= options.face_agreement_m &&
-        angle <= options.face_agreement_deg)
+    const bool truncated = q.border_fraction > options.truncated_border_fraction ||
+                           p.border_fraction > options.truncated_border_fraction;
+    const double reach = truncated ? options.truncated_face_agreement_m : options.face_agreement_m;
+    if (angle <= options.face_agreement_deg &&
+        std::abs(p.normal_camera.dot(centroid - p.centroid_camera)) <=
+            options.face_plane_distance_m &&
+        (centroid - p.centroid_camera).norm() <= reach)
       ++out.agreeing_faces;
   }
   const int needed =
@@ -78,9 +97,11 @@ LoopVerification VerifyLoop(const Place& query, const Place& place,
                   std::to_string(out.agreeing_faces) + " of " + std::to_string(needed) + " agree");
 
   if (query.cloud_camera.empty() || place.cloud_camera.empty()) return reject("no depth cloud");
+  t0 = std::chrono::steady_clock::now();
   const PointToPlaneTarget target(place.cloud_camera, options.icp.normal_neighbours,
                                   options.icp.boundary_ratio);
   const IcpResult icp = AlignPointToPlane(query.cloud_camera, target, model.T_a_b, options.icp);
+  out.icp_ms = MsSince(t0);
   if (!icp.converged()) return reject("icp failed", icp.message);
   out.icp_rmse_m = icp.rmse_m;
   out.overlap =

@@ -29,6 +29,7 @@ struct LoopsEvalArgs {
   std::string vocabulary;
   std::string json;
   std::string plot;
+  std::string candidates_out;
   std::string intrinsics;
   std::string mode = "sift";
   std::size_t max_frames = 0;
@@ -80,6 +81,12 @@ void RunLoopsEval(const LoopsEvalArgs& args) {
     file.Close();
   }
   if (!args.plot.empty()) evaluation::WritePrecisionRecallSvg(result, args.plot);
+  if (!args.candidates_out.empty()) {
+    CheckedOutputFile file(args.candidates_out);
+    for (const auto& line : evaluation::CandidateLines(result))
+      file.stream() << line.dump() << "\n";
+    file.Close();
+  }
   if (args.quiet) return;
   for (const evaluation::LoopMethodResult& m : result.methods) {
     std::cout << "loops (" << m.method << "): " << result.frames << " frames, " << m.keyframes
@@ -147,6 +154,8 @@ void AddLoopsCommand(CLI::App& app) {
                   "Bag-of-words vocabulary (cairn loops vocabulary) for bow and both");
   cmd->add_option("--json", args->json, "Results as JSON (one object per method under methods)");
   cmd->add_option("--plot", args->plot, "Precision-recall curve (SVG)");
+  cmd->add_option("--candidates-out", args->candidates_out,
+                  "Every candidate with its evidence and decision (JSON lines)");
   cmd->add_option("--intrinsics", args->intrinsics,
                   "fr1, fr2, fr3, ros-default or a camera.json (default: as cairn odometry)");
   cmd->add_option("--mode", args->mode, "The frontend's keypoints: sift or orb")

@@ -81,6 +81,13 @@ struct AcceptedLoop {
   std::optional<double> translation_error_m, rotation_error_deg;  // against the true relative pose
 };
 
+/// One candidate a detector verified (or rejected before verification), for --candidates-out.
+struct CandidateRecord {
+  int query_keyframe = 0, place_keyframe = 0;
+  LoopCandidateReport report;
+  std::optional<double> true_overlap;  // with truth: the depth overlap of the two views
+};
+
 struct PrecisionRecallPoint {
   double threshold = 0.0;  // accept loops with score >= threshold
   double precision = 1.0, recall = 0.0;
@@ -101,6 +108,7 @@ struct LoopMethodResult {
   FaceExtractionReport faces;             // summed over the keyframes
   std::vector<AcceptedLoop> loops;
   std::vector<PrecisionRecallPoint> curve;  // by decreasing threshold
+  std::vector<CandidateRecord> candidate_records;
 };
 
 struct LoopEvaluation {
@@ -123,6 +131,11 @@ BowVocabulary TrainVocabulary(FrameSource& source, OdometryMode mode, int every,
 LoopEvaluation EvaluateLoops(FrameSource& source, const LoopEvaluationOptions& options = {});
 
 nlohmann::json ToJson(const LoopEvaluation& evaluation);
+
+/// One JSON object per candidate of every method (method, query and place keyframes, which
+/// retrieval proposed it, votes, consistent faces, bag-of-words score, inliers, ICP residual,
+/// overlap, accepted or the reason and its details, and with truth the true overlap).
+std::vector<nlohmann::json> CandidateLines(const LoopEvaluation& evaluation);
 
 /// Each method's precision-recall curve with its operating point marked (needs truth).
 void WritePrecisionRecallSvg(const LoopEvaluation& evaluation, const std::string& path);

@@ -83,6 +83,9 @@ class LoopDetector {
   std::shared_ptr<const BowVocabulary> vocabulary_;
   PlaceDatabase database_;
   std::vector<cv::Mat> bow_vectors_;  // per place, when there is a vocabulary
+  // Per place, built the first time it is a candidate (PlaceKeypointIndex): the descriptor
+  // matching is most of a verification's time, building the index most of the matching's.
+  std::vector<std::unique_ptr<DescriptorIndex>> keypoint_indices_;
 };
 
 }  // namespace cairn

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "cairn/frontend/cluster_matching.h"
 #include "cairn/frontend/icp.h"
 #include "cairn/frontend/rigid_ransac.h"
 #include "cairn/graph/constraint.h"
@@ -20,14 +21,20 @@ namespace cairn {
 IcpOptions VerificationIcpOptions();
 
 struct LoopVerificationOptions {
-  float ratio = 0.8F;         // descriptor ratio test
-  double face_gate_m = 0.35;  // keypoint pairs farther apart under the faces' transform: out
+  float ratio = 0.8F;        // descriptor ratio test
+  double face_gate_m = 1.0;  // keypoint pairs farther apart under the faces' transform: out
   RigidRansacOptions ransac{0.03, 1000, 0.999, 20, 1};
   int min_inliers = 20;  // RANSAC inliers to go on
-  // The consistent faces under RANSAC's pose: centroids within this distance and normals within
-  // this angle of their partners; at least min_agreeing_faces of them (capped by their number).
+  // The consistent faces under RANSAC's pose: normals within face_agreement_deg of their
+  // partners', centroids within face_plane_distance_m of the partners' planes and within
+  // face_agreement_m of their centroids (truncated_face_agreement_m when either face touches the
+  // image border: its visible centroid moves with the view); at least min_agreeing_faces of them
+  // (capped by their number).
   double face_agreement_m = 0.25;
+  double truncated_face_agreement_m = 1.0;
+  double face_plane_distance_m = 0.1;
   double face_agreement_deg = 20.0;
+  double truncated_border_fraction = 0.05;
   int min_agreeing_faces = 1;
   IcpOptions icp = VerificationIcpOptions();
   double max_icp_rmse_m = 0.015;
@@ -49,10 +56,19 @@ struct LoopVerification {
   // T_place_query (place point = T * query point) and its information (ICP's), when accepted.
   std::optional<Constraint3> constraint;  // from = place keyframe, to = query keyframe, kind loop
   double score = 0.0;                     // for ranking and precision-recall: RANSAC's inliers
+  double match_ms = 0.0, ransac_ms = 0.0, icp_ms = 0.0;  // the steps' wall times
 };
 
+/// `place_index` (optional): a DescriptorIndex over the place's keypoints with depth
+/// (PlaceKeypointIndex), kept by the caller for the next candidates; without it one is built for
+/// this call.
 LoopVerification VerifyLoop(const Place& query, const Place& place,
                             const FaceConfiguration& configuration,
-                            const LoopVerificationOptions& options = {});
+                            const LoopVerificationOptions& options = {},
+                            const DescriptorIndex* place_index = nullptr);
+
+/// The descriptor index VerifyLoop matches a query against: the place's keypoints with depth,
+/// 32 Best-Bin-First checks a query (as the odometry's registration).
+DescriptorIndex PlaceKeypointIndex(const Place& place);
 
 }  // namespace cairn

@@ -15,13 +15,13 @@ namespace cairn {
 
 struct PlaceSearchOptions {
   FaceMatchOptions face;
-  int neighbours_per_face = 12;  // kd-tree neighbours looked at per query face, >= 1
+  int neighbours_per_face = 30;  // kd-tree neighbours looked at per query face, >= 1
   // The query's own robot: places within this many keyframes or metres of path are not
   // candidates (both apply).
   int exclude_recent_keyframes = 10;
   double exclude_recent_path_m = 1.0;
   int min_face_matches = 2;  // distinct query faces with an accepted match in the place
-  int max_candidates = 3;    // the best by votes
+  int max_candidates = 5;    // the best by votes
 };
 
 /// Whether `place` is in the recent past of `query` (same robot, within
