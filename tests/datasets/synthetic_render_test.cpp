@@ -8,6 +8,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -396,6 +397,69 @@ TEST(SyntheticTrajectory, TumFileIsThinnedAndAnchored) {
   to.anchor = false;
   EXPECT_NEAR(MakeTrajectory(path.string(), 6.0, to)[0].T_world_body.translation.x(), 1.0, 1e-12);
   EXPECT_THROW(MakeTrajectory("/nonexistent/traj.txt", 6.0, to), InputError);
+}
+
+}  // namespace
+}  // namespace cairn::synthetic
+
+namespace cairn::synthetic {
+namespace {
+
+// The spread of the albedo inside each face (the standard deviation of its pixels, averaged
+// over the faces with at least 200 pixels).
+double MeanFaceSpread(const RenderedView& view) {
+  std::map<int, std::vector<cv::Vec3f>> by_face;
+  for (int v = 0; v < view.albedo.rows; ++v)
+    for (int u = 0; u < view.albedo.cols; ++u)
+      if (view.face_ids.at<int>(v, u) > 0)
+        by_face[view.face_ids.at<int>(v, u)].push_back(view.albedo.at<cv::Vec3f>(v, u));
+  double sum = 0.0;
+  int faces = 0;
+  for (const auto& [id, pixels] : by_face) {
+    if (pixels.size() < 200) continue;
+    cv::Scalar mean, sd;
+    cv::meanStdDev(pixels, mean, sd);
+    sum += (sd[0] + sd[1] + sd[2]) / 3.0;
+    ++faces;
+  }
+  return faces ? sum / faces : 0.0;
+}
+
+TEST(SyntheticScene, TextureContrastScalesTheTexturesAndRoundTrips) {
+  Scene scene = GenerateRubbleScene(SceneOptions{});
+  PinholeCamera cam;
+  cam.width = 160;
+  cam.height = 120;
+  cam.fx = cam.fy = 131.25;
+  cam.cx = 79.5;
+  cam.cy = 59.5;
+  TrajectoryOptions to;
+  to.frames = 1;
+  const Pose3 T = TraverseTrajectory(6.0, to).front().T_world_body;
+  const double full = MeanFaceSpread(RenderView(scene, cam, T));
+  scene.texture_contrast = 0.3;
+  const double mild = MeanFaceSpread(RenderView(scene, cam, T));
+  scene.texture_contrast = 0.0;
+  const double plain = MeanFaceSpread(RenderView(scene, cam, T));
+  EXPECT_GT(full, 0.05);
+  EXPECT_LT(mild, 0.5 * full);
+  EXPECT_LT(plain, 1e-4);
+  scene.texture_contrast = 0.3;
+  const Scene back = ParseSceneJson(SceneJsonText(scene), "contrast.json");
+  EXPECT_DOUBLE_EQ(back.texture_contrast, 0.3);
+  EXPECT_THROW(ParseSceneJson(R"({"generator": {"seed": 1}, "texture_contrast": 1.5})", "c.json"),
+               InputError);
+}
+
+TEST(SyntheticScene, EveryShippedSceneFileParses) {
+  int files = 0;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::string(CAIRN_SOURCE_DIR) + "/datasets/synthetic")) {
+    if (entry.path().extension() != ".json") continue;
+    ++files;
+    EXPECT_NO_THROW(ReadSceneJson(entry.path().string())) << entry.path();
+  }
+  EXPECT_GE(files, 5);
 }
 
 }  // namespace

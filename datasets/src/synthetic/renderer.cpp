@@ -58,7 +58,7 @@ struct FaceTexture {
   Eigen::Vector3f c0, c1, c2;  // face colour, contrasting colour, speckle colour
   double cell = 0.05;          // metres: noise base cell / checker square / speckle cell
   float grain = 0.22f;         // amplitude of the 3 mm grain
-  float modulation = 1.0f;     // the checker's brightness modulation, scaled (texture contrast)
+  float modulation = 1.0f;     // checker and speckle brightness modulation (texture contrast)
   std::uint32_t seed = 0;
 };
 
@@ -160,7 +160,8 @@ Eigen::Vector3f EvalTexture(const FaceTexture& t, double s, double u) {
         const double cyp = 0.2 + 0.6 * Unit(Hash3(ix, iy, t.seed + 13u));
         const double rad = 0.18 + 0.22 * Unit(h);
         const double dx = gx - fx - cxp, dy = gy - fy - cyp;
-        if (dx * dx + dy * dy < rad * rad) color = ((h >> 2) & 1u) ? t.c2 : t.c1 * 0.4f;
+        if (dx * dx + dy * dy < rad * rad)
+          color = ((h >> 2) & 1u) ? t.c2 : Eigen::Vector3f(t.c1 * (1.0f - 0.6f * t.modulation));
       }
       break;
     }
