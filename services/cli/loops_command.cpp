@@ -32,6 +32,7 @@ struct LoopsEvalArgs {
   std::string candidates_out;
   std::string intrinsics;
   std::string mode = "sift";
+  std::string colour_space = "rgb";
   std::size_t max_frames = 0;
   bool quiet = false;
 };
@@ -43,6 +44,8 @@ void RunLoopsEval(const LoopsEvalArgs& args) {
   evaluation::LoopEvaluationOptions options;
   options.mode = *OdometryModeFromString(args.mode);  // --mode: IsMember
   options.max_frames = args.max_frames;
+  options.detector.faces.regions.colour_space =
+      *RegionColourSpaceFromString(args.colour_space);  // --colour-space: IsMember
   options.methods.clear();
   std::stringstream list(args.method);
   for (std::string name; std::getline(list, name, ',');) {
@@ -161,6 +164,11 @@ void AddLoopsCommand(CLI::App& app) {
   cmd->add_option("--mode", args->mode, "The frontend's keypoints: sift or orb")
       ->capture_default_str()
       ->check(CLI::IsMember({"sift", "orb"}));
+  cmd->add_option("--colour-space", args->colour_space,
+                  "The faces' colour regions: rgb (seed 003) or chroma (CIELab a, b and a quarter "
+                  "of L, less sensitive to shading)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"rgb", "chroma"}));
   cmd->add_option("--max-frames", args->max_frames, "Stop after N frames (0 = all)");
   cmd->add_flag("--quiet,-q", args->quiet, "No progress and no summary");
   cmd->callback([args]() { RunLoopsEval(*args); });

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace cairn::cli {
 
@@ -19,6 +20,10 @@ struct SynthArgs {
   double speed_mm_s = 15.0;
   double fps = 30.0;
   double loop_overlap = 0.1;  // loop: share of the lap driven again at the end, in [0, 1]
+  // From this frame on (0 = never) the scene is lit by relight_direction and relight_ambient.
+  std::size_t relight_from = 0;
+  std::vector<double> relight_direction = {-0.6, 0.4, -0.5};
+  double relight_ambient = 0.2;
   bool raw_trajectory = false;
   // TUM file placed inside the scene (datasets' PlaceTrajectory) instead of re-anchored.
   bool place = false;

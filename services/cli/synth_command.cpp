@@ -91,6 +91,17 @@ void RunSynth(const SynthArgs& args, bool seed_given) {
   options.camera = SyntheticCamera(args.width, args.height, model);
   options.sensor.model = model;
   options.noise_seed = MixSeed(scene.seed, 0x5E9);
+  if (args.relight_from > 0) {
+    if (args.relight_direction.size() != 3)
+      throw InputError("--relight-direction: three numbers (x, y, z)");
+    Relighting relight;
+    relight.from_frame = args.relight_from;
+    relight.light_direction_world = Eigen::Vector3d(
+        args.relight_direction[0], args.relight_direction[1], args.relight_direction[2]);
+    relight.ambient = args.relight_ambient;
+    options.relight = relight;
+    SceneForFrame(scene, options, relight.from_frame);  // checks the values before rendering
+  }
   const bool draw = !args.quiet && StderrIsTerminal();
   const auto start = std::chrono::steady_clock::now();
   if (draw) {
@@ -147,6 +158,16 @@ void AddSynthCommand(CLI::App& app) {
       ->check(CLI::Range(16, 8192))
       ->capture_default_str();
   cmd->add_option("--speed", args->speed_mm_s, "Traverse speed, mm/s")->capture_default_str();
+  cmd->add_option(
+      "--relight-from", args->relight_from,
+      "From this frame on, another light (a revisit at another time of day; 0 = never)");
+  cmd->add_option("--relight-direction", args->relight_direction,
+                  "The other light's direction of travel (x y z, world frame)")
+      ->expected(3)
+      ->capture_default_str();
+  cmd->add_option("--relight-ambient", args->relight_ambient, "The other light's ambient share")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--loop-overlap", args->loop_overlap,
                   "Loop trajectory: share of the lap driven again at the end (its revisit)")
       ->capture_default_str();

@@ -17,6 +17,7 @@
 
 #include "cairn/datasets/synthetic/renderer.h"
 #include "cairn/datasets/synthetic/scene.h"
+#include "cairn/datasets/synthetic/sequence.h"
 #include "cairn/datasets/synthetic/trajectories.h"
 #include "cairn/graph/error.h"
 
@@ -460,6 +461,41 @@ TEST(SyntheticScene, EveryShippedSceneFileParses) {
     EXPECT_NO_THROW(ReadSceneJson(entry.path().string())) << entry.path();
   }
   EXPECT_GE(files, 5);
+}
+
+}  // namespace
+}  // namespace cairn::synthetic
+
+namespace cairn::synthetic {
+namespace {
+
+TEST(SyntheticSequence, RelightingChangesOnlyTheFramesFromItsFrameOn) {
+  const Scene scene = GenerateRubbleScene(SceneOptions{});
+  TrajectoryOptions to;
+  to.frames = 4;
+  const Trajectory trajectory = TraverseTrajectory(scene.room_size, to);
+  SequenceOptions plain;
+  plain.camera = SyntheticCamera(160, 120, SensorModel::kNone);
+  SequenceOptions relit = plain;
+  Relighting r;
+  r.from_frame = 2;
+  r.light_direction_world = Eigen::Vector3d(-0.6, 0.4, -0.5);
+  r.ambient = 0.2;
+  relit.relight = r;
+  const SyntheticSource a(scene, trajectory, plain), b(scene, trajectory, relit);
+  for (std::size_t i = 0; i < trajectory.size(); ++i) {
+    const SimulatedFrame fa = a.FrameAt(i), fb = b.FrameAt(i);
+    const double difference = cv::norm(fa.frame.image, fb.frame.image, cv::NORM_L1);
+    if (i < r.from_frame)
+      EXPECT_EQ(difference, 0.0) << i;
+    else
+      EXPECT_GT(difference, 1000.0) << i;
+    EXPECT_EQ(cv::norm(fa.frame.depth, fb.frame.depth, cv::NORM_L1), 0.0) << "geometry unchanged";
+  }
+  r.ambient = 1.5;
+  relit.relight = r;
+  EXPECT_THROW(SceneForFrame(scene, relit, 3), InputError);
+  EXPECT_NO_THROW(SceneForFrame(scene, relit, 1)) << "before the change nothing is relit";
 }
 
 }  // namespace

@@ -53,6 +53,19 @@ std::string StampName(double timestamp) {
   return buffer;
 }
 
+Scene SceneForFrame(const Scene& scene, const SequenceOptions& options, std::size_t index) {
+  if (!options.relight || index < options.relight->from_frame) return scene;
+  const Relighting& r = *options.relight;
+  if (!(r.light_direction_world.norm() > 1e-9) || !r.light_direction_world.allFinite())
+    throw InputError("relighting: the light direction must be finite and not zero");
+  if (!(r.ambient >= 0.0 && r.ambient <= 1.0))
+    throw InputError("relighting: ambient must be in [0, 1]");
+  Scene relit = scene;
+  relit.light_direction_world = r.light_direction_world;
+  relit.ambient = r.ambient;
+  return relit;
+}
+
 SequenceStats WriteSequence(const std::string& dir, const Scene& scene,
                             const Trajectory& trajectory, const SequenceOptions& options) {
   if (trajectory.empty()) throw InputError("synth: the trajectory has no poses");
@@ -111,12 +124,15 @@ SequenceStats WriteSequence(const std::string& dir, const Scene& scene,
   // sub; fringes and masks, up (the fringes vary along the rows, much less down the columns).
   SequenceStats stats;
   using Clock = std::chrono::steady_clock;
+  std::optional<Scene> relit;  // the relit scene, made once
   for (std::size_t i = 0; i < trajectory.size(); ++i) {
     const auto t0 = Clock::now();
     cv::Mat visible;
-    const SimulatedFrame simulated =
-        SimulateFrame(scene, options.camera, trajectory[i].T_world_body, trajectory[i].timestamp,
-                      options.sensor, MixSeed(options.noise_seed, i), sl ? &visible : nullptr);
+    if (!relit && options.relight && i >= options.relight->from_frame)
+      relit = SceneForFrame(scene, options, i);
+    const SimulatedFrame simulated = SimulateFrame(
+        relit ? *relit : scene, options.camera, trajectory[i].T_world_body, trajectory[i].timestamp,
+        options.sensor, MixSeed(options.noise_seed, i), sl ? &visible : nullptr);
     const Frame& frame = simulated.frame;
     const auto t1 = Clock::now();
     const std::string stamp = StampName(trajectory[i].timestamp);
@@ -161,9 +177,9 @@ SyntheticSource::SyntheticSource(Scene scene, Trajectory trajectory, SequenceOpt
 SimulatedFrame SyntheticSource::FrameAt(std::size_t i) const {
   if (i >= trajectory_.size())
     throw InputError("SyntheticSource: frame " + std::to_string(i) + " out of range");
-  SimulatedFrame f =
-      SimulateFrame(scene_, options_.camera, trajectory_[i].T_world_body, trajectory_[i].timestamp,
-                    options_.sensor, MixSeed(options_.noise_seed, i));
+  SimulatedFrame f = SimulateFrame(SceneForFrame(scene_, options_, i), options_.camera,
+                                   trajectory_[i].T_world_body, trajectory_[i].timestamp,
+                                   options_.sensor, MixSeed(options_.noise_seed, i));
   f.frame.source = "synthetic/" + StampName(trajectory_[i].timestamp);
   return f;
 }

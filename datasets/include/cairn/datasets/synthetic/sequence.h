@@ -36,13 +36,26 @@ namespace cairn::synthetic {
 // for structured light the rig's camera (DefaultStructuredLightRig) scaled to width x height.
 PinholeCamera SyntheticCamera(int width, int height, SensorModel model);
 
+/// A change of lighting part-way through a sequence (a revisit at another time of day): from frame
+/// `from_frame` on, the scene's light and ambient are replaced.
+struct Relighting {
+  std::size_t from_frame = 0;
+  Eigen::Vector3d light_direction_world{0.3, -0.5, -0.8};  // direction the light travels, != 0
+  double ambient = 0.35;                                   // in [0, 1]
+};
+
 struct SequenceOptions {
   PinholeCamera camera;  // SyntheticCamera(640, 480, ...) by default
   SensorConfig sensor;
   std::uint64_t noise_seed = 1;
+  std::optional<Relighting> relight;  // scene.json holds the lighting of the first frames
   // Called after every frame written (done, total); may be empty.
   std::function<void(std::size_t, std::size_t)> progress;
 };
+
+// The scene as frame `index` sees it: `scene`, relit when options.relight says so. Throws
+// InputError for a zero light direction or an ambient outside [0, 1].
+Scene SceneForFrame(const Scene& scene, const SequenceOptions& options, std::size_t index);
 
 // "%.6f" of a timestamp, as used in the file names.
 std::string StampName(double timestamp);
