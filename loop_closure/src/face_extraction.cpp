@@ -93,6 +93,9 @@ FrameFaces ExtractFaces(const Frame& frame, const FeatureSet* keypoints,
   if (!frame.depth.empty() && frame.depth.size() != frame.image.size())
     throw InputError("faces: " + frame.source +
                      ": the depth image and the colour image differ in size");
+  if (frame.image.empty() || (frame.image.type() != CV_8UC3 && frame.image.type() != CV_8UC1))
+    throw InputError("faces: " + frame.source +
+                     ": the image must be CV_8UC3 (BGR) or CV_8UC1 (grey), and not empty");
   FrameFaces out;
   out.regions = SegmentColourRegions(frame.image, options.regions);
   out.report.regions = out.regions.count;

@@ -221,6 +221,14 @@ TEST(FaceExtractionTest, BadInputIsAnError) {
   EXPECT_THROW(ExtractFaces(frame, nullptr, options), InputError);
   frame.depth = cv::Mat(10, 10, CV_32F, cv::Scalar(1));
   EXPECT_THROW(ExtractFaces(frame), InputError);
+  frame = Render(WallAndRectangle(0.0, 0.0));
+  frame.image.convertTo(frame.image, CV_32FC3);
+  try {
+    ExtractFaces(frame);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("rendered"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
