@@ -94,9 +94,16 @@ TEST(FaceConfigurationTest, RigidlyInconsistentSetGivesNoTransform) {
       EXPECT_FALSE(
           ConsistentPair(v.query.faces[i], v.place.faces[i], v.query.faces[j], v.place.faces[j]))
           << i << " " << j;
+  // The set is rejected: one face survives, as a single-face hypothesis for the keypoints to
+  // confirm, or, when only distinctive faces may propose alone, nothing.
   const FaceConfiguration c = ReasonAboutConfiguration(v.query, v.place, Identity(4));
   EXPECT_EQ(c.consistent.size(), 1U);
-  EXPECT_FALSE(c.T_place_query.has_value()) << "one face, not distinctive enough";
+  EXPECT_TRUE(c.single_face);
+  FaceConfigurationOptions strict;
+  strict.single_face_max_combined = 0.1;
+  const FaceConfiguration none = ReasonAboutConfiguration(v.query, v.place, Identity(4), strict);
+  EXPECT_EQ(none.consistent.size(), 1U);
+  EXPECT_FALSE(none.T_place_query.has_value()) << "one face, not distinctive enough";
 }
 
 TEST(FaceConfigurationTest, OneDistinctiveFaceGivesATransformUpToItsHalfTurn) {

@@ -5,8 +5,8 @@
 // normals, each normal against the baseline between the centroids). The largest mutually
 // consistent set is a maximum clique of the consistency graph (igraph), as Pairwise Consistency
 // Maximisation does for loop edges; its faces give a first transform (Eigen's Umeyama). One
-// distinctive correspondence alone also gives one (the seed: one good pair is enough), up to the
-// half-turn the orientation histogram cannot tell.
+// correspondence alone also gives one (the seed: one good pair is enough), up to the half-turn the
+// orientation histogram cannot tell; verification then does not gate the keypoints by it.
 #include <optional>
 #include <vector>
 
@@ -24,8 +24,11 @@ struct FaceConfigurationOptions {
   double normal_angle_tolerance_deg = 15.0;    // between the two normals of each side
   double baseline_angle_tolerance_deg = 20.0;  // normal against baseline, when the centroids are
   double min_baseline_m = 0.15;                // at least this far apart
-  int min_consistent_faces = 2;            // below it only a distinctive single pair is accepted
-  double single_face_max_combined = 0.12;  // "distinctive": combined disparity at most this
+  int min_consistent_faces = 2;  // below it only a distinctive single pair is accepted
+  // A single consistent face still proposes its transform when its combined disparity is at most
+  // this (0.3 takes every correspondence CompareFaces accepts with its default limits); the
+  // keypoints then confirm it or not (loop_verification.h). Lower = only distinctive faces.
+  double single_face_max_combined = 0.3;
 };
 
 struct FaceConfiguration {
