@@ -269,6 +269,11 @@ def incremental_windows(path):
     return windows
 
 
+def benchmark_ms(b):
+    """A Google Benchmark entry's real time in milliseconds."""
+    return b["real_time"] * {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}[b.get("time_unit", "ns")]
+
+
 def ms(x):
     if x is None:
         return "-"
@@ -463,8 +468,7 @@ def tables(results, groups):
         w("| benchmark | what | time per frame [ms] | frames per second |")
         w("|---|---|---|---|")
         for b in data.get("benchmarks", []):
-            unit = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}[b.get("time_unit", "ns")]
-            per_frame_ms = b["real_time"] * unit
+            per_frame_ms = benchmark_ms(b)
             w(f"| {b['name']} | {b.get('label', '')} | {per_frame_ms:.1f} | "
               f"{1000.0 / per_frame_ms:.1f} |")
         w("")
@@ -603,8 +607,7 @@ def tables(results, groups):
         w("| benchmark | what | time per query [ms] |")
         w("|---|---|---|")
         for b in data.get("benchmarks", []):
-            unit = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}[b.get("time_unit", "ns")]
-            w(f"| {b['name']} | {b.get('label', '')} | {b['real_time'] * unit:.2f} |")
+            w(f"| {b['name']} | {b.get('label', '')} | {benchmark_ms(b):.2f} |")
         w("")
     faces_file = os.path.join(results, "raw", "faces.jsonl")
     if os.path.exists(faces_file):

@@ -111,10 +111,7 @@ std::vector<std::vector<int>> TrueLoops(const std::vector<KeyframeTruth>& keyfra
 BowVocabulary TrainVocabulary(FrameSource& source, OdometryMode mode, int every,
                               const BowTrainingOptions& options) {
   if (every < 1) throw InputError("vocabulary: every must be >= 1");
-  // The odometry's intensity keypoints: its feature options, the detector its mode names.
-  FeatureOptions features = OdometryOptions::ForMode(mode).features;
-  features.detector = mode == OdometryMode::kOrb ? DetectorKind::kOrb : DetectorKind::kSift;
-  const FeatureDetector detector(features);
+  const FeatureDetector detector(OdometryOptions::ForMode(mode).IntensityFeatureOptions());
   std::vector<cv::Mat> descriptors;
   std::size_t index = 0;
   while (auto frame = source.Next()) {

@@ -5,14 +5,14 @@
 #include <cmath>
 #include <optional>
 
+#include "stopwatch.h"
+
 namespace cairn {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 
-double MsSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
+using internal::MsSince;
 
 std::vector<int> WithDepth(const FeatureSet& features) {
   std::vector<int> subset;

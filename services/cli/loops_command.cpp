@@ -67,12 +67,8 @@ void RunLoopsEval(const LoopsEvalArgs& args) {
   }
   if (!args.quiet && StderrIsTerminal()) {
     options.progress = [](std::size_t done, std::size_t total, std::size_t keyframes) {
-      std::ostringstream line;
-      const int width = 30;
-      const int filled = total > 0 ? static_cast<int>(width * done / total) : 0;
-      line << "loops [" << std::string(filled, '#') << std::string(width - filled, '.') << "] "
-           << done << "/" << total << "  " << keyframes << " keyframes";
-      ProgressLine(line.str());
+      ProgressLine(ProgressBar("loops", done, total) + "  " + std::to_string(keyframes) +
+                   " keyframes");
     };
   }
   evaluation::LoopEvaluation result = evaluation::EvaluateLoops(source, options);

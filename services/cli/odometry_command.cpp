@@ -81,10 +81,7 @@ void RunOdometry(const OdometryArgs& args) {
     run_options.progress = [](std::size_t done, std::size_t total, const OdometryFrameResult& r,
                               std::size_t keyframes) {
       std::ostringstream line;
-      const int width = 30;
-      const int filled = total > 0 ? static_cast<int>(width * done / total) : 0;
-      line << "odometry [" << std::string(filled, '#') << std::string(width - filled, '.') << "] "
-           << done << "/" << total << "  " << keyframes << " keyframes  "
+      line << ProgressBar("odometry", done, total) << "  " << keyframes << " keyframes  "
            << static_cast<int>(r.times.total) << " ms/frame";
       ProgressLine(line.str());
     };

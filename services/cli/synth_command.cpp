@@ -109,10 +109,7 @@ void RunSynth(const SynthArgs& args, bool seed_given) {
       const double elapsed =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       std::ostringstream line;
-      const int width = 30;
-      const int filled = static_cast<int>(width * done / total);
-      line << "synth [" << std::string(filled, '#') << std::string(width - filled, '.') << "] "
-           << done << "/" << total << "  " << static_cast<int>(elapsed) << " s";
+      line << ProgressBar("synth", done, total) << "  " << static_cast<int>(elapsed) << " s";
       ProgressLine(line.str());
     };
   }

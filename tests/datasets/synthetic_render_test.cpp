@@ -428,12 +428,7 @@ double MeanFaceSpread(const RenderedView& view) {
 
 TEST(SyntheticScene, TextureContrastScalesTheTexturesAndRoundTrips) {
   Scene scene = GenerateRubbleScene(SceneOptions{});
-  PinholeCamera cam;
-  cam.width = 160;
-  cam.height = 120;
-  cam.fx = cam.fy = 131.25;
-  cam.cx = 79.5;
-  cam.cy = 59.5;
+  const PinholeCamera cam = SyntheticCamera(160, 120, SensorModel::kNone);
   TrajectoryOptions to;
   to.frames = 1;
   const Pose3 T = TraverseTrajectory(6.0, to).front().T_world_body;

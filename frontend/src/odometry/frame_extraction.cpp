@@ -6,14 +6,8 @@
 namespace cairn::internal {
 namespace {
 
-FeatureOptions DetectorOptions(const OdometryOptions& o) {
-  FeatureOptions f = o.features;
-  f.detector = o.mode == OdometryMode::kOrb ? DetectorKind::kOrb : DetectorKind::kSift;
-  return f;
-}
-
 FeatureOptions DepthDetectorOptions(const OdometryOptions& o) {
-  FeatureOptions f = DetectorOptions(o);
+  FeatureOptions f = o.IntensityFeatureOptions();
   f.sift_contrast_threshold = o.depth_sift_contrast_threshold;
   f.max_features = 0;
   f.detection_scale = 1.0;  // the depth silhouettes are thin: full resolution
@@ -24,7 +18,7 @@ FeatureOptions DepthDetectorOptions(const OdometryOptions& o) {
 
 FrameExtractor::FrameExtractor(const OdometryOptions& options)
     : options_(options),
-      detector_(DetectorOptions(options)),
+      detector_(options.IntensityFeatureOptions()),
       depth_detector_(DepthDetectorOptions(options)) {}
 
 // The frame's depth foreground (background subtraction, seed 000 Sect. 3.2.1 step 1), computed

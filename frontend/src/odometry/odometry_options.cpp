@@ -64,4 +64,10 @@ OdometryStageTimes& OdometryStageTimes::operator+=(const OdometryStageTimes& o) 
   return *this;
 }
 
+FeatureOptions OdometryOptions::IntensityFeatureOptions() const {
+  FeatureOptions f = features;
+  f.detector = mode == OdometryMode::kOrb ? DetectorKind::kOrb : DetectorKind::kSift;
+  return f;
+}
+
 }  // namespace cairn

@@ -147,6 +147,10 @@ struct OdometryOptions {
   /// (features.detection_scale 0.5) and ICP stopped at steps of 0.3 mm / 0.3 mrad (tolerances 3e-4
   /// instead of 1e-5); docs/benchmark_notes.md (2026-12-13) has what that cost and saved.
   static OdometryOptions ForMode(OdometryMode mode);
+
+  /// The intensity keypoints' settings the odometry detects with: `features`, the detector that
+  /// `mode` names (ORB for kOrb, SIFT otherwise).
+  FeatureOptions IntensityFeatureOptions() const;
 };
 
 /// Time spent in each stage of one frame, milliseconds (the analogue of seed 000 Table 2).
