@@ -59,9 +59,9 @@ LoopQueryReport LoopDetector::Process(RobotId robot, int keyframe_id, const Fram
     place.faces = std::move(faces.faces);
     for (LandmarkFace& f : place.faces) f.keyframe_id = keyframe_id;
   }
-  report.faces_ms = MsSince(t0);
   place.features = features;
   place.cloud_camera = SampleDepthCloud(frame, options_.cloud_stride_px);
+  report.faces_ms = MsSince(t0);
 
   // Candidates: the faces' (with their correspondences) and the bag of words' best scores.
   t0 = std::chrono::steady_clock::now();

@@ -59,6 +59,7 @@ struct LoopQueryReport {
   FaceExtractionReport faces;
   std::vector<LoopCandidateReport> candidates;  // best votes first
   std::vector<Constraint3> loops;               // accepted (at most one with best_only)
+  // faces_ms: the faces and the place's keypoints and depth cloud (the cloud alone for kBow).
   double faces_ms = 0.0, retrieval_ms = 0.0, verification_ms = 0.0;
 };
 
